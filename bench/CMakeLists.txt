@@ -1,0 +1,1 @@
+# Benchmarks: one Google Benchmark program per target; see README 'Performance'.

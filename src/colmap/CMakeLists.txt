@@ -1,0 +1,12 @@
+# Order follows the layer table in docs/architecture.md: a module only links modules above it.
+add_subdirectory(util)
+add_subdirectory(camera)
+add_subdirectory(io)
+add_subdirectory(calibration)
+add_subdirectory(detection)
+add_subdirectory(tracking)
+add_subdirectory(simulation)
+add_subdirectory(evaluation)
+add_subdirectory(plotting)
+add_subdirectory(pipeline)
+add_subdirectory(cli)

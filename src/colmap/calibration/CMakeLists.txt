@@ -1,0 +1,1 @@
+# module calibration: see docs/architecture.md

@@ -1,0 +1,1 @@
+# module cli: see docs/architecture.md

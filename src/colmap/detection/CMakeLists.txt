@@ -1,0 +1,1 @@
+# module detection: see docs/architecture.md

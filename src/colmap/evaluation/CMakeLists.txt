@@ -1,0 +1,1 @@
+# module evaluation: see docs/architecture.md

@@ -1,0 +1,1 @@
+# module io: see docs/architecture.md

@@ -1,0 +1,1 @@
+# module pipeline: see docs/architecture.md

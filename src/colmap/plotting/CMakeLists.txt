@@ -1,0 +1,1 @@
+# module plotting: see docs/architecture.md

@@ -1,0 +1,1 @@
+# module simulation: see docs/architecture.md

@@ -1,0 +1,1 @@
+# module tracking: see docs/architecture.md
