@@ -54,6 +54,13 @@ struct Intrinsics {
 
   // Throws OptionError for non-finite values, non-positive focal lengths or image size.
   void Check() const;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v("fx", fx); v("fy", fy); v("cx", cx); v("cy", cy);
+    v("k1", k1); v("k2", k2); v("p1", p1); v("p2", p2); v("k3", k3);
+    v("width_px", width_px); v("height_px", height_px);
+  }
 };
 
 // Distorts normalised image coordinates (x, y) = (p.x/p.z, p.y/p.z) with params[4..8].

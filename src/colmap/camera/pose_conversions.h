@@ -20,6 +20,11 @@ struct TsdPose {
   double pan = 0.0;
   double tilt = 0.0;
   double roll = 0.0;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v("x", x); v("y", y); v("z", z); v("pan", pan); v("tilt", tilt); v("roll", roll);
+  }
 };
 
 // Right-handed elementary rotations of SPEC §2.

@@ -1,1 +1,17 @@
-# module io: see docs/architecture.md
+# The TSD config is compiled in so `mvtrack demo` works from any folder.
+file(READ ${PROJECT_SOURCE_DIR}/configs/tsd.yaml MVTRACK_TSD_CONFIG_YAML)
+configure_file(builtin_config.cc.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_config.cc @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/tsd.yaml)
+
+mvtrack_add_library(NAME mvtrack_io
+  SRCS
+    ${CMAKE_CURRENT_BINARY_DIR}/builtin_config.cc
+    scene_config.cc
+    trial.cc
+    yaml_util.cc
+  PUBLIC_LINK mvtrack_camera mvtrack_util yaml-cpp
+  PRIVATE_LINK PkgConfig::LIBYAML)
+
+mvtrack_add_test(NAME io_test
+  SRCS scene_config_test.cc trial_test.cc
+  LINK mvtrack_io)

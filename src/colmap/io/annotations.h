@@ -1,0 +1,41 @@
+#pragma once
+// Clicked image positions of landmarks, per camera: the TSD `*.imageannotations.yaml`
+// (SPEC §3): camera → group (table, counter, origin) → point (ul, ur, lr, ll) → [u, v] or null.
+
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace mvtrack {
+
+struct PointAnnotation {
+  std::string group;   // landmark group, e.g. "table"
+  std::string point;   // point within the group, e.g. "ul"
+  std::optional<Eigen::Vector2d> pixel;  // nullopt: not visible / not annotated
+  int line = 0;        // 1-based line in the source file, 0 when not from a file
+};
+
+struct CameraAnnotations {
+  std::string camera;
+  std::vector<PointAnnotation> points;  // file order
+  int NumAnnotated() const;
+};
+
+struct ImageAnnotations {
+  std::vector<CameraAnnotations> cameras;  // file order
+  const CameraAnnotations* Find(const std::string& camera) const;
+  CameraAnnotations* Find(const std::string& camera);
+};
+
+// Throws ParseError for wrong nesting, non-numeric or non-finite pixels, a pixel that is not
+// a pair, or an empty file. Range checks against the image are the caller's (calibration).
+ImageAnnotations ReadImageAnnotations(std::istream& in, const std::string& source_name);
+ImageAnnotations ReadImageAnnotations(const std::filesystem::path& path);
+void WriteImageAnnotations(std::ostream& out, const ImageAnnotations& annotations);
+void WriteImageAnnotations(const std::filesystem::path& path, const ImageAnnotations& annotations);
+
+}  // namespace mvtrack

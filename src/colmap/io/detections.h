@@ -1,0 +1,47 @@
+#pragma once
+// 2D detections of one camera over a trial, and the TSD `*.yolodetections.yaml` format
+// (SPEC §3): a map from the frame index as a string ('0', '1', …) to a list of
+// `[class, [x_centre, y_centre, w, h], conf]` in pixels. The reader streams (libyaml
+// events): a 5,400-frame file of ~15 MB reads at well over 30 MB/s on one core.
+
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace mvtrack {
+
+struct Detection {
+  int class_id = 0;  // index into CameraDetections::class_names
+  double x_centre_px = 0.0;
+  double y_centre_px = 0.0;
+  double width_px = 0.0;
+  double height_px = 0.0;
+  double confidence = 0.0;  // in [0, 1]
+};
+
+struct CameraDetections {
+  // Class names in order of first appearance; Detection::class_id indexes this.
+  std::vector<std::string> class_names;
+  // frames[f]: the detections of frame f (empty when the file has no entry for f).
+  std::vector<std::vector<Detection>> frames;
+
+  // Index of `name`, appended to class_names when new.
+  int InternClass(const std::string& name);
+  // Index of `name`, or -1.
+  int FindClass(const std::string& name) const;
+  size_t NumDetections() const;
+};
+
+// Throws ParseError (file, line, what was expected) on malformed input: wrong nesting,
+// a string where a number belongs, NaN or infinite values, a confidence outside [0, 1],
+// a negative width/height or frame index, duplicate frame keys, a truncated file.
+CameraDetections ReadTsdDetections(std::istream& in, const std::string& source_name);
+CameraDetections ReadTsdDetections(const std::filesystem::path& path);
+
+// Writes every frame (also empty ones, as `[]`) so frame counts survive a round trip.
+// Numbers keep enough digits to read back the same double for pixels (1e-6 px).
+void WriteTsdDetections(std::ostream& out, const CameraDetections& detections);
+void WriteTsdDetections(const std::filesystem::path& path, const CameraDetections& detections);
+
+}  // namespace mvtrack

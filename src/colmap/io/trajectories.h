@@ -1,0 +1,44 @@
+#pragma once
+// 3D trajectories with covariance: the TSD `*.3dtrajetories.yaml` (SPEC §3, the published
+// spelling): a list of tracklets `[class, [[frame, [x, y, z], [[3x3 covariance]]], …]]`,
+// readable by PyYAML; and a CSV for pandas/R with one row per tracklet per frame:
+//   tracklet_id,class,frame,t_s,x_m,y_m,z_m,cov_xx,cov_xy,cov_xz,cov_yy,cov_yz,cov_zz,num_cameras
+
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace mvtrack {
+
+struct TrajectoryPoint {
+  int frame = 0;
+  Eigen::Vector3d position_in_world = Eigen::Vector3d::Zero();  // metres
+  Eigen::Matrix3d covariance_m2 = Eigen::Matrix3d::Identity();
+  int num_cameras = 0;  // cameras whose detections updated this frame (0: predicted only)
+};
+
+struct Tracklet {
+  int id = 0;  // unique within a trial; the TSD YAML has no id: the reader numbers from 0
+  std::string class_name;
+  std::vector<TrajectoryPoint> points;  // increasing frame
+};
+
+std::vector<Tracklet> ReadTsdTrajectories(std::istream& in, const std::string& source_name);
+std::vector<Tracklet> ReadTsdTrajectories(const std::filesystem::path& path);
+void WriteTsdTrajectories(std::ostream& out, const std::vector<Tracklet>& tracklets);
+void WriteTsdTrajectories(const std::filesystem::path& path, const std::vector<Tracklet>& tracklets);
+
+// `fps` converts frames to t_s = frame / fps.
+void WriteTrajectoriesCsv(std::ostream& out, const std::vector<Tracklet>& tracklets, double fps);
+void WriteTrajectoriesCsv(const std::filesystem::path& path, const std::vector<Tracklet>& tracklets,
+                          double fps);
+std::vector<Tracklet> ReadTrajectoriesCsv(std::istream& in, const std::string& source_name);
+std::vector<Tracklet> ReadTrajectoriesCsv(const std::filesystem::path& path);
+
+// Reads either format, chosen by the extension (.yaml/.yml or .csv).
+std::vector<Tracklet> ReadTrajectories(const std::filesystem::path& path);
+
+}  // namespace mvtrack
