@@ -1,1 +1,26 @@
-# module cli: see docs/architecture.md
+# One file per subcommand; each adds itself to command.h and main.cc with one line.
+mvtrack_add_library(NAME mvtrack_cli
+  SRCS
+    config_command.cc
+  PUBLIC_LINK CLI11::CLI11 mvtrack_io mvtrack_util)
+
+add_executable(mvtrack main.cc)
+target_compile_options(mvtrack PRIVATE ${MVTRACK_WARNINGS})
+target_compile_definitions(mvtrack PRIVATE MVTRACK_VERSION="${PROJECT_VERSION}")
+target_link_libraries(mvtrack PRIVATE mvtrack_cli)
+
+# CLI smoke tests: exit codes and messages of the real binary.
+if(MVTRACK_BUILD_TESTS)
+  add_test(NAME cli.help COMMAND mvtrack --help)
+  add_test(NAME cli.version COMMAND mvtrack --version)
+  set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "mvtrack ${PROJECT_VERSION}")
+  add_test(NAME cli.config_show COMMAND mvtrack config show)
+  set_tests_properties(cli.config_show PROPERTIES PASS_REGULAR_EXPRESSION "table-side")
+  add_test(NAME cli.config_roundtrip COMMAND ${CMAKE_COMMAND}
+    -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/roundtrip.yaml
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/config_roundtrip_test.cmake)
+  add_test(NAME cli.unknown_subcommand COMMAND mvtrack frobnicate)
+  set_tests_properties(cli.unknown_subcommand PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME cli.missing_config COMMAND mvtrack config check --config /nonexistent.yaml)
+  set_tests_properties(cli.missing_config PROPERTIES WILL_FAIL TRUE)
+endif()

@@ -1,0 +1,14 @@
+#pragma once
+// The CLI is thin: each subcommand has `SetupXCommand(CLI::App&)`, which declares its flags
+// into an XCommandOptions and registers a callback that calls `RunXCommand(options)`; Run
+// functions call into the library and print the returned report. Errors propagate as
+// exceptions to main(), which maps them to exit codes (0 ok, 1 user error, 2 bug).
+
+#include <CLI/CLI.hpp>
+
+namespace mvtrack {
+
+// Registered in main.cc, one line each.
+void SetupConfigCommand(CLI::App& app);
+
+}  // namespace mvtrack
