@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package mvtrack needs and builds it (Release) into build/.
+# Idempotent; run as root (or with sudo available) on a fresh Debian 12 machine.
+#   MVTRACK_BUILD_DIR   build folder (default: build)
+#   MVTRACK_CMAKE_ARGS  extra CMake arguments (e.g. -DMVTRACK_SANITIZE=ON)
+#   MVTRACK_SKIP_APT=1  skip the package installation
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
+  libeigen3-dev libceres-dev libopencv-dev
+  libyaml-cpp-dev libyaml-dev libcli11-dev libspdlog-dev libfmt-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev libtomlplusplus-dev
+  python3-yaml
+)
+
+if [[ "${MVTRACK_SKIP_APT:-0}" != "1" ]]; then
+  missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    SUDO=""
+    if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+    echo "setup: installing ${missing[*]}"
+    $SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  fi
+fi
+
+BUILD_DIR="${MVTRACK_BUILD_DIR:-build}"
+# shellcheck disable=SC2086
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="${MVTRACK_BUILD_TYPE:-Release}" ${MVTRACK_CMAKE_ARGS:-} >/dev/null
+cmake --build "$BUILD_DIR" -j "$(nproc)"
+echo "setup: built $BUILD_DIR/src/colmap/cli/mvtrack"
