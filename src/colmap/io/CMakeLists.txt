@@ -6,6 +6,10 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 mvtrack_add_library(NAME mvtrack_io
   SRCS
     ${CMAKE_CURRENT_BINARY_DIR}/builtin_config.cc
+    annotations.cc
+    camera_poses.cc
+    format_util.cc
+    rig_cameras.cc
     scene_config.cc
     trial.cc
     yaml_util.cc
@@ -14,4 +18,5 @@ mvtrack_add_library(NAME mvtrack_io
 
 mvtrack_add_test(NAME io_test
   SRCS scene_config_test.cc trial_test.cc
+    annotations_test.cc camera_poses_test.cc
   LINK mvtrack_io)
