@@ -9,6 +9,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# ccache, when installed, shares object files between build folders (developers' machines).
+find_program(MVTRACK_CCACHE ccache)
+if(MVTRACK_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${MVTRACK_CCACHE})
+endif()
+
 option(MVTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MVTRACK_BUILD_TESTS "Build the unit tests" ON)
 option(MVTRACK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
