@@ -7,16 +7,29 @@ mvtrack_add_library(NAME mvtrack_io
   SRCS
     ${CMAKE_CURRENT_BINARY_DIR}/builtin_config.cc
     annotations.cc
+    calibration_files.cc
+    calibration_import.cc
+    calibration_opencv.cc
+    calibration_pmatrix.cc
+    calibration_toml.cc
+    calibration_util.cc
     camera_poses.cc
     format_util.cc
+    mot.cc
     rig_cameras.cc
     scene_config.cc
     trial.cc
+    text_fields.cc
+    ultralytics_labels.cc
     yaml_util.cc
   PUBLIC_LINK mvtrack_camera mvtrack_util yaml-cpp
-  PRIVATE_LINK PkgConfig::LIBYAML)
+  PRIVATE_LINK PkgConfig::LIBYAML opencv_core PkgConfig::TOMLPLUSPLUS)
 
 mvtrack_add_test(NAME io_test
   SRCS scene_config_test.cc trial_test.cc
     annotations_test.cc camera_poses_test.cc
   LINK mvtrack_io)
+
+mvtrack_add_test(NAME io_interop_test
+  SRCS calibration_import_test.cc calibration_errors_test.cc mot_test.cc ultralytics_labels_test.cc
+  LINK mvtrack_io opencv_calib3d)
