@@ -1,1 +1,5 @@
 # Benchmarks: one Google Benchmark program per target; see README 'Performance'.
+
+add_executable(evaluation_benchmark evaluation_benchmark.cc)
+target_compile_options(evaluation_benchmark PRIVATE ${MVTRACK_WARNINGS})
+target_link_libraries(evaluation_benchmark PRIVATE mvtrack_evaluation benchmark::benchmark)
