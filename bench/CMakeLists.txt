@@ -1,4 +1,7 @@
 # Benchmarks: one Google Benchmark program per target; see README 'Performance'.
+add_executable(io_benchmark io_benchmark.cc)
+target_compile_options(io_benchmark PRIVATE ${MVTRACK_WARNINGS})
+target_link_libraries(io_benchmark PRIVATE mvtrack_io benchmark::benchmark)
 
 add_executable(evaluation_benchmark evaluation_benchmark.cc)
 target_compile_options(evaluation_benchmark PRIVATE ${MVTRACK_WARNINGS})

@@ -14,11 +14,13 @@ mvtrack_add_library(NAME mvtrack_io
     calibration_toml.cc
     calibration_util.cc
     camera_poses.cc
+    detections.cc
     format_util.cc
     mot.cc
     rig_cameras.cc
     scene_config.cc
     trial.cc
+    yaml_event_reader.cc
     text_fields.cc
     ultralytics_labels.cc
     yaml_util.cc
@@ -27,7 +29,7 @@ mvtrack_add_library(NAME mvtrack_io
 
 mvtrack_add_test(NAME io_test
   SRCS scene_config_test.cc trial_test.cc
-    annotations_test.cc camera_poses_test.cc
+    annotations_test.cc camera_poses_test.cc detections_test.cc
   LINK mvtrack_io)
 
 mvtrack_add_test(NAME io_interop_test
