@@ -14,11 +14,15 @@ mvtrack_add_library(NAME mvtrack_io
     calibration_toml.cc
     calibration_util.cc
     camera_poses.cc
+    csv_reader.cc
     detections.cc
     format_util.cc
+    ground_truth.cc
     mot.cc
     rig_cameras.cc
     scene_config.cc
+    trajectories.cc
+    trajectories_csv.cc
     trial.cc
     yaml_event_reader.cc
     text_fields.cc
@@ -30,6 +34,7 @@ mvtrack_add_library(NAME mvtrack_io
 mvtrack_add_test(NAME io_test
   SRCS scene_config_test.cc trial_test.cc
     annotations_test.cc camera_poses_test.cc detections_test.cc
+    ground_truth_test.cc trajectories_test.cc
   LINK mvtrack_io)
 
 mvtrack_add_test(NAME io_interop_test
