@@ -80,3 +80,4 @@ detection: {}
 tracking: {}
 simulation: {}
 evaluation: {}
+plotting: {}

@@ -1,7 +1,7 @@
 #pragma once
 // The rig configuration: one user-facing YAML file that describes a scene (cameras,
 // landmarks, classes, class merges, frame rate) and holds the options of every stage in
-// sections (`calibration:`, `detection:`, `tracking:`, `simulation:`, `evaluation:`). The TSD
+// sections (`calibration:`, `detection:`, `tracking:`, `simulation:`, `evaluation:`, `plotting:`). The TSD
 // setup (SPEC §2) ships as configs/tsd.yaml and is built into the binary as the default.
 //
 // Unknown keys and wrong types are ParseErrors naming the file, line and key. Stage sections
