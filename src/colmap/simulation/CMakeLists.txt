@@ -1,1 +1,14 @@
-# module simulation: see docs/architecture.md
+# Simulated trials with ground truth (issue 4): scene, motion, synthetic detector, writer.
+mvtrack_add_library(NAME mvtrack_simulation
+  SRCS
+    detection_model.cc
+    motion.cc
+    scene.cc
+    simulation_options.cc
+    simulator.cc
+    trial_writer.cc
+  PUBLIC_LINK mvtrack_io mvtrack_camera)
+
+mvtrack_add_test(NAME simulation_test
+  SRCS simulation_test.cc
+  LINK mvtrack_simulation)
