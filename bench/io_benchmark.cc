@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include "colmap/io/detections.h"
+#include "colmap/io/trajectories.h"
 
 namespace mvtrack {
 namespace {
@@ -128,9 +129,46 @@ void BM_WriteTsdDetections(benchmark::State& state) {
   state.SetBytesProcessed(state.iterations() * static_cast<int64_t>(std::filesystem::file_size(out)));
 }
 
+// A trial's trajectories: 20 objects over 5,400 frames (108k points with covariance).
+std::vector<Tracklet> MakeTracklets() {
+  constexpr int kObjects = 20;
+  std::mt19937 rng(kSeed);
+  std::normal_distribution<double> step(0.0, 0.002);
+  std::vector<Tracklet> tracklets(kObjects);
+  for (int i = 0; i < kObjects; ++i) {
+    tracklets[i].id = i;
+    tracklets[i].class_name = TsdClassNames()[i];
+    Eigen::Vector3d x(0.5, -0.8, 0.75);
+    for (int f = 0; f < kFrames; ++f) {
+      x += Eigen::Vector3d(step(rng), step(rng), step(rng));
+      TrajectoryPoint p;
+      p.frame = f;
+      p.position_in_world = x;
+      p.covariance_m2 = Eigen::Vector3d(1e-4, 1.2e-4, 2e-4).asDiagonal();
+      p.covariance_m2(0, 1) = p.covariance_m2(1, 0) = 1e-6 * step(rng);
+      p.num_cameras = f % 5;
+      tracklets[i].points.push_back(p);
+    }
+  }
+  return tracklets;
+}
+
+void BM_WriteReadTsdTrajectories(benchmark::State& state) {
+  const std::vector<Tracklet> tracklets = MakeTracklets();
+  const auto path = GetFiles().dir / "t.3dtrajetories.yaml";
+  for (auto _ : state) {
+    WriteTsdTrajectories(path, tracklets);
+    benchmark::DoNotOptimize(ReadTsdTrajectories(path).size());
+  }
+  state.SetBytesProcessed(state.iterations() * static_cast<int64_t>(std::filesystem::file_size(path)));
+  state.counters["file_MB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
+  state.counters["points"] = static_cast<double>(20 * kFrames);
+}
+
 BENCHMARK(BM_ReadTsdDetections)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadTsdDetectionsPyYamlLayout)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WriteTsdDetections)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WriteReadTsdTrajectories)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace mvtrack

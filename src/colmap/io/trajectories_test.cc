@@ -1,6 +1,7 @@
 #include "colmap/io/trajectories.h"
 
 #include <cstdlib>
+#include <sys/wait.h>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -85,7 +86,6 @@ TEST(TsdTrajectories, ReadsReferenceLayout) {
 }
 
 TEST(TsdTrajectories, PyYamlReadsTheOutput) {
-  if (std::system("python3 -c 'import yaml' >/dev/null 2>&1") != 0) GTEST_SKIP() << "python3 with PyYAML not found";
   const auto dir = std::filesystem::temp_directory_path() / "mvtrack_trajectories_pyyaml";
   const auto tracklets = RandomTracklets(9);
   WriteTsdTrajectories(dir / "t.3dtrajetories.yaml", tracklets);
@@ -94,7 +94,11 @@ TEST(TsdTrajectories, PyYamlReadsTheOutput) {
     for (const auto& p : t.points) sum += p.frame + p.position_in_world.sum() + p.covariance_m2.sum();
   // Every number must load as a number (not a string), and the values must agree.
   const std::string script = dir.string() + "/check.py";
-  std::ofstream(script) << "import yaml, sys\n"
+  std::ofstream(script) << "import sys\n"
+                           "try:\n"
+                           "  import yaml\n"
+                           "except ImportError:\n"
+                           "  sys.exit(3)\n"
                            "d = yaml.safe_load(open(sys.argv[1]))\n"
                            "s = 0.0\n"
                            "for cls, pts in d:\n"
@@ -107,7 +111,13 @@ TEST(TsdTrajectories, PyYamlReadsTheOutput) {
                            "assert [t[0] for t in d] == ['plate', 'utensil, pasta', 'salt/sugar', 'glass--wine']\n"
                            "open(sys.argv[2], 'w').write(repr(s))\n";
   const std::string out = dir.string() + "/sum.txt";
-  ASSERT_EQ(std::system(("python3 " + script + " " + (dir / "t.3dtrajetories.yaml").string() + " " + out).c_str()), 0);
+  const int status =
+      std::system(("python3 " + script + " " + (dir / "t.3dtrajetories.yaml").string() + " " + out + " 2>&1").c_str());
+  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) == 127 || WEXITSTATUS(status) == 3) {
+    std::filesystem::remove_all(dir);
+    GTEST_SKIP() << "python3 with PyYAML not found";
+  }
+  ASSERT_EQ(WEXITSTATUS(status), 0) << "PyYAML could not read the file";
   double py_sum = 0;
   std::ifstream(out) >> py_sum;
   EXPECT_NEAR(py_sum, sum, 1e-9 * std::abs(sum));
