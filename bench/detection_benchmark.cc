@@ -1,0 +1,44 @@
+// Frames/s of the chosen detection backend (OpenCV DNN) on the real YOLOv8n/m graphs,
+// per frame: letterbox, inference, decode, NMS. The models are generated, not committed:
+//   scripts/bench_detection.sh    (exports them with python3-torch, then runs this)
+// or set MVTRACK_DETECTION_BENCH_MODELS to a folder of yolov8{n,m}_{640,1280}_rawhead_op12.onnx.
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <benchmark/benchmark.h>
+#include <opencv2/core.hpp>
+
+#include "colmap/detection/detector.h"
+
+namespace {
+
+void BM_OpenCvDnnYolov8(benchmark::State& state, const std::string& scale, int imgsz) {
+  const char* dir = std::getenv("MVTRACK_DETECTION_BENCH_MODELS");
+  const std::filesystem::path model = std::filesystem::path(dir ? dir : "bench_models") /
+                                      ("yolov8" + scale + "_" + std::to_string(imgsz) + "_rawhead_op12.onnx");
+  if (!std::filesystem::exists(model)) {
+    state.SkipWithError(("missing " + model.string() + " (run scripts/bench_detection.sh)").c_str());
+    return;
+  }
+  mvtrack::DetectionOptions options;
+  options.imgsz = imgsz;
+  mvtrack::Detector detector(mvtrack::CreateOpenCvDnnBackend(model), mvtrack::DescribeOnnxModel(model), options);
+  // A 1920x1080 frame as the TSD webcams give.
+  cv::Mat frame(1080, 1920, CV_8UC3);
+  cv::randu(frame, 0, 255);
+  detector.Detect(frame);  // warm-up: graph allocation
+  for (auto _ : state) benchmark::DoNotOptimize(detector.Detect(frame));
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                  benchmark::Counter::kIsRate);
+}
+
+BENCHMARK_CAPTURE(BM_OpenCvDnnYolov8, n_640, std::string("n"), 640)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK_CAPTURE(BM_OpenCvDnnYolov8, n_1280, std::string("n"), 1280)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK_CAPTURE(BM_OpenCvDnnYolov8, m_640, std::string("m"), 640)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK_CAPTURE(BM_OpenCvDnnYolov8, m_1280, std::string("m"), 1280)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
