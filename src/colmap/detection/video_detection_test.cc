@@ -22,14 +22,15 @@ constexpr int kFrames = 30;
 constexpr int kCellPx = 64;  // 320x192 frames, halved to the 160x96 model input
 
 // Frame f: a red cell (class 0) walking over the 5x3 grid; on even frames also a blue
-// cell (class 1) at row 2, column 0.
+// cell (class 1) at row 2, column 0 unless the red one is there.
 cv::Point RedCell(int f) { return {f % 5, (f / 5) % 3}; }
+bool HasBlue(int f) { return f % 2 == 0 && RedCell(f) != cv::Point(0, 2); }
 
 cv::Mat Frame(int f) {
   cv::Mat img(192, 320, CV_8UC3, cv::Scalar(0, 0, 0));
   const cv::Point c = RedCell(f);
   img(cv::Rect(c.x * kCellPx, c.y * kCellPx, kCellPx, kCellPx)).setTo(cv::Scalar(0, 0, 255));
-  if (f % 2 == 0) img(cv::Rect(0, 2 * kCellPx, kCellPx, kCellPx)).setTo(cv::Scalar(255, 0, 0));
+  if (HasBlue(f)) img(cv::Rect(0, 2 * kCellPx, kCellPx, kCellPx)).setTo(cv::Scalar(255, 0, 0));
   return img;
 }
 
@@ -86,7 +87,7 @@ TEST_F(VideoDetectionTest, FindsTheKnownBoxesInEveryFrame) {
   ASSERT_GE(blue, 0);
   for (int f = 0; f < kFrames; ++f) {
     const auto& dets = r.detections.frames[f];
-    ASSERT_EQ(dets.size(), f % 2 == 0 ? 2u : 1u) << "frame " << f;
+    ASSERT_EQ(dets.size(), HasBlue(f) ? 2u : 1u) << "frame " << f;
     for (const Detection& d : dets) {
       const bool is_red = d.class_id == red;
       const cv::Point cell = is_red ? RedCell(f) : cv::Point(0, 2);
