@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <filesystem>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -326,6 +327,43 @@ TEST(SimulationTest, ConfigWithoutPosesOrSurfacesUsesRingAndBoundingBox) {
   int64_t visible = 0;
   for (const auto& s : trial.stats) visible += s.visible;
   EXPECT_GT(visible, 0);
+}
+
+}  // namespace
+}  // namespace mvtrack
+
+namespace mvtrack {
+namespace {
+
+TEST(SimulationWriteTest, WritesADiscoverableTsdTrialThatReadsBack) {
+  const RigConfig config = BuiltinTsdConfig();
+  SimulationOptions o;
+  o.duration_s = 3.0;
+  const SimulatedTrial trial = SimulateTrial(config, o);
+  TrialFiles layout;
+  layout.dir = std::filesystem::path(testing::TempDir()) / "mvtrack_sim_write";
+  std::filesystem::remove_all(layout.dir);
+  layout.prefix = TrialPrefix(900, 1);
+  WriteSimulatedTrial(trial, layout);
+  const TrialFiles found = DiscoverTrial(layout.dir);
+  EXPECT_EQ(found.prefix, "s900t01");
+  ASSERT_EQ(found.detections.size(), 6u);
+  ASSERT_TRUE(found.annotations && found.ground_truth);
+  EXPECT_FALSE(found.camera_poses.has_value());  // the truth does not pose as a calibration
+  for (const auto& [camera, dets] : trial.detections) {
+    const CameraDetections back = ReadTsdDetections(found.detections.at(camera));
+    ASSERT_EQ(back.frames.size(), dets.frames.size());
+    EXPECT_EQ(back.NumDetections(), dets.NumDetections());
+  }
+  const CameraPoses poses = ReadCameraPoses(TrueCameraPosesPath(layout));
+  ASSERT_EQ(poses.cameras.size(), 6u);
+  EXPECT_NEAR(poses.cameras[0].pose.x, trial.true_poses.cameras[0].pose.x, 1e-12);
+  const std::vector<GroundTruthRow> gt = ReadGroundTruth(*found.ground_truth);
+  ASSERT_EQ(gt.size(), trial.ground_truth.size());
+  EXPECT_NEAR(gt.back().position_in_world.x(), trial.ground_truth.back().position_in_world.x(), 1e-6);
+  EXPECT_EQ(gt.back().class_name, trial.ground_truth.back().class_name);
+  EXPECT_EQ(ReadImageAnnotations(*found.annotations).cameras.size(), 6u);
+  std::filesystem::remove_all(layout.dir);
 }
 
 }  // namespace
