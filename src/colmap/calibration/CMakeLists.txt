@@ -1,1 +1,17 @@
 # module calibration: see docs/architecture.md
+mvtrack_add_library(NAME mvtrack_calibration
+  SRCS
+    background.cc
+    calibrate.cc
+    calibration_image.cc
+    calibration_options.cc
+    joint_solver.cc
+    observations.cc
+    pnp_initialization.cc
+    report.cc
+  PUBLIC_LINK mvtrack_io mvtrack_camera Ceres::ceres
+  PRIVATE_LINK opencv_calib3d opencv_imgproc opencv_imgcodecs opencv_videoio)
+
+mvtrack_add_test(NAME calibration_test
+  SRCS calibrate_test.cc calibrate_real_test.cc
+  LINK mvtrack_calibration)

@@ -1,0 +1,76 @@
+#pragma once
+// Options of the joint camera-pose calibration (SPEC §2, paper step 4.1.2), read from the rig
+// config's `calibration:` section with RigConfig::ReadSection("calibration", &options).
+
+#include <string>
+
+namespace mvtrack {
+
+struct CalibrationOptions {
+  // A trial whose overall RMS reprojection error exceeds this is rejected (paper: 10 px).
+  double max_rms_px = 10.0;
+  // Robust loss on each point's reprojection residual: "none", "huber" or "cauchy", with its
+  // scale in pixels (residuals well below the scale are treated as plain least squares).
+  std::string robust_loss = "none";
+  double robust_loss_scale_px = 5.0;
+  // A point whose residual exceeds this gets a warning in the report.
+  double outlier_warning_px = 8.0;
+  // Standard deviation of a clicked point (pixels): weights the offset priors against the
+  // reprojection residuals and scales the reported pose standard deviations.
+  double annotation_sigma_px = 2.0;
+  // A camera with fewer annotated points is reported and left out.
+  int min_points_per_camera = 4;
+  // Points whose spread across the best-fitting line is below this are collinear (metres):
+  // the camera is left out because its pose is not determined.
+  double collinear_tolerance_m = 0.02;
+  // Points within this distance of a plane count as coplanar for the planar PnP (metres).
+  double coplanar_tolerance_m = 0.02;
+  // Combinations of per-camera PnP candidates solved jointly, best per-camera costs first.
+  int max_joint_starts = 8;
+  // A per-camera PnP candidate takes part in combinations when its RMS is at most this many
+  // times the camera's best candidate's RMS plus 1 px.
+  double candidate_rms_ratio = 3.0;
+  // Start from the config's initial_pose instead of per-camera PnP.
+  bool use_config_guess = false;
+  // Also solve from the other start (guess or PnP) and report whether both reach the same
+  // optimum. Costs one more joint solve.
+  bool compare_starts = true;
+  // Two solutions are "the same optimum" when every centre agrees within this (metres) and
+  // every orientation within `same_optimum_tolerance_deg`.
+  double same_optimum_tolerance_m = 1e-4;
+  double same_optimum_tolerance_deg = 0.01;
+  // Levenberg-Marquardt limits.
+  int max_iterations = 200;
+  double function_tolerance = 1e-12;
+  // Pose standard deviations from the solver's covariance.
+  bool compute_covariance = true;
+  // Frames sampled (evenly over the video) for the median background of the pictures.
+  int background_frames = 15;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v("max_rms_px", max_rms_px);
+    v("robust_loss", robust_loss);
+    v("robust_loss_scale_px", robust_loss_scale_px);
+    v("outlier_warning_px", outlier_warning_px);
+    v("annotation_sigma_px", annotation_sigma_px);
+    v("min_points_per_camera", min_points_per_camera);
+    v("collinear_tolerance_m", collinear_tolerance_m);
+    v("coplanar_tolerance_m", coplanar_tolerance_m);
+    v("max_joint_starts", max_joint_starts);
+    v("candidate_rms_ratio", candidate_rms_ratio);
+    v("use_config_guess", use_config_guess);
+    v("compare_starts", compare_starts);
+    v("same_optimum_tolerance_m", same_optimum_tolerance_m);
+    v("same_optimum_tolerance_deg", same_optimum_tolerance_deg);
+    v("max_iterations", max_iterations);
+    v("function_tolerance", function_tolerance);
+    v("compute_covariance", compute_covariance);
+    v("background_frames", background_frames);
+  }
+
+  // Throws OptionError for values out of range or an unknown robust loss.
+  void Check() const;
+};
+
+}  // namespace mvtrack
