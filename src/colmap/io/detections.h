@@ -35,11 +35,14 @@ struct CameraDetections {
 
 // Throws ParseError (file, line, what was expected) on malformed input: wrong nesting,
 // a string where a number belongs, NaN or infinite values, a confidence outside [0, 1],
-// a negative width/height or frame index, duplicate frame keys, a truncated file.
+// a negative width/height or frame index, duplicate frame keys, a truncated file. Keys may
+// come in any order (PyYAML sorts them as strings); a frame's value must be a list (`[]` for
+// none), so a file cut after a key is an error. A quoted number is a string, not a number.
 CameraDetections ReadTsdDetections(std::istream& in, const std::string& source_name);
 CameraDetections ReadTsdDetections(const std::filesystem::path& path);
 
-// Writes every frame (also empty ones, as `[]`) so frame counts survive a round trip.
+// Writes every frame (also empty ones, as `[]`) so frame counts survive a round trip, one
+// flow list per detection: `- [plate, [612.5, 300.25, 80, 40], 0.91]`.
 // Numbers keep enough digits to read back the same double for pixels (1e-6 px).
 void WriteTsdDetections(std::ostream& out, const CameraDetections& detections);
 void WriteTsdDetections(const std::filesystem::path& path, const CameraDetections& detections);

@@ -31,7 +31,13 @@ std::vector<Tracklet> ReadTsdTrajectories(const std::filesystem::path& path);
 void WriteTsdTrajectories(std::ostream& out, const std::vector<Tracklet>& tracklets);
 void WriteTsdTrajectories(const std::filesystem::path& path, const std::vector<Tracklet>& tracklets);
 
-// `fps` converts frames to t_s = frame / fps.
+// The YAML has no num_cameras either: it reads back as 0. Frames must increase within a
+// tracklet; variances must be non-negative; numbers are written with the shortest exact digits
+// (exponent forms as "1.0e-05", which PyYAML reads as a float).
+
+// `fps` converts frames to t_s = frame / fps. The CSV stores the upper triangle of the
+// covariance; the reader mirrors it. Rows of a tracklet_id keep one class; tracklets come
+// back in order of first appearance.
 void WriteTrajectoriesCsv(std::ostream& out, const std::vector<Tracklet>& tracklets, double fps);
 void WriteTrajectoriesCsv(const std::filesystem::path& path, const std::vector<Tracklet>& tracklets,
                           double fps);
