@@ -10,3 +10,8 @@ target_link_libraries(evaluation_benchmark PRIVATE mvtrack_evaluation benchmark:
 add_executable(detection_benchmark detection_benchmark.cc)
 target_compile_options(detection_benchmark PRIVATE ${MVTRACK_WARNINGS})
 target_link_libraries(detection_benchmark PRIVATE mvtrack_detection benchmark::benchmark)
+
+add_executable(calibration_benchmark calibration_benchmark.cc)
+target_compile_options(calibration_benchmark PRIVATE ${MVTRACK_WARNINGS})
+target_compile_definitions(calibration_benchmark PRIVATE MVTRACK_SHARED_DIR="${MVTRACK_SHARED_DIR}")
+target_link_libraries(calibration_benchmark PRIVATE mvtrack_calibration benchmark::benchmark)

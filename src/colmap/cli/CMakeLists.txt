@@ -1,8 +1,9 @@
 # One file per subcommand; each adds itself to command.h and main.cc with one line.
 mvtrack_add_library(NAME mvtrack_cli
   SRCS
+    calibrate_command.cc
     config_command.cc
-  PUBLIC_LINK CLI11::CLI11 mvtrack_io mvtrack_util)
+  PUBLIC_LINK CLI11::CLI11 mvtrack_calibration mvtrack_io mvtrack_util)
 
 add_executable(mvtrack main.cc)
 target_compile_options(mvtrack PRIVATE ${MVTRACK_WARNINGS})

@@ -10,5 +10,6 @@ namespace mvtrack {
 
 // Registered in main.cc, one line each.
 void SetupConfigCommand(CLI::App& app);
+void SetupCalibrateCommand(CLI::App& app);
 
 }  // namespace mvtrack
