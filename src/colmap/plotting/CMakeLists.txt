@@ -1,1 +1,16 @@
-# module plotting: see docs/architecture.md
+# module plotting: top-down trajectory and final-position plots (PNG, SVG) with Cairo.
+mvtrack_add_library(NAME mvtrack_plotting
+  SRCS
+    canvas.cc
+    final_positions_plot.cc
+    legend.cc
+    palette.cc
+    plot_elements.cc
+    plot_layout.cc
+    trajectory_plot.cc
+  PUBLIC_LINK mvtrack_io mvtrack_camera
+  PRIVATE_LINK PkgConfig::CAIRO)
+
+mvtrack_add_test(NAME plotting_test
+  SRCS plotting_unit_test.cc trajectory_plot_test.cc
+  LINK mvtrack_plotting PkgConfig::CAIRO)

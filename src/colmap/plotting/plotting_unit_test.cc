@@ -1,0 +1,65 @@
+#include <gtest/gtest.h>
+
+#include "colmap/plotting/palette.h"
+#include "colmap/plotting/plot_internal.h"
+
+namespace mvtrack {
+namespace {
+
+TEST(Palette, DistinctColoursForEveryTsdClass) {
+  for (int i = 0; i < kPaletteSize; ++i)
+    for (int j = i + 1; j < kPaletteSize; ++j) {
+      const Rgb a = StyleColour(i), b = StyleColour(j);
+      const double d = std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b)});
+      EXPECT_GT(d, 0.08) << i << " vs " << j;
+    }
+  EXPECT_EQ(StyleMarker(0), MarkerShape::kCircle);
+  EXPECT_EQ(StyleMarker(9), MarkerShape::kSquare);
+  EXPECT_EQ(StyleMarker(26), MarkerShape::kDiamond);
+}
+
+TEST(Palette, ClassStylesFollowConfigIndex) {
+  const RigConfig config = BuiltinTsdConfig();
+  std::vector<Tracklet> tracklets = {{0, "plate", {}}, {1, "zebra", {}}, {2, "salt/sugar", {}}, {3, "aardvark", {}}};
+  const auto styles = ClassStyles(config.scene, tracklets);
+  EXPECT_EQ(styles.at("plate"), config.scene.TrackedClassIndex("plate"));
+  EXPECT_EQ(styles.at("salt/sugar"), config.scene.TrackedClassIndex("salt/sugar"));
+  const int n = static_cast<int>(config.scene.TrackedClasses().size());
+  EXPECT_EQ(styles.at("aardvark"), n);  // unknown classes after the config's, in name order
+  EXPECT_EQ(styles.at("zebra"), n + 1);
+}
+
+TEST(LabelPlacer, LabelsAtOneAnchorDoNotOverlap) {
+  LabelPlacer placer({0, 0, 500, 500});
+  std::vector<PlotRect> boxes;
+  for (int i = 0; i < 12; ++i) boxes.push_back(placer.Place(250, 250, 40, 10, 4));
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    EXPECT_TRUE(boxes[i].x0 >= 0 && boxes[i].x1 <= 500 && boxes[i].y0 >= 0 && boxes[i].y1 <= 500);
+    for (size_t j = i + 1; j < boxes.size(); ++j) EXPECT_FALSE(boxes[i].Overlaps(boxes[j])) << i << " " << j;
+  }
+  // The first label goes right of its anchor, at the gap.
+  EXPECT_DOUBLE_EQ(boxes[0].x0, 254.0);
+}
+
+TEST(FinalErrors, GreedyPerClassMatching) {
+  PlotOptions options;
+  std::vector<Tracklet> tracklets(3);
+  tracklets[0] = {0, "plate", {{100, Eigen::Vector3d(1.02, 0, 0.75), Eigen::Matrix3d::Identity() * 1e-4, 3}}};
+  tracklets[1] = {1, "plate", {{100, Eigen::Vector3d(0.0, 0.9, 0.75), Eigen::Matrix3d::Identity() * 1e-4, 3}}};
+  tracklets[2] = {2, "cup-coffee", {{100, Eigen::Vector3d(5.0, 5.0, 0.75), Eigen::Matrix3d::Identity() * 1e-4, 3}}};
+  std::vector<GroundTruthRow> truth = {
+      {50, 10, "plate", Eigen::Vector3d(0.0, 0.0, 0.75), 3},  // superseded by frame 100
+      {100, 10, "plate", Eigen::Vector3d(1.0, 0.0, 0.75), 3},
+      {100, 11, "plate", Eigen::Vector3d(0.0, 1.0, 0.75), 3},
+      {100, 12, "bread", Eigen::Vector3d(5.0, 5.0, 0.75), 3},  // no bread tracked
+  };
+  const FinalErrors errors = ComputeFinalErrors(FinalPositions(tracklets, options), truth, options);
+  ASSERT_EQ(errors.matches.size(), 2u);
+  EXPECT_EQ(errors.true_final_in_world.size(), 3u);
+  EXPECT_EQ(errors.num_within, 1);  // 2 cm yes, 10 cm no
+  EXPECT_NEAR(errors.median_m, 0.06, 1e-9);
+  EXPECT_NEAR(errors.max_m, 0.10, 1e-9);
+}
+
+}  // namespace
+}  // namespace mvtrack
