@@ -21,10 +21,10 @@ struct SimulatedRig {
 // perturbed by up to ±3° per angle; movable groups displaced up to ±3 cm. A point is annotated
 // when it projects into the image; pixels get Gaussian noise of `noise_px`; then 0..max_dropped
 // annotated points per camera are removed at random.
-inline SimulatedRig SimulateRig(const SceneConfig& scene, int seed, double noise_px, int max_dropped, double kMaxOffsetM = 0.03) {
+inline SimulatedRig SimulateRig(const SceneConfig& scene, int seed, double noise_px, int max_dropped, double max_offset_m = 0.03) {
   std::mt19937 rng(static_cast<unsigned>(seed));
   std::uniform_real_distribution<double> centre(-0.2, 0.2), angle(-3.0 * M_PI / 180, 3.0 * M_PI / 180),
-      offset(-kMaxOffsetM, kMaxOffsetM);
+      offset(-max_offset_m, max_offset_m);
   std::normal_distribution<double> noise(0.0, noise_px);
   SimulatedRig rig;
   for (const LandmarkGroup& g : scene.landmarks)
