@@ -7,6 +7,10 @@ add_executable(evaluation_benchmark evaluation_benchmark.cc)
 target_compile_options(evaluation_benchmark PRIVATE ${MVTRACK_WARNINGS})
 target_link_libraries(evaluation_benchmark PRIVATE mvtrack_evaluation benchmark::benchmark)
 
+add_executable(simulation_benchmark simulation_benchmark.cc)
+target_compile_options(simulation_benchmark PRIVATE ${MVTRACK_WARNINGS})
+target_link_libraries(simulation_benchmark PRIVATE mvtrack_simulation benchmark::benchmark)
+
 add_executable(detection_benchmark detection_benchmark.cc)
 target_compile_options(detection_benchmark PRIVATE ${MVTRACK_WARNINGS})
 target_link_libraries(detection_benchmark PRIVATE mvtrack_detection benchmark::benchmark)

@@ -4,7 +4,8 @@ mvtrack_add_library(NAME mvtrack_cli
     calibrate_command.cc
     config_command.cc
     detect_command.cc
-  PUBLIC_LINK CLI11::CLI11 mvtrack_calibration mvtrack_detection mvtrack_io mvtrack_util)
+    simulate_command.cc
+  PUBLIC_LINK CLI11::CLI11 mvtrack_calibration mvtrack_detection mvtrack_io mvtrack_simulation mvtrack_util)
 
 add_executable(mvtrack main.cc)
 target_compile_options(mvtrack PRIVATE ${MVTRACK_WARNINGS})
@@ -25,4 +26,6 @@ if(MVTRACK_BUILD_TESTS)
   set_tests_properties(cli.unknown_subcommand PROPERTIES WILL_FAIL TRUE)
   add_test(NAME cli.missing_config COMMAND mvtrack config check --config /nonexistent.yaml)
   set_tests_properties(cli.missing_config PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME cli.simulate COMMAND mvtrack simulate ${CMAKE_CURRENT_BINARY_DIR}/simulate_smoke --duration 2 --seed 3)
+  set_tests_properties(cli.simulate PROPERTIES PASS_REGULAR_EXPRESSION "total detections")
 endif()

@@ -1,0 +1,63 @@
+// `mvtrack simulate <out-dir> [--config rig.yaml] [--preset paper] [--duration 180]
+//  [--objects 20] [--seed 1] [--session 900 --trial 1]`: writes a simulated TSD trial folder
+// with its ground truth (see simulation/simulator.h) and prints a summary.
+
+#include <iostream>
+#include <optional>
+
+#include "colmap/cli/command.h"
+#include "colmap/io/scene_config.h"
+#include "colmap/io/trial.h"
+#include "colmap/simulation/simulator.h"
+#include "colmap/util/logging.h"
+
+namespace mvtrack {
+namespace {
+
+struct SimulateCommandOptions {
+  std::string out_dir;
+  std::string config_path;
+  std::string preset;
+  std::optional<double> duration_s;
+  std::optional<int> num_objects;
+  std::optional<int> seed;
+  int session = 900;
+  int trial = 1;
+};
+
+void RunSimulateCommand(const SimulateCommandOptions& cli) {
+  const RigConfig config = LoadRigConfigOrDefault(
+      cli.config_path.empty() ? std::nullopt : std::optional<std::filesystem::path>(cli.config_path));
+  SimulationOptions options = ReadSimulationOptions(config, cli.preset);
+  if (cli.duration_s) options.duration_s = *cli.duration_s;
+  if (cli.num_objects) options.num_objects = *cli.num_objects;
+  if (cli.seed) options.seed = *cli.seed;
+  options.Check();
+  const SimulatedTrial trial = SimulateTrial(config, options);
+  TrialFiles layout;
+  layout.dir = cli.out_dir;
+  layout.prefix = TrialPrefix(cli.session, cli.trial);
+  WriteSimulatedTrial(trial, layout);
+  std::cout << FormatSimulationSummary(trial) << "wrote " << layout.dir.string() << " (prefix " << layout.prefix
+            << "; true poses: " << TrueCameraPosesPath(layout).filename().string() << ", truth: "
+            << layout.GroundTruthPath().filename().string() << ")\n";
+}
+
+}  // namespace
+
+void SetupSimulateCommand(CLI::App& app) {
+  auto options = std::make_shared<SimulateCommandOptions>();
+  CLI::App* cmd = app.add_subcommand("simulate", "Write a simulated TSD trial with ground truth");
+  cmd->add_option("out-dir", options->out_dir, "Trial folder to write (created when missing)")->required();
+  cmd->add_option("--config,-c", options->config_path, "Rig config YAML (default: built-in TSD)");
+  cmd->add_option("--preset", options->preset, "Detection model: easy, paper or hard (default: the config's)")
+      ->check(CLI::IsMember(DetectionModelPresetNames()));
+  cmd->add_option("--duration", options->duration_s, "Trial length in seconds (default 180)");
+  cmd->add_option("--objects", options->num_objects, "Number of objects (default 20)");
+  cmd->add_option("--seed", options->seed, "Random seed (same seed, same files)");
+  cmd->add_option("--session", options->session, "Session number for the file prefix")->check(CLI::Range(0, 999));
+  cmd->add_option("--trial", options->trial, "Trial number for the file prefix")->check(CLI::Range(0, 99));
+  cmd->callback([options] { RunSimulateCommand(*options); });
+}
+
+}  // namespace mvtrack
