@@ -4,8 +4,9 @@ mvtrack_add_library(NAME mvtrack_cli
     calibrate_command.cc
     config_command.cc
     detect_command.cc
+    plot_command.cc
     simulate_command.cc
-  PUBLIC_LINK CLI11::CLI11 mvtrack_calibration mvtrack_detection mvtrack_io mvtrack_simulation mvtrack_util)
+  PUBLIC_LINK CLI11::CLI11 mvtrack_calibration mvtrack_detection mvtrack_io mvtrack_plotting mvtrack_simulation mvtrack_util)
 
 add_executable(mvtrack main.cc)
 target_compile_options(mvtrack PRIVATE ${MVTRACK_WARNINGS})

@@ -12,6 +12,7 @@ namespace mvtrack {
 void SetupConfigCommand(CLI::App& app);
 void SetupDetectCommand(CLI::App& app);
 void SetupCalibrateCommand(CLI::App& app);
+void SetupPlotCommand(CLI::App& app);
 void SetupSimulateCommand(CLI::App& app);
 
 }  // namespace mvtrack

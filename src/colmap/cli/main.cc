@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   mvtrack::SetupConfigCommand(app);
   mvtrack::SetupDetectCommand(app);
   mvtrack::SetupCalibrateCommand(app);
+  mvtrack::SetupPlotCommand(app);
   mvtrack::SetupSimulateCommand(app);
 
   try {
