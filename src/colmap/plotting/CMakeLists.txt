@@ -1,6 +1,7 @@
 # module plotting: top-down trajectory and final-position plots (PNG, SVG) with Cairo.
 mvtrack_add_library(NAME mvtrack_plotting
   SRCS
+    bar_chart.cc
     canvas.cc
     final_positions_plot.cc
     legend.cc

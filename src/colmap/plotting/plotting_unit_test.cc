@@ -1,3 +1,5 @@
+#include <cairo.h>
+
 #include <gtest/gtest.h>
 
 #include "colmap/plotting/palette.h"
@@ -59,6 +61,33 @@ TEST(FinalErrors, GreedyPerClassMatching) {
   EXPECT_EQ(errors.num_within, 1);  // 2 cm yes, 10 cm no
   EXPECT_NEAR(errors.median_m, 0.06, 1e-9);
   EXPECT_NEAR(errors.max_m, 0.10, 1e-9);
+}
+
+}  // namespace
+}  // namespace mvtrack
+
+#include <filesystem>
+
+#include "colmap/plotting/bar_chart.h"
+#include "colmap/util/file_util.h"
+
+namespace mvtrack {
+namespace {
+
+TEST(ResidualChart, WritesPngAndSvgWithCameraNames) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "mvtrack_residual_chart";
+  std::filesystem::create_directories(dir);
+  const std::vector<CameraResidualBar> bars = {{"table-side", 1.2, 3.4, 7}, {"ceiling", 0.8, 1.9, 9}};
+  PlotCalibrationResiduals(bars, 10.0, "s028t01 calibration residuals", 900, 500, 1.5, dir / "r.png");
+  PlotCalibrationResiduals(bars, 10.0, "s028t01 calibration residuals", 900, 500, 1.5, dir / "r.svg");
+  cairo_surface_t* png = cairo_image_surface_create_from_png((dir / "r.png").c_str());
+  ASSERT_EQ(cairo_surface_status(png), CAIRO_STATUS_SUCCESS);
+  EXPECT_EQ(cairo_image_surface_get_width(png), 900);
+  EXPECT_EQ(cairo_image_surface_get_height(png), 500);
+  cairo_surface_destroy(png);
+  const std::string svg = ReadFileToString(dir / "r.svg");
+  EXPECT_NE(svg.find("table-side"), std::string::npos);
+  EXPECT_NE(svg.find("threshold 10 px"), std::string::npos);
 }
 
 }  // namespace
