@@ -1,1 +1,17 @@
 # module tracking: see docs/architecture.md
+mvtrack_add_library(NAME mvtrack_tracking
+  SRCS
+    association.cc
+    detection_source.cc
+    ekf_update.cc
+    imm_filter.cc
+    initiation.cc
+    rts_smoother.cc
+    tracker.cc
+    tracker_options.cc
+    triangulation.cc
+  PUBLIC_LINK mvtrack_io mvtrack_camera mvtrack_util)
+
+mvtrack_add_test(NAME tracking_test
+  SRCS association_test.cc ekf_update_test.cc imm_filter_test.cc initiation_test.cc tracker_test.cc
+  LINK mvtrack_tracking)

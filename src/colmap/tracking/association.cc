@@ -1,0 +1,61 @@
+#include "colmap/tracking/association.h"
+
+#include <limits>
+
+#include "colmap/tracking/ekf_update.h"
+#include "colmap/tracking/triangulation.h"
+#include "colmap/util/assignment.h"
+
+namespace mvtrack {
+
+std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussian6>& tracks,
+                                 const std::vector<PixelDetection>& detections, double gate_chi2) {
+  const int nt = static_cast<int>(tracks.size());
+  const int nd = static_cast<int>(detections.size());
+  std::vector<int> result(nt, -1);
+  if (nt == 0 || nd == 0) return result;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(nt, nd, kInf);
+  bool any = false;
+  for (int t = 0; t < nt; ++t) {
+    PixelInnovation lin;
+    if (!LinearisePixel(camera, tracks[t], &lin)) continue;
+    for (int d = 0; d < nd; ++d) {
+      double d2 = 0.0, log_det = 0.0;
+      PixelMahalanobis(lin, detections[d].pixel, detections[d].sigma_px, &d2, &log_det);
+      if (!(d2 <= gate_chi2)) continue;
+      // Negative log-likelihood: pure Mahalanobis distance would favour uncertain tracks.
+      cost(t, d) = d2 + log_det;
+      any = true;
+    }
+  }
+  if (!any) return result;
+  if (nt == 1 || nd == 1) {
+    // The common case (one object of a class in view): the best allowed entry; ties go to the
+    // lowest index, as in MinCostAssignment.
+    Eigen::Index rt = 0, rd = 0;
+    cost.minCoeff(&rt, &rd);
+    result[rt] = static_cast<int>(rd);
+    return result;
+  }
+  return MinCostAssignment(cost);
+}
+
+std::vector<int> AssociateNearestRay(const std::vector<Ray>& rays, const std::vector<Eigen::Vector3d>& track_positions,
+                                     double max_distance_m) {
+  std::vector<int> result(rays.size(), -1);
+  for (size_t d = 0; d < rays.size(); ++d) {
+    double best = max_distance_m;
+    for (size_t t = 0; t < track_positions.size(); ++t) {
+      if ((track_positions[t] - rays[d].origin_in_world).dot(rays[d].direction_in_world) <= 0.0) continue;
+      const double dist = PointRayDistance(track_positions[t], rays[d]);
+      if (dist < best) {
+        best = dist;
+        result[d] = static_cast<int>(t);
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace mvtrack

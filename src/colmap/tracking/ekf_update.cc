@@ -1,0 +1,86 @@
+#include "colmap/tracking/ekf_update.h"
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+
+namespace mvtrack {
+namespace {
+constexpr double kLog2Pi = 1.8378770664093453;
+}
+
+double MeasurementSigmaPx(double sigma_px, double confidence, double exponent) {
+  return sigma_px * std::pow(2.0 - confidence, exponent);
+}
+
+bool LinearisePixel(const Camera& camera, const Gaussian6& state, PixelInnovation* innovation) {
+  const Eigen::Vector3d position = state.mean.head<3>();
+  const auto pixel = camera.ProjectWorld(position, &innovation->jacobian);
+  if (!pixel) return false;
+  innovation->predicted_px = *pixel;
+  const Eigen::Matrix<double, 2, 3>& j = innovation->jacobian;
+  innovation->hph = j * state.cov.topLeftCorner<3, 3>() * j.transpose();
+  return true;
+}
+
+void PixelMahalanobis(const PixelInnovation& innovation, const Eigen::Vector2d& pixel, double sigma_px,
+                      double* d2, double* log_det_s) {
+  Eigen::Matrix2d s = innovation.hph;
+  s(0, 0) += sigma_px * sigma_px;
+  s(1, 1) += sigma_px * sigma_px;
+  const double det = s(0, 0) * s(1, 1) - s(0, 1) * s(1, 0);
+  const Eigen::Vector2d nu = pixel - innovation.predicted_px;
+  // Closed-form 2x2 inverse: this runs for every track-detection pair.
+  *d2 = (s(1, 1) * nu(0) * nu(0) - (s(0, 1) + s(1, 0)) * nu(0) * nu(1) + s(0, 0) * nu(1) * nu(1)) / det;
+  *log_det_s = std::log(det);
+}
+
+double EkfPixelUpdate(const Camera& camera, const Eigen::Vector2d& pixel, double sigma_px, Gaussian6* state) {
+  PixelInnovation lin;
+  if (!LinearisePixel(camera, *state, &lin)) return -std::numeric_limits<double>::infinity();
+  Eigen::Matrix<double, 2, 6> h = Eigen::Matrix<double, 2, 6>::Zero();
+  h.leftCols<3>() = lin.jacobian;
+  const double r = sigma_px * sigma_px;
+  Eigen::Matrix2d s = lin.hph;
+  s(0, 0) += r;
+  s(1, 1) += r;
+  const Eigen::Matrix2d s_inv = s.inverse();
+  const Eigen::Matrix<double, 6, 2> pht = state->cov.leftCols<3>() * lin.jacobian.transpose();
+  const Eigen::Matrix<double, 6, 2> k = pht * s_inv;
+  const Eigen::Vector2d nu = pixel - lin.predicted_px;
+  state->mean += k * nu;
+  const Matrix6d ikh = Matrix6d::Identity() - k * h;
+  state->cov = ikh * state->cov * ikh.transpose() + r * k * k.transpose();
+  return -0.5 * (nu.dot(s_inv * nu) + std::log(s.determinant()) + 2.0 * kLog2Pi);
+}
+
+bool ImmPixelUpdate(const Camera& camera, const Eigen::Vector2d& pixel, double sigma_px, ImmState* state) {
+  std::array<double, kMaxModels> log_lik{};
+  std::array<Gaussian6, kMaxModels> updated = state->models;
+  double max_ll = -std::numeric_limits<double>::infinity();
+  for (int j = 0; j < state->num_models; ++j) {
+    log_lik[j] = EkfPixelUpdate(camera, pixel, sigma_px, &updated[j]);
+    max_ll = std::max(max_ll, log_lik[j]);
+  }
+  if (!std::isfinite(max_ll)) return false;
+  double total = 0.0;
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  for (int j = 0; j < state->num_models; ++j) {
+    if (!std::isfinite(log_lik[j])) continue;
+    state->models[j] = updated[j];
+    p(j) = state->probability(j) * std::exp(log_lik[j] - max_ll);
+    total += p(j);
+  }
+  // Keep both models alive: a probability of exactly 0 could never recover by mixing alone.
+  constexpr double kMinProbability = 1e-9;
+  if (state->num_models > 1) {
+    p /= total;
+    for (int j = 0; j < state->num_models; ++j) p(j) = std::max(p(j), kMinProbability);
+    p /= p.sum();
+    state->probability = p;
+  }
+  return true;
+}
+
+}  // namespace mvtrack

@@ -1,0 +1,76 @@
+#include "colmap/tracking/ekf_update.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "colmap/tracking/synthetic_scene_test_util.h"
+
+namespace mvtrack {
+namespace {
+
+TEST(MeasurementSigma, FollowsThePaper) {
+  EXPECT_NEAR(MeasurementSigmaPx(2.0, 1.0, 10.0), 2.0, 1e-12);
+  EXPECT_NEAR(MeasurementSigmaPx(2.0, 0.5, 10.0), 2.0 * 57.6650390625, 1e-9);
+}
+
+TEST(LinearisePixel, JacobianMatchesNumericDifferencesWithDistortion) {
+  const Camera cam = testing::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
+  ASSERT_NE(cam.intrinsics().k1, 0.0);
+  // Points near the centre and near the image corner, where distortion matters most.
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.8, -0.8, 0.75), Eigen::Vector3d(0.9, 0.2, 1.3),
+                                   Eigen::Vector3d(0.1, -1.6, 0.2)}) {
+    Gaussian6 g;
+    g.mean.head<3>() = p;
+    PixelInnovation lin;
+    ASSERT_TRUE(LinearisePixel(cam, g, &lin));
+    for (int k = 0; k < 3; ++k) {
+      const double h = 1e-6;
+      Eigen::Vector3d a = p, b = p;
+      a(k) += h;
+      b(k) -= h;
+      const Eigen::Vector2d numeric = (*cam.ProjectWorld(a) - *cam.ProjectWorld(b)) / (2 * h);
+      EXPECT_NEAR(lin.jacobian(0, k), numeric(0), 1e-4 * std::max(1.0, std::abs(numeric(0))));
+      EXPECT_NEAR(lin.jacobian(1, k), numeric(1), 1e-4 * std::max(1.0, std::abs(numeric(1))));
+    }
+    // H P Hᵀ with P = identity in position.
+    EXPECT_TRUE(lin.hph.isApprox(lin.jacobian * lin.jacobian.transpose(), 1e-12));
+  }
+}
+
+TEST(EkfPixelUpdate, MovesTowardTheMeasurementAndShrinksCovariance) {
+  const Camera cam = testing::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
+  Gaussian6 g;
+  g.mean.head<3>() = Eigen::Vector3d(0.8, -0.8, 0.75);
+  g.cov = 0.01 * Matrix6d::Identity();
+  const Eigen::Vector3d truth(0.82, -0.79, 0.76);
+  const Eigen::Vector2d pixel = *cam.ProjectWorld(truth);
+  const Eigen::Vector2d before = *cam.ProjectWorld(g.mean.head<3>());
+  const double ll = EkfPixelUpdate(cam, pixel, 1.0, &g);
+  EXPECT_TRUE(std::isfinite(ll));
+  const Eigen::Vector2d after = *cam.ProjectWorld(g.mean.head<3>());
+  EXPECT_LT((after - pixel).norm(), 0.1 * (before - pixel).norm());
+  EXPECT_LT((g.cov.topLeftCorner<3, 3>().trace()), 0.03);
+  // Symmetric and positive definite.
+  EXPECT_LT((g.cov - g.cov.transpose()).norm(), 1e-15);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix6d>(g.cov).eigenvalues()(0), 0.0);
+  // The depth along the viewing ray stays uncertain (one camera).
+  const Eigen::Vector3d view = (truth - cam.centre_in_world()).normalized();
+  const Eigen::Matrix3d pos_cov = g.cov.topLeftCorner<3, 3>();
+  EXPECT_GT(view.dot(pos_cov * view), 0.5 * 0.01);
+}
+
+TEST(EkfPixelUpdate, BehindTheCameraLeavesTheStateUntouched) {
+  const Camera cam = testing::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
+  Gaussian6 g;
+  g.mean.head<3>() = Eigen::Vector3d(5, -1.2, 2.5);
+  const Gaussian6 before = g;
+  EXPECT_FALSE(std::isfinite(EkfPixelUpdate(cam, Eigen::Vector2d(640, 360), 1.0, &g)));
+  EXPECT_EQ(g.mean, before.mean);
+  ImmState s;
+  s.models = {g, g};
+  s.probability << 0.5, 0.5;
+  EXPECT_FALSE(ImmPixelUpdate(cam, Eigen::Vector2d(640, 360), 1.0, &s));
+}
+
+}  // namespace
+}  // namespace mvtrack

@@ -1,0 +1,130 @@
+#include "colmap/tracking/imm_filter.h"
+
+#include <cmath>
+
+namespace mvtrack {
+namespace {
+
+// Velocity variance the resting model keeps, so its covariance stays positive definite
+// and mixing into the moving model starts from "almost still".
+constexpr double kRestVelocitySigmaMPerS = 0.02;
+constexpr double kReferenceFps = 30.0;
+
+// Per-frame switching probability at 30 fps, converted to an interval dt_s.
+double ScaleProbability(double p_at_30fps, double dt_s) {
+  return 1.0 - std::pow(1.0 - p_at_30fps, kReferenceFps * dt_s);
+}
+
+}  // namespace
+
+MotionModels MakeMotionModels(const TrackerOptions& options, double dt_s) {
+  MotionModels m;
+  const Eigen::Matrix3d i3 = Eigen::Matrix3d::Identity();
+  MotionModel& rest = m.models[kRestModel];
+  rest.transition.setZero();
+  rest.transition.topLeftCorner<3, 3>() = i3;
+  rest.process_noise.setZero();
+  if (options.paper_mode) {
+    m.num_models = 1;
+    rest.process_noise.topLeftCorner<3, 3>() = options.paper_position_variance_m2 * i3;
+    rest.process_noise.bottomRightCorner<3, 3>() = 1e-12 * i3;
+    m.switch_probability << 1.0, 0.0, 0.0, 1.0;
+    return m;
+  }
+  const double q_rest = options.rest_position_noise_m_per_sqrt_s;
+  rest.process_noise.topLeftCorner<3, 3>() = q_rest * q_rest * dt_s * i3;
+  rest.process_noise.bottomRightCorner<3, 3>() = kRestVelocitySigmaMPerS * kRestVelocitySigmaMPerS * i3;
+
+  MotionModel& move = m.models[kMoveModel];
+  move.transition.setIdentity();
+  move.transition.topRightCorner<3, 3>() = dt_s * i3;
+  const double qa = options.move_acceleration_noise_m_per_s2 * options.move_acceleration_noise_m_per_s2;
+  move.process_noise.topLeftCorner<3, 3>() = qa * dt_s * dt_s * dt_s / 3.0 * i3;
+  move.process_noise.topRightCorner<3, 3>() = qa * dt_s * dt_s / 2.0 * i3;
+  move.process_noise.bottomLeftCorner<3, 3>() = qa * dt_s * dt_s / 2.0 * i3;
+  move.process_noise.bottomRightCorner<3, 3>() = qa * dt_s * i3;
+
+  const double p_rm = ScaleProbability(options.rest_to_move_probability, dt_s);
+  const double p_mr = ScaleProbability(options.move_to_rest_probability, dt_s);
+  m.switch_probability << 1.0 - p_rm, p_rm, p_mr, 1.0 - p_mr;
+  return m;
+}
+
+Gaussian6 ImmState::Combined() const {
+  if (num_models == 1) return models[0];
+  Gaussian6 g;
+  g.mean = probability(0) * models[0].mean + probability(1) * models[1].mean;
+  g.cov.setZero();
+  for (int j = 0; j < num_models; ++j) {
+    const Vector6d d = models[j].mean - g.mean;
+    g.cov += probability(j) * (models[j].cov + d * d.transpose());
+  }
+  return g;
+}
+
+ImmState MakeInitialState(const MotionModels& models, const TrackerOptions& options,
+                          const Eigen::Vector3d& position_in_world, const Eigen::Matrix3d& position_cov) {
+  ImmState s;
+  s.num_models = models.num_models;
+  Gaussian6 g;
+  g.mean.head<3>() = position_in_world;
+  g.cov.setZero();
+  g.cov.topLeftCorner<3, 3>() = position_cov;
+  const double sv = options.initial_velocity_sigma_m_per_s;
+  g.cov.bottomRightCorner<3, 3>() = sv * sv * Eigen::Matrix3d::Identity();
+  s.models[0] = g;
+  s.models[1] = g;
+  if (models.num_models == 1) {
+    s.probability << 1.0, 0.0;
+  } else {
+    s.probability << 1.0 - options.initial_move_probability, options.initial_move_probability;
+  }
+  return s;
+}
+
+void ImmPredict(const MotionModels& models, ImmState* state) {
+  const int n = state->num_models;
+  std::array<Gaussian6, kMaxModels>& mixed = state->last_start;
+  Eigen::Vector2d c = Eigen::Vector2d(1.0, 0.0);
+  if (n == 1) {
+    mixed[0] = state->models[0];
+  } else {
+    // Mixing: c_j = sum_i pi_ij mu_i; mu_{i|j} = pi_ij mu_i / c_j.
+    c.setZero();
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) c(j) += models.switch_probability(i, j) * state->probability(i);
+    for (int j = 0; j < n; ++j) {
+      Vector6d mean = Vector6d::Zero();
+      std::array<double, kMaxModels> w{};
+      for (int i = 0; i < n; ++i) {
+        w[i] = models.switch_probability(i, j) * state->probability(i) / c(j);
+        mean += w[i] * state->models[i].mean;
+      }
+      Matrix6d cov = Matrix6d::Zero();
+      for (int i = 0; i < n; ++i) {
+        const Vector6d d = state->models[i].mean - mean;
+        cov += w[i] * (state->models[i].cov + d * d.transpose());
+      }
+      mixed[j].mean = mean;
+      mixed[j].cov = cov;
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    const MotionModel& m = models.models[j];
+    state->models[j].mean = m.transition * mixed[j].mean;
+    state->models[j].cov = m.transition * mixed[j].cov * m.transition.transpose() + m.process_noise;
+    state->last_predicted[j] = state->models[j];
+  }
+  state->probability = c;
+}
+
+PredictionRecord MakePredictionRecord(const MotionModels& models, const ImmState& state) {
+  const int j = (state.num_models > 1 && state.probability(1) > state.probability(0)) ? 1 : 0;
+  PredictionRecord r;
+  r.start = state.last_start[j];
+  r.predicted = state.last_predicted[j];
+  r.cross = models.models[j].transition * r.start.cov;
+  return r;
+}
+
+}  // namespace mvtrack

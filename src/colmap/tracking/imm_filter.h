@@ -1,0 +1,79 @@
+#pragma once
+// The motion part of a track: an Interacting Multiple Model filter (Blom & Bar-Shalom) of a
+// resting model (position random walk with tiny noise, velocity held at zero) and a
+// constant-velocity model (white acceleration), both on the state [x y z vx vy vz] in metres
+// and m/s. The paper's position-only random walk is the one-model case (paper_mode).
+//
+// Each frame: ImmPredict() (mixing + prediction), any number of ImmPixelUpdate() calls with
+// single-pixel measurements (ekf_update.h), then MakePredictionRecord() for the smoother.
+
+#include <array>
+
+#include <Eigen/Core>
+
+#include "colmap/tracking/tracker_options.h"
+
+namespace mvtrack {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+struct Gaussian6 {
+  Vector6d mean = Vector6d::Zero();
+  Matrix6d cov = Matrix6d::Identity();
+};
+
+inline constexpr int kMaxModels = 2;
+inline constexpr int kRestModel = 0;
+inline constexpr int kMoveModel = 1;
+
+struct MotionModel {
+  Matrix6d transition = Matrix6d::Identity();  // F
+  Matrix6d process_noise = Matrix6d::Zero();   // Q, per frame
+};
+
+// The model set for one frame interval dt_s.
+struct MotionModels {
+  int num_models = 2;
+  std::array<MotionModel, kMaxModels> models;
+  // switch_probability(i, j): P(model j at k+1 | model i at k).
+  Eigen::Matrix2d switch_probability = Eigen::Matrix2d::Identity();
+};
+
+// The IMM pair (or the paper's single random walk) from the options, for frame interval dt_s.
+MotionModels MakeMotionModels(const TrackerOptions& options, double dt_s);
+
+struct ImmState {
+  std::array<Gaussian6, kMaxModels> models;
+  Eigen::Vector2d probability = Eigen::Vector2d(1.0, 0.0);  // model probabilities, sum 1
+  int num_models = 2;
+  // Left by the last ImmPredict, for the smoother: each model's mixed starting state (at k)
+  // and its prediction (for k+1), before any measurement of k+1.
+  std::array<Gaussian6, kMaxModels> last_start;
+  std::array<Gaussian6, kMaxModels> last_predicted;
+
+  // Moment-matched mixture of the models.
+  Gaussian6 Combined() const;
+};
+
+// A track's state at birth: position with an isotropic sigma, velocity zero.
+ImmState MakeInitialState(const MotionModels& models, const TrackerOptions& options,
+                          const Eigen::Vector3d& position_in_world, const Eigen::Matrix3d& position_cov);
+
+// What the RTS smoother needs about one prediction k → k+1, conditioned on the model that
+// is most probable at k+1 after its measurements ("most-likely-model" IMM smoothing: the
+// resting model then smooths position only, the moving one position and velocity).
+struct PredictionRecord {
+  Gaussian6 start;                    // the model's (mixed) state at k
+  Gaussian6 predicted;                // its prediction for k+1
+  Matrix6d cross = Matrix6d::Zero();  // Cov(x_{k+1}, x_k) under that model: F P_start
+};
+
+// Mixing + prediction by one frame.
+void ImmPredict(const MotionModels& models, ImmState* state);
+
+// The record of the last ImmPredict for the model now most probable (call after the frame's
+// updates).
+PredictionRecord MakePredictionRecord(const MotionModels& models, const ImmState& state);
+
+}  // namespace mvtrack
