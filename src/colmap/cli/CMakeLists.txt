@@ -3,6 +3,7 @@ mvtrack_add_library(NAME mvtrack_cli
   SRCS
     calibrate_command.cc
     config_command.cc
+    convert_command.cc
     detect_command.cc
     plot_command.cc
     simulate_command.cc
@@ -27,6 +28,13 @@ if(MVTRACK_BUILD_TESTS)
   set_tests_properties(cli.unknown_subcommand PROPERTIES WILL_FAIL TRUE)
   add_test(NAME cli.missing_config COMMAND mvtrack config check --config /nonexistent.yaml)
   set_tests_properties(cli.missing_config PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME cli.convert_roundtrip COMMAND ${CMAKE_COMMAND}
+    -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/convert_roundtrip_test.cmake)
+  add_test(NAME cli.convert_missing_input COMMAND mvtrack convert calibration /nonexistent.toml out.yml)
+  set_tests_properties(cli.convert_missing_input PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME cli.convert_unknown_format COMMAND mvtrack convert detections in.bin out.txt)
+  set_tests_properties(cli.convert_unknown_format PROPERTIES WILL_FAIL TRUE)
   add_test(NAME cli.simulate COMMAND mvtrack simulate ${CMAKE_CURRENT_BINARY_DIR}/simulate_smoke --duration 2 --seed 3)
   set_tests_properties(cli.simulate PROPERTIES PASS_REGULAR_EXPRESSION "total detections")
 endif()

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
 
   // Subcommands, one line each (see command.h).
   mvtrack::SetupConfigCommand(app);
+  mvtrack::SetupConvertCommand(app);
   mvtrack::SetupDetectCommand(app);
   mvtrack::SetupCalibrateCommand(app);
   mvtrack::SetupPlotCommand(app);
