@@ -3,11 +3,12 @@ mvtrack_add_library(NAME mvtrack_cli
   SRCS
     calibrate_command.cc
     config_command.cc
+    evaluate_command.cc
     convert_command.cc
     detect_command.cc
     plot_command.cc
     simulate_command.cc
-  PUBLIC_LINK CLI11::CLI11 mvtrack_calibration mvtrack_detection mvtrack_io mvtrack_plotting mvtrack_simulation mvtrack_util)
+  PUBLIC_LINK CLI11::CLI11 mvtrack_evaluation mvtrack_calibration mvtrack_detection mvtrack_io mvtrack_plotting mvtrack_simulation mvtrack_util)
 
 add_executable(mvtrack main.cc)
 target_compile_options(mvtrack PRIVATE ${MVTRACK_WARNINGS})
@@ -37,4 +38,9 @@ if(MVTRACK_BUILD_TESTS)
   set_tests_properties(cli.convert_unknown_format PROPERTIES WILL_FAIL TRUE)
   add_test(NAME cli.simulate COMMAND mvtrack simulate ${CMAKE_CURRENT_BINARY_DIR}/simulate_smoke --duration 2 --seed 3)
   set_tests_properties(cli.simulate PROPERTIES PASS_REGULAR_EXPRESSION "total detections")
+  add_test(NAME cli.evaluate COMMAND ${CMAKE_COMMAND}
+    -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/evaluate_test.cmake)
+  add_test(NAME cli.evaluate_missing_inputs COMMAND mvtrack evaluate --truth /nonexistent.csv)
+  set_tests_properties(cli.evaluate_missing_inputs PROPERTIES WILL_FAIL TRUE)
 endif()

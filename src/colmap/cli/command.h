@@ -15,5 +15,6 @@ void SetupDetectCommand(CLI::App& app);
 void SetupCalibrateCommand(CLI::App& app);
 void SetupPlotCommand(CLI::App& app);
 void SetupSimulateCommand(CLI::App& app);
+void SetupEvaluateCommand(CLI::App& app);
 
 }  // namespace mvtrack

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   mvtrack::SetupCalibrateCommand(app);
   mvtrack::SetupPlotCommand(app);
   mvtrack::SetupSimulateCommand(app);
+  mvtrack::SetupEvaluateCommand(app);
 
   try {
     app.parse(argc, argv);
