@@ -1,0 +1,73 @@
+// Speed and accuracy of the 3D tracker on a simulated 3-minute, 6-camera TSD trial (the
+// simulator's `paper` preset, 5,400 frames): the bar is ~1 million detections in under 1 s
+// on one core, after the detections are read. Counters report the accuracy at 0.15 m
+// (MOTA, IDF1, RMS resting/moving in cm, share of objects ending within 5 cm) for the
+// default tracker and for paper mode on the same detections.
+
+#include <benchmark/benchmark.h>
+
+#include "colmap/evaluation/evaluate.h"
+#include "colmap/io/scene_config.h"
+#include "colmap/simulation/simulator.h"
+#include "colmap/tracking/tracker.h"
+#include "colmap/util/logging.h"
+
+namespace mvtrack {
+namespace {
+
+struct Input {
+  RigConfig config;
+  SimulatedTrial trial;
+  std::vector<CameraDetections> detections;  // aligned with trial.cameras
+  size_t num_detections = 0;
+};
+
+const Input& TrialInput() {
+  static const Input input = [] {
+    SetLogLevel(LogLevel::kWarning);
+    Input in;
+    in.config = BuiltinTsdConfig();
+    SimulationOptions options = ReadSimulationOptions(in.config, "paper");
+    options.duration_s = 180.0;
+    in.trial = SimulateTrial(in.config, options);
+    for (const Camera& cam : in.trial.cameras) {
+      for (const auto& [name, dets] : in.trial.detections) {
+        if (name != cam.name()) continue;
+        in.detections.push_back(dets);
+        in.num_detections += dets.NumDetections();
+      }
+    }
+    return in;
+  }();
+  return input;
+}
+
+void BM_TrackTsdTrial(benchmark::State& state) {
+  const Input& in = TrialInput();
+  TrackerOptions options;
+  in.config.ReadSection("tracking", &options);
+  options.paper_mode = state.range(0) == 1;
+  TrackerResult result;
+  for (auto _ : state) {
+    result = TrackObjects(in.trial.cameras, in.detections, in.config.scene, options);
+    benchmark::DoNotOptimize(result.tracklets.data());
+  }
+  const EvaluationReport eval =
+      EvaluateTrajectories(in.trial.ground_truth, result.tracklets, in.config.scene, EvaluationOptions());
+  state.counters["detections"] = static_cast<double>(in.num_detections);
+  state.counters["det_per_s"] =
+      benchmark::Counter(static_cast<double>(in.num_detections), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["tracklets"] = static_cast<double>(result.tracklets.size());
+  state.counters["MOTA"] = eval.overall.clear.mota;
+  state.counters["IDF1"] = eval.overall.identity.idf1;
+  state.counters["rms_rest_cm"] = eval.overall.positions.rms_resting_cm;
+  state.counters["rms_move_cm"] = eval.overall.positions.rms_moving_cm;
+  state.counters["final_5cm"] = eval.overall.positions.final_within_share;
+  state.SetLabel(options.paper_mode ? "paper mode" : "default");
+}
+BENCHMARK(BM_TrackTsdTrial)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+}  // namespace mvtrack
+
+BENCHMARK_MAIN();
