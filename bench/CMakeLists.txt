@@ -19,3 +19,7 @@ add_executable(calibration_benchmark calibration_benchmark.cc)
 target_compile_options(calibration_benchmark PRIVATE ${MVTRACK_WARNINGS})
 target_compile_definitions(calibration_benchmark PRIVATE MVTRACK_SHARED_DIR="${MVTRACK_SHARED_DIR}")
 target_link_libraries(calibration_benchmark PRIVATE mvtrack_calibration benchmark::benchmark)
+
+add_executable(tracking_benchmark tracking_benchmark.cc)
+target_compile_options(tracking_benchmark PRIVATE ${MVTRACK_WARNINGS})
+target_link_libraries(tracking_benchmark PRIVATE mvtrack_tracking mvtrack_simulation mvtrack_evaluation benchmark::benchmark)
