@@ -8,7 +8,8 @@ mvtrack_add_library(NAME mvtrack_cli
     detect_command.cc
     plot_command.cc
     simulate_command.cc
-  PUBLIC_LINK CLI11::CLI11 mvtrack_evaluation mvtrack_calibration mvtrack_detection mvtrack_io mvtrack_plotting mvtrack_simulation mvtrack_util)
+    track_command.cc
+  PUBLIC_LINK CLI11::CLI11 mvtrack_evaluation mvtrack_calibration mvtrack_detection mvtrack_io mvtrack_plotting mvtrack_simulation mvtrack_tracking mvtrack_util)
 
 add_executable(mvtrack main.cc)
 target_compile_options(mvtrack PRIVATE ${MVTRACK_WARNINGS})

@@ -14,6 +14,7 @@ void SetupConvertCommand(CLI::App& app);
 void SetupDetectCommand(CLI::App& app);
 void SetupCalibrateCommand(CLI::App& app);
 void SetupPlotCommand(CLI::App& app);
+void SetupTrackCommand(CLI::App& app);
 void SetupSimulateCommand(CLI::App& app);
 void SetupEvaluateCommand(CLI::App& app);
 

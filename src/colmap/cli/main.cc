@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   mvtrack::SetupDetectCommand(app);
   mvtrack::SetupCalibrateCommand(app);
   mvtrack::SetupPlotCommand(app);
+  mvtrack::SetupTrackCommand(app);
   mvtrack::SetupSimulateCommand(app);
   mvtrack::SetupEvaluateCommand(app);
 
