@@ -3,13 +3,14 @@ mvtrack_add_library(NAME mvtrack_cli
   SRCS
     calibrate_command.cc
     config_command.cc
-    evaluate_command.cc
     convert_command.cc
     detect_command.cc
+    evaluate_command.cc
+    pipeline_commands.cc
     plot_command.cc
     simulate_command.cc
     track_command.cc
-  PUBLIC_LINK CLI11::CLI11 mvtrack_evaluation mvtrack_calibration mvtrack_detection mvtrack_io mvtrack_plotting mvtrack_simulation mvtrack_tracking mvtrack_util)
+  PUBLIC_LINK CLI11::CLI11 mvtrack_pipeline mvtrack_calibration mvtrack_detection mvtrack_evaluation mvtrack_io mvtrack_plotting mvtrack_simulation mvtrack_tracking mvtrack_util)
 
 add_executable(mvtrack main.cc)
 target_compile_options(mvtrack PRIVATE ${MVTRACK_WARNINGS})
@@ -30,6 +31,8 @@ if(MVTRACK_BUILD_TESTS)
   set_tests_properties(cli.unknown_subcommand PROPERTIES WILL_FAIL TRUE)
   add_test(NAME cli.missing_config COMMAND mvtrack config check --config /nonexistent.yaml)
   set_tests_properties(cli.missing_config PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME cli.simulate COMMAND mvtrack simulate ${CMAKE_CURRENT_BINARY_DIR}/simulate_smoke --duration 2 --seed 3)
+  set_tests_properties(cli.simulate PROPERTIES PASS_REGULAR_EXPRESSION "total detections")
   add_test(NAME cli.convert_roundtrip COMMAND ${CMAKE_COMMAND}
     -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/convert_roundtrip_test.cmake)
@@ -37,8 +40,6 @@ if(MVTRACK_BUILD_TESTS)
   set_tests_properties(cli.convert_missing_input PROPERTIES WILL_FAIL TRUE)
   add_test(NAME cli.convert_unknown_format COMMAND mvtrack convert detections in.bin out.txt)
   set_tests_properties(cli.convert_unknown_format PROPERTIES WILL_FAIL TRUE)
-  add_test(NAME cli.simulate COMMAND mvtrack simulate ${CMAKE_CURRENT_BINARY_DIR}/simulate_smoke --duration 2 --seed 3)
-  set_tests_properties(cli.simulate PROPERTIES PASS_REGULAR_EXPRESSION "total detections")
   add_test(NAME cli.evaluate COMMAND ${CMAKE_COMMAND}
     -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/evaluate_test.cmake)

@@ -10,12 +10,13 @@ namespace mvtrack {
 
 // Registered in main.cc, one line each.
 void SetupConfigCommand(CLI::App& app);
+void SetupCalibrateCommand(CLI::App& app);
 void SetupConvertCommand(CLI::App& app);
 void SetupDetectCommand(CLI::App& app);
-void SetupCalibrateCommand(CLI::App& app);
+void SetupEvaluateCommand(CLI::App& app);
+void SetupSimulateCommand(CLI::App& app);
 void SetupPlotCommand(CLI::App& app);
 void SetupTrackCommand(CLI::App& app);
-void SetupSimulateCommand(CLI::App& app);
-void SetupEvaluateCommand(CLI::App& app);
+void SetupPipelineCommands(CLI::App& app);  // demo, run, batch
 
 }  // namespace mvtrack

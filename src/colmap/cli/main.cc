@@ -29,13 +29,14 @@ int main(int argc, char** argv) {
 
   // Subcommands, one line each (see command.h).
   mvtrack::SetupConfigCommand(app);
+  mvtrack::SetupCalibrateCommand(app);
   mvtrack::SetupConvertCommand(app);
   mvtrack::SetupDetectCommand(app);
-  mvtrack::SetupCalibrateCommand(app);
+  mvtrack::SetupEvaluateCommand(app);
+  mvtrack::SetupSimulateCommand(app);
   mvtrack::SetupPlotCommand(app);
   mvtrack::SetupTrackCommand(app);
-  mvtrack::SetupSimulateCommand(app);
-  mvtrack::SetupEvaluateCommand(app);
+  mvtrack::SetupPipelineCommands(app);
 
   try {
     app.parse(argc, argv);

@@ -3,6 +3,7 @@ mvtrack_add_library(NAME mvtrack_plotting
   SRCS
     bar_chart.cc
     canvas.cc
+    dataset_plot.cc
     final_positions_plot.cc
     legend.cc
     palette.cc
