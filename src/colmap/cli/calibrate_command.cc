@@ -8,13 +8,10 @@
 #include <optional>
 #include <string>
 
-#include "colmap/calibration/background.h"
 #include "colmap/calibration/calibrate.h"
-#include "colmap/calibration/calibration_image.h"
 #include "colmap/calibration/report.h"
 #include "colmap/cli/command.h"
-#include "colmap/io/annotations.h"
-#include "colmap/io/camera_poses.h"
+#include "colmap/pipeline/trial_stages.h"
 #include "colmap/io/scene_config.h"
 #include "colmap/io/trial.h"
 #include "colmap/util/error.h"
@@ -31,29 +28,6 @@ struct CalibrateCommandOptions {
   bool no_images = false;
 };
 
-std::filesystem::path TrialOutput(const TrialFiles& trial, const std::string& suffix) {
-  return trial.dir / (trial.prefix + "." + suffix);
-}
-
-void WritePictures(const TrialFiles& trial, const SceneConfig& scene, const CalibrationResult& result,
-                   const ImageAnnotations& annotations, const CalibrationOptions& options) {
-  for (const CameraConfig& camera : scene.cameras) {
-    std::optional<ImageBgr8> background;
-    const auto video = trial.videos.find(camera.name);
-    if (video != trial.videos.end()) {
-      try {
-        background = MedianBackground(video->second, options.background_frames);
-      } catch (const FileError& e) {
-        MVTRACK_LOG_WARN("{}; picture drawn on a blank canvas", e.what());
-      }
-    }
-    const std::filesystem::path path = TrialOutput(trial, "calibration." + camera.name + ".png");
-    WritePng(path, DrawCalibrationImage(scene, result, camera.name, annotations.Find(camera.name),
-                                        background ? &*background : nullptr));
-    MVTRACK_LOG_INFO("wrote {}", path.string());
-  }
-}
-
 void RunCalibrateCommand(const CalibrateCommandOptions& cli) {
   const RigConfig config = LoadRigConfigOrDefault(
       cli.config_path.empty() ? std::nullopt : std::optional<std::filesystem::path>(cli.config_path));
@@ -61,21 +35,16 @@ void RunCalibrateCommand(const CalibrateCommandOptions& cli) {
   config.ReadSection("calibration", &options);
   if (cli.from_guess) options.use_config_guess = true;
   const TrialFiles trial = DiscoverTrial(cli.trial_dir);
-  if (!trial.annotations)
-    throw FileError(fmt::format("{}: no image annotations ({})", cli.trial_dir, trial.AnnotationsPath().string()));
-  const ImageAnnotations annotations = ReadImageAnnotations(*trial.annotations);
-  const CalibrationResult result = CalibrateTrial(config.scene, annotations, options);
-
-  const std::string text = FormatCalibrationReport(result, trial.prefix);
-  WriteFileAtomically(TrialOutput(trial, "calibration.report.txt"), [&](std::ostream& out) { out << text; });
-  WriteCalibrationReportYaml(TrialOutput(trial, "calibration.report.yaml"), result);
-  if (!cli.no_images) WritePictures(trial, config.scene, result, annotations, options);
-  std::cout << text;
-  if (!result.accepted)
-    throw DataError(fmt::format("calibration of {} rejected: {}; no camera poses written", trial.prefix,
-                                result.rejection));
-  WriteCameraPoses(trial.CameraPosesPath(), result.ToCameraPoses());
-  MVTRACK_LOG_INFO("wrote {}", trial.CameraPosesPath().string());
+  try {
+    const CalibrationResult result = CalibrateTrialFolder(config, trial, options, !cli.no_images);
+    std::cout << FormatCalibrationReport(result, trial.prefix);
+    std::cout << "wrote " << trial.CameraPosesPath().string() << "\n";
+  } catch (const DataError&) {
+    // Rejected: the report was written; show it before the one-line error.
+    const auto report = TrialOutputPath(trial, "calibration.report.txt");
+    if (std::filesystem::exists(report)) std::cout << ReadFileToString(report);
+    throw;
+  }
 }
 
 }  // namespace
