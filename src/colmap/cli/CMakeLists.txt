@@ -45,4 +45,8 @@ if(MVTRACK_BUILD_TESTS)
     -P ${CMAKE_CURRENT_SOURCE_DIR}/evaluate_test.cmake)
   add_test(NAME cli.evaluate_missing_inputs COMMAND mvtrack evaluate --truth /nonexistent.csv)
   set_tests_properties(cli.evaluate_missing_inputs PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME cli.pipeline_smoke COMMAND ${CMAKE_COMMAND}
+    -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR} -DSHARED=${MVTRACK_SHARED_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_smoke_test.cmake)
+  set_tests_properties(cli.pipeline_smoke PROPERTIES TIMEOUT 600)
 endif()

@@ -25,6 +25,7 @@ namespace fs = std::filesystem;
 
 IndexRanges::IndexRanges(const std::string& spec) {
   static const std::regex kPart(R"(^\s*(\d+)\s*(?:-\s*(\d+)\s*)?$)");
+  if (spec.find_first_not_of(" \t") == std::string::npos) return;  // empty: everything
   size_t start = 0;
   while (start <= spec.size()) {
     const size_t end = spec.find(',', start);

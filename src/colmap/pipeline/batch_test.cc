@@ -32,6 +32,7 @@ TEST(IndexRanges, ParsesAndRejects) {
   EXPECT_TRUE(r.Contains(7));
   EXPECT_TRUE(r.Contains(11));
   EXPECT_TRUE(IndexRanges().Contains(99));
+  EXPECT_TRUE(IndexRanges("").Contains(99));
   EXPECT_THROW(IndexRanges("3-1"), OptionError);
   EXPECT_THROW(IndexRanges("a"), OptionError);
   EXPECT_THROW(IndexRanges("1,,2"), OptionError);
