@@ -4,6 +4,7 @@
 #   MVTRACK_BUILD_DIR   build folder (default: build)
 #   MVTRACK_CMAKE_ARGS  extra CMake arguments (e.g. -DMVTRACK_SANITIZE=ON)
 #   MVTRACK_SKIP_APT=1  skip the package installation
+#   MVTRACK_CXX_FLAGS_RELEASE  optimisation flags of the Release build (e.g. "-O1 -DNDEBUG")
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -30,7 +31,9 @@ if [[ "${MVTRACK_SKIP_APT:-0}" != "1" ]]; then
 fi
 
 BUILD_DIR="${MVTRACK_BUILD_DIR:-build}"
+extra=()
+if [[ -n "${MVTRACK_CXX_FLAGS_RELEASE:-}" ]]; then extra+=("-DCMAKE_CXX_FLAGS_RELEASE=${MVTRACK_CXX_FLAGS_RELEASE}"); fi
 # shellcheck disable=SC2086
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="${MVTRACK_BUILD_TYPE:-Release}" ${MVTRACK_CMAKE_ARGS:-} >/dev/null
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="${MVTRACK_BUILD_TYPE:-Release}" ${MVTRACK_CMAKE_ARGS:-} "${extra[@]}" >/dev/null
 cmake --build "$BUILD_DIR" -j "$(nproc)"
 echo "setup: built $BUILD_DIR/src/colmap/cli/mvtrack"
