@@ -24,6 +24,11 @@ option(MVTRACK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 set(MVTRACK_WARNINGS -Wall -Wextra -Wshadow -Wnon-virtual-dtor -Wpedantic)
 
 if(MVTRACK_SANITIZE)
+  # Under ASan, Eigen switches to its own aligned malloc (it tests __SANITIZE_ADDRESS__), while
+  # the uninstrumented libceres uses plain malloc: an Eigen temporary allocated on one side and
+  # freed on the other crashes. glibc's malloc is 16-byte aligned on x86-64, which is all Eigen
+  # needs without AVX, so tell our code what libceres assumes.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
