@@ -42,7 +42,7 @@ Eigen::Vector2d NearestOnBox(const PlotRect& box, double x, double y) {
 }  // namespace
 
 FinalErrors ComputeFinalErrors(const std::vector<FinalPosition>& finals, const std::vector<GroundTruthRow>& truth,
-                               const PlotOptions& options) {
+                               const SceneConfig& scene, const PlotOptions& options) {
   FinalErrors errors;
   std::map<int, const GroundTruthRow*> last_row;
   for (const auto& row : truth) {
@@ -51,7 +51,8 @@ FinalErrors ComputeFinalErrors(const std::vector<FinalPosition>& finals, const s
   }
   for (const auto& [id, row] : last_row) {
     errors.true_final_in_world.push_back(row->position_in_world);
-    errors.true_final_class.push_back(row->class_name);
+    // The truth holds true (unmerged) classes; tracks carry merged ones ("salt" → "salt/sugar").
+    errors.true_final_class.push_back(scene.MergedClassName(row->class_name));
   }
   struct Pair {
     double distance_m;
@@ -92,7 +93,7 @@ void PlotFinalPositions(const SceneConfig& scene, const std::vector<Camera>& cam
   const std::map<std::string, int> styles = ClassStyles(scene, tracklets);
   const std::vector<FinalPosition> finals = FinalPositions(tracklets, options);
   const bool show_truth = options.show_truth && truth && !truth->empty();
-  const FinalErrors errors = show_truth ? ComputeFinalErrors(finals, *truth, options) : FinalErrors{};
+  const FinalErrors errors = show_truth ? ComputeFinalErrors(finals, *truth, scene, options) : FinalErrors{};
   int num_alive = 0;
   for (const auto& f : finals) num_alive += f.alive ? 1 : 0;
   const int last_frame = LastFrame(tracklets);

@@ -89,7 +89,7 @@ Legend BuildLegend(const PlotScene& input, const PlotOptions& options, PlotKind 
     if (options.ellipse_sigmas > 0.0)
       legend.entries.push_back({Kind::kText, fmt::format("ellipses: {:g}σ of x-y covariance", options.ellipse_sigmas)});
     if (truth) {
-      const FinalErrors errors = ComputeFinalErrors(finals, *input.truth, options);
+      const FinalErrors errors = ComputeFinalErrors(finals, *input.truth, input.scene, options);
       const size_t n_true = errors.true_final_in_world.size();
       legend.entries.push_back({Kind::kHeading, "final position error"});
       legend.entries.push_back({Kind::kText, fmt::format("matched {} of {} true objects", errors.matches.size(), n_true)});

@@ -115,6 +115,6 @@ struct FinalErrors {
   double max_m = 0.0;
 };
 FinalErrors ComputeFinalErrors(const std::vector<FinalPosition>& finals, const std::vector<GroundTruthRow>& truth,
-                               const PlotOptions& options);
+                               const SceneConfig& scene, const PlotOptions& options);
 
 }  // namespace mvtrack

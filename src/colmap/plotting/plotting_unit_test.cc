@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "colmap/io/scene_config.h"
 #include "colmap/plotting/palette.h"
 #include "colmap/plotting/plot_internal.h"
 
@@ -55,7 +56,8 @@ TEST(FinalErrors, GreedyPerClassMatching) {
       {100, 11, "plate", Eigen::Vector3d(0.0, 1.0, 0.75), 3},
       {100, 12, "bread", Eigen::Vector3d(5.0, 5.0, 0.75), 3},  // no bread tracked
   };
-  const FinalErrors errors = ComputeFinalErrors(FinalPositions(tracklets, options), truth, options);
+  const FinalErrors errors =
+      ComputeFinalErrors(FinalPositions(tracklets, options), truth, BuiltinTsdConfig().scene, options);
   ASSERT_EQ(errors.matches.size(), 2u);
   EXPECT_EQ(errors.true_final_in_world.size(), 3u);
   EXPECT_EQ(errors.num_within, 1);  // 2 cm yes, 10 cm no
@@ -73,6 +75,20 @@ TEST(FinalErrors, GreedyPerClassMatching) {
 
 namespace mvtrack {
 namespace {
+
+TEST(FinalErrors, TrueClassesMatchMergedTrackClasses) {
+  // The truth says "salt" and "sugar"; the tracker reports the merged "salt/sugar".
+  PlotOptions options;
+  std::vector<Tracklet> tracklets(2);
+  tracklets[0] = {0, "salt/sugar", {{100, Eigen::Vector3d(1.0, 0, 0.75), Eigen::Matrix3d::Identity() * 1e-4, 3}}};
+  tracklets[1] = {1, "salt/sugar", {{100, Eigen::Vector3d(0.0, 1.0, 0.75), Eigen::Matrix3d::Identity() * 1e-4, 3}}};
+  const std::vector<GroundTruthRow> truth = {{100, 1, "salt", Eigen::Vector3d(1.01, 0, 0.75), 3},
+                                             {100, 2, "sugar", Eigen::Vector3d(0.0, 1.03, 0.75), 3}};
+  const FinalErrors errors =
+      ComputeFinalErrors(FinalPositions(tracklets, options), truth, BuiltinTsdConfig().scene, options);
+  ASSERT_EQ(errors.matches.size(), 2u);
+  EXPECT_EQ(errors.num_within, 2);
+}
 
 TEST(ResidualChart, WritesPngAndSvgWithCameraNames) {
   const auto dir = std::filesystem::path(::testing::TempDir()) / "mvtrack_residual_chart";
