@@ -90,7 +90,8 @@ DemoReport RunDemo(const RigConfig& config, const DemoOptions& options) {
   TrackerOptions tracking;
   config.ReadSection("tracking", &tracking);
   const TrialFiles trial = DiscoverTrial(layout.dir);
-  const TrackerResult tracked = TrackTrialFolder(config, trial, tracking);
+  const TrackingInputs inputs = ReadTrackingInputs(config, trial);
+  const TrackerResult tracked = TrackTrialFolder(config, trial, inputs, tracking);
   report.tracking = tracked.report;
   report.timings.push_back({"track", timer.ElapsedSeconds()});
 
@@ -110,8 +111,7 @@ DemoReport RunDemo(const RigConfig& config, const DemoOptions& options) {
     timer.Restart();
     TrackerOptions paper = tracking;
     paper.paper_mode = true;
-    const TrackingInputs in = ReadTrackingInputs(config, DiscoverTrial(layout.dir));
-    const TrackerResult paper_tracks = TrackObjects(in.cameras, in.detections, config.scene, paper);
+    const TrackerResult paper_tracks = TrackObjects(inputs.cameras, inputs.detections, config.scene, paper);
     const std::vector<GroundTruthRow> truth = ReadGroundTruth(layout.GroundTruthPath());
     report.paper_mode_evaluation = EvaluateTrajectories(truth, paper_tracks.tracklets, config.scene, evaluation);
     report.timings.push_back({"paper-mode track+evaluate", timer.ElapsedSeconds()});

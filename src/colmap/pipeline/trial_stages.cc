@@ -129,7 +129,11 @@ TrackingInputs ReadTrackingInputs(const RigConfig& config, const TrialFiles& tri
 }
 
 TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial, const TrackerOptions& options) {
-  const TrackingInputs in = ReadTrackingInputs(config, trial);
+  return TrackTrialFolder(config, trial, ReadTrackingInputs(config, trial), options);
+}
+
+TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial, const TrackingInputs& in,
+                               const TrackerOptions& options) {
   int num_frames = 0;
   for (const CameraDetections& d : in.detections) num_frames = std::max(num_frames, static_cast<int>(d.frames.size()));
   ProgressReporter progress("track", num_frames);

@@ -40,8 +40,12 @@ struct TrackingInputs {
 };
 TrackingInputs ReadTrackingInputs(const RigConfig& config, const TrialFiles& trial);
 
-// Tracks and writes `*.3dtrajetories.yaml` and `.csv`, logging progress.
+// Tracks and writes `*.3dtrajetories.yaml` and `.csv`, logging progress. The overload with
+// `inputs` lets a caller that tracks the same detections twice (the demo's paper-mode
+// comparison) read them once.
 TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial, const TrackerOptions& options);
+TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial, const TrackingInputs& inputs,
+                               const TrackerOptions& options);
 
 // Writes the trajectory and final-position plots (PNG; also SVG when `svg`), with the
 // ground truth drawn underneath when the folder has one and `options.show_truth`. Cameras
