@@ -188,19 +188,10 @@ RigConfig ReadRigConfig(std::istream& in, const std::string& source_name) {
   ss << in.rdbuf();
   const YAML::Node root = LoadYamlDocument(ss.str(), source_name);
   if (!root || root.IsNull()) throw ParseError(source_name, 0, "empty config file");
-  std::vector<const char*> allowed = {"name", "fps", "intrinsics", "cameras", "landmarks", "classes", "class_merges"};
-  for (const auto& s : RigConfig::SectionNames()) allowed.push_back(s.c_str());
+  std::vector<std::string> allowed = {"name", "fps", "intrinsics", "cameras", "landmarks", "classes", "class_merges"};
+  allowed.insert(allowed.end(), RigConfig::SectionNames().begin(), RigConfig::SectionNames().end());
   RequireMap(root, source_name, "config");
-  for (const auto& kv : root) {
-    const std::string key = kv.first.Scalar();
-    bool ok = false;
-    for (const char* a : allowed) ok = ok || key == a;
-    if (!ok) {
-      std::string list;
-      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      throw ParseError(source_name, YamlLine(kv.first), fmt::format("unknown key '{}' (known keys: {})", key, list));
-    }
-  }
+  CheckMapKeys(root, allowed, source_name, "");
   RigConfig config;
   config.source = source_name;
   SceneConfig& scene = config.scene;

@@ -25,18 +25,19 @@ void RequireSequence(const YAML::Node& node, const std::string& source_name, con
     throw ParseError(source_name, node ? YamlLine(node) : 0, context + ": expected a list");
 }
 
-void CheckMapKeys(const YAML::Node& node, std::initializer_list<const char*> allowed,
+void CheckMapKeys(const YAML::Node& node, const std::vector<std::string>& allowed,
                   const std::string& source_name, const std::string& context) {
   RequireMap(node, source_name, context);
   for (const auto& kv : node) {
     const std::string key = kv.first.Scalar();
     bool ok = false;
-    for (const char* a : allowed) ok = ok || key == a;
+    for (const auto& a : allowed) ok = ok || key == a;
     if (!ok) {
       std::string list;
-      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
       throw ParseError(source_name, YamlLine(kv.first),
-                       fmt::format("{}: unknown key '{}' (known keys: {})", context, key, list));
+                       fmt::format("{}{}unknown key '{}' (known keys: {})", context, context.empty() ? "" : ": ",
+                                   key, list));
     }
   }
 }

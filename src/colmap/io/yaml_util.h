@@ -2,8 +2,8 @@
 // Small helpers for strict reading of small YAML files with yaml-cpp (configs, poses,
 // annotations). Large files (detections) use the libyaml event reader instead.
 
-#include <initializer_list>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
@@ -14,7 +14,7 @@ namespace mvtrack {
 YAML::Node LoadYamlDocument(const std::string& text, const std::string& source_name);
 
 // Throws ParseError unless `node` is a map whose keys are all in `allowed`.
-void CheckMapKeys(const YAML::Node& node, std::initializer_list<const char*> allowed,
+void CheckMapKeys(const YAML::Node& node, const std::vector<std::string>& allowed,
                   const std::string& source_name, const std::string& context);
 // Throws ParseError unless `node` is a map (`context` names it).
 void RequireMap(const YAML::Node& node, const std::string& source_name, const std::string& context);
