@@ -13,6 +13,7 @@ PACKAGES=(
   libeigen3-dev libceres-dev libopencv-dev
   libyaml-cpp-dev libyaml-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev libtomlplusplus-dev
+  libcpp-httplib-dev nlohmann-json3-dev
   python3-yaml
 )
 

@@ -10,7 +10,7 @@ mvtrack_add_library(NAME mvtrack_cli
     plot_command.cc
     simulate_command.cc
     track_command.cc
-  PUBLIC_LINK CLI11::CLI11 mvtrack_pipeline mvtrack_calibration mvtrack_detection mvtrack_evaluation mvtrack_io mvtrack_plotting mvtrack_simulation mvtrack_tracking mvtrack_util)
+  PUBLIC_LINK CLI11::CLI11 mvtrack_ui mvtrack_pipeline mvtrack_calibration mvtrack_detection mvtrack_evaluation mvtrack_io mvtrack_plotting mvtrack_simulation mvtrack_tracking mvtrack_util)
 
 add_executable(mvtrack main.cc)
 target_compile_options(mvtrack PRIVATE ${MVTRACK_WARNINGS})
