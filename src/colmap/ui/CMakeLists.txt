@@ -13,4 +13,4 @@ mvtrack_embed_assets(TARGET mvtrack_ui DIR ${PROJECT_SOURCE_DIR}/web)
 
 mvtrack_add_test(NAME ui_test
   SRCS embedded_assets_test.cc ${MVTRACK_UI_ANNOTATE_TESTS} ${MVTRACK_UI_VIEWER_TESTS}
-  LINK mvtrack_ui)
+  LINK mvtrack_ui PkgConfig::CPPHTTPLIB)
