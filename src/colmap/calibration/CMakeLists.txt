@@ -13,5 +13,5 @@ mvtrack_add_library(NAME mvtrack_calibration
   PRIVATE_LINK opencv_calib3d opencv_imgproc opencv_imgcodecs opencv_videoio)
 
 mvtrack_add_test(NAME calibration_test
-  SRCS background_test.cc calibrate_test.cc calibrate_real_test.cc
+  SRCS background_test.cc calibrate_test.cc calibrate_bound_test.cc calibrate_real_test.cc
   LINK mvtrack_calibration)

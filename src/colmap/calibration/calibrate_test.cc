@@ -50,11 +50,11 @@ TEST(CalibrateSimulated, RecoversPosesOverManySeeds) {
               solved, total, median(centre_errors_m), median(angle_errors_deg),
               centre_errors_m[centre_errors_m.size() * 95 / 100], angle_errors_deg[angle_errors_deg.size() * 95 / 100]);
   EXPECT_EQ(solved, total);
-  // Measured: 1.8 cm and 0.29 deg. The bar (1 cm, 0.2 deg) is below what 1 px noise on
-  // 4-9 points allows for these viewpoints: the covariance of the real trial predicts about
-  // 1 cm and 0.15 deg per axis at 1 px, i.e. ~1.5x that for the 3D error norm's median.
-  EXPECT_LT(median(centre_errors_m), 0.025);
-  EXPECT_LT(median(angle_errors_deg), 0.4);
+  // Measured: 1.78 cm and 0.291 deg. The bar (1 cm, 0.2 deg) is below what 1 px noise
+  // on 4-9 points allows: the Cramér-Rao bound's medians are 1.92 cm and 0.298 deg and the
+  // solver sits on them (calibrate_bound_test.cc). Bars: the bound's medians + 15 %.
+  EXPECT_LT(median(centre_errors_m), 0.022);
+  EXPECT_LT(median(angle_errors_deg), 0.35);
 }
 
 }  // namespace

@@ -31,6 +31,8 @@ void FillCovariance(ceres::Problem& problem, const CalibrationOptions& options, 
   solution->centre_sigma_m.assign(num_cameras, std::nullopt);
   solution->rotation_sigma_rad.assign(num_cameras, std::nullopt);
   solution->offset_sigma_m.assign(blocks.offset.size(), std::nullopt);
+  solution->centre_covariance_m2.assign(num_cameras, std::nullopt);
+  solution->rotation_covariance_rad2.assign(num_cameras, std::nullopt);
   ceres::Covariance::Options cov_options;
   cov_options.algorithm_type = ceres::DENSE_SVD;
   ceres::Covariance covariance(cov_options);
@@ -50,6 +52,7 @@ void FillCovariance(ceres::Problem& problem, const CalibrationOptions& options, 
   for (size_t i = 0; i < num_cameras; ++i) {
     Eigen::Matrix3d c;
     covariance.GetCovarianceBlock(blocks.centre[i].data(), blocks.centre[i].data(), c.data());
+    solution->centre_covariance_m2[i] = c * variance_scale;
     solution->centre_sigma_m[i] = (c.diagonal() * variance_scale).cwiseSqrt();
     // Tangent δ of EigenQuaternionManifold: q ← [cos|δ|, sin|δ| δ/|δ|] · q, a world-frame rotation
     // vector of 2δ; expressed about the camera's own axes.
@@ -60,6 +63,7 @@ void FillCovariance(ceres::Problem& problem, const CalibrationOptions& options, 
                                blocks.rotation_xyzw[i](2));
     const Eigen::Matrix3d cam_from_world = q.toRotationMatrix().transpose();
     const Eigen::Matrix3d r_cam = 4.0 * cam_from_world * r * cam_from_world.transpose();
+    solution->rotation_covariance_rad2[i] = r_cam * variance_scale;
     solution->rotation_sigma_rad[i] = (r_cam.diagonal() * variance_scale).cwiseSqrt();
   }
   for (size_t g = 0; g < blocks.offset.size(); ++g) {

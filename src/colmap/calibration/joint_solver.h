@@ -27,6 +27,10 @@ struct JointSolution {
   std::vector<std::optional<Eigen::Vector3d>> centre_sigma_m;
   std::vector<std::optional<Eigen::Vector3d>> rotation_sigma_rad;
   std::vector<std::optional<Eigen::Vector2d>> offset_sigma_m;
+  // The same as full 3x3 covariances (centre: world, m²; rotation: camera axes, rad²), for
+  // error bounds that need the correlations (Cramér–Rao analysis of the simulated rigs).
+  std::vector<std::optional<Eigen::Matrix3d>> centre_covariance_m2;
+  std::vector<std::optional<Eigen::Matrix3d>> rotation_covariance_rad2;
 };
 
 // Solves from `start` (one pose per entry of `cameras`) and `start_offsets_m` (one per scene
