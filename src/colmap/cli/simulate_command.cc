@@ -1,6 +1,7 @@
 // `mvtrack simulate <out-dir> [--config rig.yaml] [--preset paper] [--duration 180]
-//  [--objects 20] [--seed 1] [--session 900 --trial 1]`: writes a simulated TSD trial folder
-// with its ground truth (see simulation/simulator.h) and prints a summary.
+//  [--objects 20] [--seed 1] [--session 900 --trial 1] [--render-videos]`: writes a simulated
+// TSD trial folder with its ground truth (see simulation/simulator.h) and prints a summary;
+// with --render-videos also a synthetic video per camera (simulation/video_renderer.h).
 
 #include <iostream>
 #include <optional>
@@ -9,6 +10,7 @@
 #include "colmap/io/scene_config.h"
 #include "colmap/io/trial.h"
 #include "colmap/simulation/simulator.h"
+#include "colmap/simulation/video_renderer.h"
 #include "colmap/util/logging.h"
 
 namespace mvtrack {
@@ -23,6 +25,7 @@ struct SimulateCommandOptions {
   std::optional<int> seed;
   int session = 900;
   int trial = 1;
+  bool render_videos = false;
 };
 
 void RunSimulateCommand(const SimulateCommandOptions& cli) {
@@ -41,6 +44,11 @@ void RunSimulateCommand(const SimulateCommandOptions& cli) {
   std::cout << FormatSimulationSummary(trial) << "wrote " << layout.dir.string() << " (prefix " << layout.prefix
             << "; true poses: " << TrueCameraPosesPath(layout).filename().string() << ", truth: "
             << layout.GroundTruthPath().filename().string() << ")\n";
+  if (cli.render_videos) {
+    const VideoRenderReport r = RenderSimulatedVideos(trial, config.scene, layout, options.video);
+    std::cout << fmt::format("rendered {} videos of {} frames ({}x{}, {}) in {:.1f} s\n", r.videos.size(),
+                             r.num_frames, r.width, r.height, options.video.fourcc, r.seconds);
+  }
 }
 
 }  // namespace
@@ -57,6 +65,8 @@ void SetupSimulateCommand(CLI::App& app) {
   cmd->add_option("--seed", options->seed, "Random seed (same seed, same files)");
   cmd->add_option("--session", options->session, "Session number for the file prefix")->check(CLI::Range(0, 999));
   cmd->add_option("--trial", options->trial, "Trial number for the file prefix")->check(CLI::Range(0, 99));
+  cmd->add_flag("--render-videos", options->render_videos,
+                "Also write a synthetic video.<camera>.data.mp4 per camera (config simulation.video)");
   cmd->callback([options] { RunSimulateCommand(*options); });
 }
 

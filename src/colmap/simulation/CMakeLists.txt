@@ -7,8 +7,14 @@ mvtrack_add_library(NAME mvtrack_simulation
     simulation_options.cc
     simulator.cc
     trial_writer.cc
-  PUBLIC_LINK mvtrack_io mvtrack_camera)
+    video_renderer.cc
+  PUBLIC_LINK mvtrack_io mvtrack_camera
+  PRIVATE_LINK ${OpenCV_LIBS})
 
 mvtrack_add_test(NAME simulation_test
   SRCS simulation_test.cc
   LINK mvtrack_simulation)
+
+mvtrack_add_test(NAME video_renderer_test
+  SRCS video_renderer_test.cc
+  LINK mvtrack_simulation ${OpenCV_LIBS})

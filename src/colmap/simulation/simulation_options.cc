@@ -112,6 +112,7 @@ void SimulationOptions::Check() const {
     MVTRACK_CHECK_OPTION(lo >= 0.0 && hi >= lo, "simulation: need 0 <= {0}_min_s <= {0}_max_s", name);
   MVTRACK_CHECK_OPTION(annotation_click_noise_px >= 0.0, "simulation.annotation_click_noise_px must be >= 0");
   detection.Check();
+  video.Check();
 }
 
 SimulationOptions ReadSimulationOptions(const RigConfig& config, const std::string& preset_override) {

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "colmap/simulation/video_render_options.h"
+
 namespace mvtrack {
 
 struct RigConfig;
@@ -134,6 +136,8 @@ struct SimulationOptions {
   // Clicked landmark pixels: normal noise sigma.
   double annotation_click_noise_px = 1.0;
   DetectionModelOptions detection;
+  // The synthetic videos of `mvtrack simulate --render-videos` (off by default).
+  VideoRenderOptions video;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -169,6 +173,7 @@ struct SimulationOptions {
     v("idle_pause_max_s", idle_pause_max_s);
     v("annotation_click_noise_px", annotation_click_noise_px);
     v("detection", detection);
+    v("video", video);
   }
   void Check() const;
 };
