@@ -57,6 +57,8 @@ struct BatchCommandOptions {
   std::string trials;
   std::string summary_path;
   std::string model_path;
+  bool list = false;
+  bool summary_only = false;
   BatchOptions batch;
 };
 
@@ -71,9 +73,17 @@ void RunBatchCommand(BatchCommandOptions o) {
   if (!o.model_path.empty()) o.batch.extra_run_args = {"--model", o.model_path};
   const auto trials = FindDatasetTrials(o.data_root, IndexRanges(o.sessions), IndexRanges(o.trials));
   if (trials.empty()) throw DataError(fmt::format("{}: no trials found (expected <session>/<trial>/sSSStTT.* files)", o.data_root));
-  MVTRACK_LOG_INFO("batch: {} trials, {} jobs", trials.size(), o.batch.jobs);
-  const auto results = RunBatch(trials, o.batch, SelfExecutable());
-  const std::vector<BatchSummaryRow> rows = SummarizeBatch(results);
+  if (o.list) {
+    for (const auto& t : trials) std::cout << t.prefix << "\t" << t.dir.string() << "\n";
+    return;
+  }
+  std::vector<BatchSummaryRow> rows;
+  if (o.summary_only) {
+    rows = SummarizeTrialFolders(trials);
+  } else {
+    MVTRACK_LOG_INFO("batch: {} trials, {} jobs", trials.size(), o.batch.jobs);
+    rows = SummarizeBatch(RunBatch(trials, o.batch, SelfExecutable()));
+  }
   const std::filesystem::path summary =
       o.summary_path.empty() ? std::filesystem::path(o.data_root) / "mvtrack_batch_summary.csv"
                             : std::filesystem::path(o.summary_path);
@@ -82,8 +92,9 @@ void RunBatchCommand(BatchCommandOptions o) {
   PlotBatchSummary(rows, plot);
   std::cout << FormatBatchSummary(rows) << "wrote " << summary.string() << "\n      " << plot.string() << "\n";
   int failed = 0;
-  for (const auto& r : results) failed += r.ok ? 0 : 1;
-  if (failed > 0) throw DataError(fmt::format("{} of {} trials failed (see the summary)", failed, results.size()));
+  for (const auto& r : rows) failed += r.status == "ok" ? 0 : 1;
+  if (failed > 0) throw DataError(fmt::format("{} of {} trials {} (see the summary)", failed, rows.size(),
+                                              o.summary_only ? "incomplete" : "failed"));
 }
 
 }  // namespace
@@ -124,6 +135,9 @@ void SetupPipelineCommands(CLI::App& app) {
     cmd->add_option("--model", o->model_path, "YOLO ONNX model for the detect stage");
     cmd->add_flag("--force", o->batch.force, "Rerun every stage of every trial");
     cmd->add_option("--summary", o->summary_path, "Summary CSV (default: <data-root>/mvtrack_batch_summary.csv)");
+    cmd->add_flag("--list", o->list, "Only print the selected trials (prefix, tab, folder), one a line");
+    cmd->add_flag("--summary-only", o->summary_only,
+                  "Run nothing: summarise the trial folders as they are (e.g. after the Snakemake workflow)");
     cmd->callback([o] { RunBatchCommand(*o); });
   }
 }

@@ -2,7 +2,11 @@
 
 #include <set>
 
+#include "colmap/io/trial.h"
+#include "colmap/io/yaml_util.h"
 #include "colmap/pipeline/run_trial.h"
+#include "colmap/pipeline/stage_stamp.h"
+#include "colmap/pipeline/trial_stages.h"
 #include "colmap/plotting/dataset_plot.h"
 #include "colmap/util/file_util.h"
 
@@ -29,6 +33,45 @@ std::string CsvField(const std::string& s) {
   std::string out = "\"";
   for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
+}
+
+template <typename T>
+std::optional<T> Number(const StageSummary& summary, const std::string& key) {
+  const auto it = summary.find(key);
+  if (it == summary.end()) return std::nullopt;
+  try {
+    if constexpr (std::is_same_v<T, int>) return std::stoi(it->second);
+    else return std::stod(it->second);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+// The first output the folder's inputs call for that is missing; empty when complete.
+std::string FirstMissingOutput(const TrialFiles& t) {
+  const auto name = [](const std::filesystem::path& p) { return p.filename().string(); };
+  if (!t.camera_poses)
+    return t.annotations ? "missing " + name(t.CameraPosesPath()) : "no camera poses and no image annotations";
+  for (const auto& [camera, video] : t.videos)
+    if (!t.detections.count(camera)) return "missing " + name(t.DetectionsPath(camera));
+  if (t.detections.empty()) return "no detections";
+  if (!t.trajectories) return "missing " + name(t.TrajectoriesPath());
+  if (t.ground_truth && !std::filesystem::exists(TrialOutputPath(t, "evaluation.json")))
+    return "missing " + name(TrialOutputPath(t, "evaluation.json"));
+  return "";
+}
+
+void ReadEvaluationJson(const std::filesystem::path& path, BatchSummaryRow* row) {
+  if (!std::filesystem::exists(path)) return;
+  // JSON is YAML; the report's numbers sit under "overall".
+  const YAML::Node overall = LoadYamlDocument(ReadFileToString(path), path.string())["overall"];
+  const auto value = [&overall](const char* key) -> std::optional<double> {
+    double v = 0.0;
+    if (!overall || !overall[key] || !YAML::convert<double>::decode(overall[key], v)) return std::nullopt;
+    return v;  // null (an undefined metric) leaves the cell empty
+  };
+  row->mota = value("mota");
+  row->idf1 = value("idf1");
 }
 
 template <typename T>
@@ -66,6 +109,32 @@ std::vector<BatchSummaryRow> SummarizeBatch(const std::vector<BatchTrialResult>&
   return rows;
 }
 
+std::vector<BatchSummaryRow> SummarizeTrialFolders(const std::vector<DatasetTrial>& trials) {
+  std::vector<BatchSummaryRow> rows;
+  for (const DatasetTrial& d : trials) {
+    BatchSummaryRow row;
+    row.prefix = d.prefix;
+    row.dir = d.dir;
+    const TrialFiles t = DiscoverTrial(d.dir);
+    row.error = FirstMissingOutput(t);
+    row.status = row.error.empty() ? "ok" : "incomplete";
+    for (const std::string& stage : PipelineStageNames())
+      row.seconds += Number<double>(ReadStageSummary(d.dir, stage), "seconds").value_or(0.0);
+    const StageSummary calibrate = ReadStageSummary(d.dir, "calibrate");
+    const StageSummary track = ReadStageSummary(d.dir, "track");
+    row.cameras_used = Number<int>(track, "cameras");
+    if (!row.cameras_used) row.cameras_used = Number<int>(calibrate, "cameras");
+    row.calibration_rms_px = Number<double>(calibrate, "rms_px");
+    row.frames = Number<int>(track, "frames");
+    row.tracklets = Number<int>(track, "tracklets");
+    for (const auto& [k, v] : track)
+      if (k.starts_with("class:")) row.tracklets_per_class[k.substr(6)] = Number<int>(track, k).value_or(0);
+    ReadEvaluationJson(TrialOutputPath(t, "evaluation.json"), &row);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 void WriteBatchSummaryCsv(std::ostream& out, const std::vector<BatchSummaryRow>& rows) {
   std::set<std::string> classes;
   for (const auto& r : rows)
@@ -90,12 +159,12 @@ void WriteBatchSummaryCsv(const std::filesystem::path& path, const std::vector<B
 }
 
 std::string FormatBatchSummary(const std::vector<BatchSummaryRow>& rows) {
-  std::string out = fmt::format("{:<9} {:<7} {:>8} {:>4} {:>8} {:>6} {:>9} {:>6}  {}\n", "trial", "status", "time[s]",
+  std::string out = fmt::format("{:<9} {:<10} {:>8} {:>4} {:>8} {:>6} {:>9} {:>6}  {}\n", "trial", "status", "time[s]",
                                 "cams", "rms[px]", "frames", "tracklets", "MOTA", "error");
   int ok = 0;
   for (const auto& r : rows) {
     ok += r.status == "ok" ? 1 : 0;
-    out += fmt::format("{:<9} {:<7} {:>8.1f} {:>4} {:>8} {:>6} {:>9} {:>6}  {}\n", r.prefix, r.status, r.seconds,
+    out += fmt::format("{:<9} {:<10} {:>8.1f} {:>4} {:>8} {:>6} {:>9} {:>6}  {}\n", r.prefix, r.status, r.seconds,
                        Cell(r.cameras_used), r.calibration_rms_px ? fmt::format("{:.2f}", *r.calibration_rms_px) : "",
                        Cell(r.frames), Cell(r.tracklets), r.mota ? fmt::format("{:.3f}", *r.mota) : "", r.error);
   }

@@ -31,6 +31,13 @@ struct BatchSummaryRow {
 // Joins the batch results with each trial's `.mvtrack/run_summary.yaml`.
 std::vector<BatchSummaryRow> SummarizeBatch(const std::vector<BatchTrialResult>& results);
 
+// Rows from the trial folders alone, without running anything (`mvtrack batch --summary-only`,
+// the Snakemake workflow's summary rule): the numbers each stage recorded
+// (`.mvtrack/<stage>.summary.yaml`), MOTA/IDF1 from `*.evaluation.json`, seconds the sum of
+// the recorded stage times. Status "ok" when every output the folder's inputs call for
+// exists, else "incomplete" with the first missing one as the error.
+std::vector<BatchSummaryRow> SummarizeTrialFolders(const std::vector<DatasetTrial>& trials);
+
 // Columns: prefix,status,seconds,cameras_used,calibration_rms_px,frames,tracklets,mota,idf1,
 // error,dir, then one `tracklets:<class>` column per class seen in any trial.
 void WriteBatchSummaryCsv(std::ostream& out, const std::vector<BatchSummaryRow>& rows);

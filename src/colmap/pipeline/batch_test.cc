@@ -1,4 +1,6 @@
 #include "colmap/pipeline/batch.h"
+#include "colmap/pipeline/batch_summary.h"
+#include "colmap/pipeline/stage_stamp.h"
 
 #include <fstream>
 
@@ -75,6 +77,34 @@ TEST(RunBatch, OneFailingTrialDoesNotStopTheOthers) {
     EXPECT_TRUE(fs::exists(r.log_path));
   }
   EXPECT_EQ(ok, 3);
+}
+
+TEST(SummarizeTrialFolders, ReadsRecordedStagesAndNamesTheMissingOutput) {
+  const fs::path root = MakeDataset();
+  const fs::path done = root / "s001" / "t01";
+  for (const char* suffix : {"mocap.objecttracking.cameraposes.yaml", "mocap.objecttracking.cam1.yolodetections.yaml",
+                             "mocap.objecttracking.3dtrajetories.yaml", "evaluation.json"})
+    std::ofstream(done / (std::string("s001t01.") + suffix)) << "x";
+  std::ofstream(done / "groundtruth.csv") << "x";
+  std::ofstream(done / "s001t01.evaluation.json") << R"({"overall": {"mota": 0.875, "idf1": null}})";
+  WriteStageSummary(done, "calibrate", {{"cameras", "6"}, {"rms_px", "1.250"}, {"seconds", "0.5"}});
+  WriteStageSummary(done, "track", {{"cameras", "5"}, {"frames", "300"}, {"tracklets", "3"}, {"class:cup", "2"},
+                                    {"class:plate", "1"}, {"seconds", "1.25"}});
+  const auto rows = SummarizeTrialFolders(FindDatasetTrials(root, IndexRanges("1"), IndexRanges()));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].status, "ok") << rows[0].error;
+  EXPECT_DOUBLE_EQ(rows[0].seconds, 1.75);
+  EXPECT_EQ(rows[0].cameras_used, 5);
+  EXPECT_DOUBLE_EQ(rows[0].calibration_rms_px.value(), 1.25);
+  EXPECT_EQ(rows[0].frames, 300);
+  EXPECT_EQ(rows[0].tracklets, 3);
+  EXPECT_EQ(rows[0].tracklets_per_class.at("cup"), 2);
+  EXPECT_DOUBLE_EQ(rows[0].mota.value(), 0.875);
+  EXPECT_FALSE(rows[0].idf1.has_value());
+  // s001t02 has annotations only: its poses are the first missing output.
+  EXPECT_EQ(rows[1].status, "incomplete");
+  EXPECT_EQ(rows[1].error, "missing s001t02.mocap.objecttracking.cameraposes.yaml");
+  EXPECT_FALSE(rows[1].tracklets.has_value());
 }
 
 }  // namespace

@@ -64,7 +64,8 @@ struct StageSpec {
   std::function<std::vector<fs::path>(const TrialFiles&)> inputs;
   std::function<std::vector<fs::path>(const TrialFiles&)> outputs;
   std::string options_text;
-  std::function<std::map<std::string, std::string>(const TrialFiles&)> run;
+  // Runs the stage; the stage function records its summary (stage_stamp.h).
+  std::function<void(const TrialFiles&)> run;
 };
 
 template <typename Options>
@@ -112,10 +113,7 @@ std::vector<StageSpec> BuildStages(const RigConfig& config, const RunTrialOption
          return out;
        },
        scene + OptionsText<DetectionOptions>(config, "detection") + options.names_path,
-       [&config, &options](const TrialFiles& t) {
-         const int n = DetectTrialFolder(config, t, options.model_path, options.names_path);
-         return std::map<std::string, std::string>{{"detections", std::to_string(n)}};
-       }});
+       [&config, &options](const TrialFiles& t) { DetectTrialFolder(config, t, options.model_path, options.names_path); }});
   stages.push_back(
       {"calibrate", [](const TrialFiles& t) -> std::string { return t.annotations ? "" : "no image annotations"; },
        [](const TrialFiles& t) { return std::vector<fs::path>{t.AnnotationsPath()}; },
@@ -124,9 +122,7 @@ std::vector<StageSpec> BuildStages(const RigConfig& config, const RunTrialOption
        [&config, &options](const TrialFiles& t) {
          CalibrationOptions o;
          config.ReadSection("calibration", &o);
-         const CalibrationResult r = CalibrateTrialFolder(config, t, o, options.calibration_images);
-         return std::map<std::string, std::string>{{"cameras", std::to_string(r.NumSolved())},
-                                                   {"rms_px", fmt::format("{:.3f}", r.rms_px)}};
+         CalibrateTrialFolder(config, t, o, options.calibration_images);
        }});
   stages.push_back(
       {"track",
@@ -144,12 +140,7 @@ std::vector<StageSpec> BuildStages(const RigConfig& config, const RunTrialOption
        [&config](const TrialFiles& t) {
          TrackerOptions o;
          config.ReadSection("tracking", &o);
-         const TrackerResult r = TrackTrialFolder(config, t, o);
-         std::map<std::string, std::string> s = {{"tracklets", std::to_string(r.tracklets.size())},
-                                                 {"frames", std::to_string(r.report.num_frames)},
-                                                 {"cameras", std::to_string(r.report.num_cameras)}};
-         for (const auto& [cls, n] : r.report.tracklets_per_class) s["class:" + cls] = std::to_string(n);
-         return s;
+         TrackTrialFolder(config, t, o);
        }});
   stages.push_back(
       {"plot", [](const TrialFiles& t) -> std::string { return t.trajectories ? "" : "no trajectories"; },
@@ -164,7 +155,6 @@ std::vector<StageSpec> BuildStages(const RigConfig& config, const RunTrialOption
          PlotOptions o;
          config.ReadSection("plotting", &o);
          PlotTrialFolder(config, t, o, /*svg=*/false);
-         return std::map<std::string, std::string>{};
        }});
   stages.push_back(
       {"evaluate",
@@ -178,34 +168,9 @@ std::vector<StageSpec> BuildStages(const RigConfig& config, const RunTrialOption
        [&config](const TrialFiles& t) {
          EvaluationOptions o;
          config.ReadSection("evaluation", &o);
-         const EvaluationReport r = EvaluateTrialFolder(config, t, o);
-         return std::map<std::string, std::string>{{"mota", fmt::format("{:.4f}", r.overall.clear.mota)},
-                                                   {"idf1", fmt::format("{:.4f}", r.overall.identity.idf1)},
-                                                   {"hota", fmt::format("{:.4f}", r.overall.hota.hota)}};
+         EvaluateTrialFolder(config, t, o);
        }});
   return stages;
-}
-
-fs::path StageSummaryPath(const fs::path& dir, const std::string& stage) {
-  return dir / ".mvtrack" / (stage + ".summary.yaml");
-}
-
-void WriteStageSummary(const fs::path& dir, const std::string& stage, const std::map<std::string, std::string>& s) {
-  YAML::Emitter e;
-  e << YAML::BeginMap;
-  for (const auto& [k, v] : s) e << YAML::Key << k << YAML::Value << v;
-  e << YAML::EndMap;
-  WriteFileAtomically(StageSummaryPath(dir, stage), [&](std::ostream& out) { out << e.c_str() << "\n"; });
-}
-
-std::map<std::string, std::string> ReadStageSummary(const fs::path& dir, const std::string& stage) {
-  std::map<std::string, std::string> out;
-  const fs::path path = StageSummaryPath(dir, stage);
-  if (!fs::exists(path)) return out;
-  const YAML::Node node = LoadYamlDocument(ReadFileToString(path), path.string());
-  if (!node.IsMap()) return out;
-  for (const auto& kv : node) out[kv.first.Scalar()] = kv.second.Scalar();
-  return out;
 }
 
 std::string SummaryNote(const std::map<std::string, std::string>& s) {
@@ -255,10 +220,10 @@ RunTrialReport RunTrial(const RigConfig& config, const fs::path& trial_dir, cons
     RemoveStageStamp(trial.dir, stage.name);
     Timer timer;
     try {
-      outcome.summary = stage.run(trial);
+      stage.run(trial);
       outcome.status = StageStatus::kRan;
+      outcome.summary = ReadStageSummary(trial.dir, stage.name);
       outcome.note = SummaryNote(outcome.summary);
-      WriteStageSummary(trial.dir, stage.name, outcome.summary);
       WriteStageStamp(trial.dir, stage.name, fingerprint);
       // Later stages read this one's outputs: they must rerun.
       forced = true;

@@ -1,7 +1,9 @@
 #include "colmap/pipeline/stage_stamp.h"
 
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 
+#include "colmap/io/yaml_util.h"
 #include "colmap/util/file_util.h"
 
 namespace mvtrack {
@@ -52,6 +54,33 @@ void WriteStageStamp(const fs::path& trial_dir, const std::string& stage, const 
 void RemoveStageStamp(const fs::path& trial_dir, const std::string& stage) {
   std::error_code ec;
   fs::remove(StampPath(trial_dir, stage), ec);
+}
+
+fs::path StageSummaryPath(const fs::path& trial_dir, const std::string& stage) {
+  return trial_dir / ".mvtrack" / (stage + ".summary.yaml");
+}
+
+void WriteStageSummary(const fs::path& trial_dir, const std::string& stage, const StageSummary& summary) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  for (const auto& [k, v] : summary) e << YAML::Key << k << YAML::Value << v;
+  e << YAML::EndMap;
+  WriteFileAtomically(StageSummaryPath(trial_dir, stage), [&](std::ostream& out) { out << e.c_str() << "\n"; });
+}
+
+StageSummary ReadStageSummary(const fs::path& trial_dir, const std::string& stage) {
+  StageSummary out;
+  const fs::path path = StageSummaryPath(trial_dir, stage);
+  if (!fs::exists(path)) return out;
+  const YAML::Node node = LoadYamlDocument(ReadFileToString(path), path.string());
+  if (!node.IsMap()) return out;
+  for (const auto& kv : node) out[kv.first.Scalar()] = kv.second.Scalar();
+  return out;
+}
+
+void RemoveStageSummary(const fs::path& trial_dir, const std::string& stage) {
+  std::error_code ec;
+  fs::remove(StageSummaryPath(trial_dir, stage), ec);
 }
 
 }  // namespace mvtrack

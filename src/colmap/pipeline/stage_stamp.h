@@ -4,6 +4,7 @@
 // `mvtrack run` can skip a stage whose outputs exist and whose stamp still matches.
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -25,5 +26,17 @@ void WriteStageStamp(const std::filesystem::path& trial_dir, const std::string& 
                      const std::string& fingerprint);
 // Removes a stage's stamp (before re-running it, so a crash leaves it stale).
 void RemoveStageStamp(const std::filesystem::path& trial_dir, const std::string& stage);
+
+// The numbers a dataset summary needs from one stage (rms_px, tracklets, frames, seconds, …),
+// kept in `<trial>/.mvtrack/<stage>.summary.yaml` by the trial-folder stages themselves
+// (trial_stages.h), so a trial processed by hand, by `run`/`batch` or by the Snakemake
+// workflow reports the same numbers. A stage removes its summary when it starts and writes
+// it only when it succeeds.
+using StageSummary = std::map<std::string, std::string>;
+std::filesystem::path StageSummaryPath(const std::filesystem::path& trial_dir, const std::string& stage);
+void WriteStageSummary(const std::filesystem::path& trial_dir, const std::string& stage, const StageSummary& summary);
+// Empty when the stage has not recorded one.
+StageSummary ReadStageSummary(const std::filesystem::path& trial_dir, const std::string& stage);
+void RemoveStageSummary(const std::filesystem::path& trial_dir, const std::string& stage);
 
 }  // namespace mvtrack

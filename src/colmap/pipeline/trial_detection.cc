@@ -3,13 +3,17 @@
 #include "colmap/detection/detector.h"
 #include "colmap/detection/detector_backend.h"
 #include "colmap/detection/video_detection.h"
+#include "colmap/pipeline/stage_stamp.h"
 #include "colmap/util/error.h"
 #include "colmap/util/logging.h"
+#include "colmap/util/timer.h"
 
 namespace mvtrack {
 
 int DetectTrialFolder(const RigConfig& config, const TrialFiles& trial, const std::filesystem::path& model_path,
                       const std::filesystem::path& names_path) {
+  RemoveStageSummary(trial.dir, "detect");
+  const Timer timer;
   DetectionOptions options;
   config.ReadSection("detection", &options);
   const ModelDescription model = DescribeOnnxModel(model_path, names_path);
@@ -28,6 +32,8 @@ int DetectTrialFolder(const RigConfig& config, const TrialFiles& trial, const st
     if (r.broken_at_frame >= 0) broken += fmt::format("\n  {}: {}", camera, r.broken_reason);
   }
   if (!broken.empty()) throw DataError("broken videos (the frames before each break are written):" + broken);
+  WriteStageSummary(trial.dir, "detect",
+                    {{"detections", std::to_string(total)}, {"seconds", fmt::format("{:.3f}", timer.ElapsedSeconds())}});
   return total;
 }
 

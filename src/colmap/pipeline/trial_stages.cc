@@ -10,6 +10,7 @@
 #include "colmap/io/ground_truth.h"
 #include "colmap/io/rig_cameras.h"
 #include "colmap/io/trajectories.h"
+#include "colmap/pipeline/stage_stamp.h"
 #include "colmap/plotting/trajectory_plot.h"
 #include "colmap/util/error.h"
 #include "colmap/util/file_util.h"
@@ -68,6 +69,8 @@ void WarnAboutCamerasInsideLandmarks(const SceneConfig& scene, const std::vector
 
 CalibrationResult CalibrateTrialFolder(const RigConfig& config, const TrialFiles& trial,
                                        const CalibrationOptions& options, bool write_images) {
+  RemoveStageSummary(trial.dir, "calibrate");
+  const Timer timer;
   if (!trial.annotations)
     throw FileError(fmt::format("{}: no image annotations ({})", trial.dir.string(), trial.AnnotationsPath().string()));
   const ImageAnnotations annotations = ReadImageAnnotations(*trial.annotations);
@@ -82,6 +85,10 @@ CalibrationResult CalibrateTrialFolder(const RigConfig& config, const TrialFiles
   WriteCameraPoses(trial.CameraPosesPath(), result.ToCameraPoses());
   MVTRACK_LOG_INFO("calibrate: {} of {} cameras, RMS {:.2f} px; wrote {}", result.NumSolved(), result.cameras.size(),
                    result.rms_px, trial.CameraPosesPath().string());
+  WriteStageSummary(trial.dir, "calibrate",
+                    {{"cameras", std::to_string(result.NumSolved())},
+                     {"rms_px", fmt::format("{:.3f}", result.rms_px)},
+                     {"seconds", fmt::format("{:.3f}", timer.ElapsedSeconds())}});
   return result;
 }
 
@@ -134,6 +141,8 @@ TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial,
 
 TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial, const TrackingInputs& in,
                                const TrackerOptions& options) {
+  RemoveStageSummary(trial.dir, "track");
+  const Timer timer;
   int num_frames = 0;
   for (const CameraDetections& d : in.detections) num_frames = std::max(num_frames, static_cast<int>(d.frames.size()));
   ProgressReporter progress("track", num_frames);
@@ -142,11 +151,19 @@ TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial,
   WriteTsdTrajectories(trial.TrajectoriesPath(), result.tracklets);
   WriteTrajectoriesCsv(trial.TrajectoriesCsvPath(), result.tracklets, config.scene.fps);
   MVTRACK_LOG_INFO("track: {} tracklets; wrote {}", result.tracklets.size(), trial.TrajectoriesPath().string());
+  StageSummary summary = {{"tracklets", std::to_string(result.tracklets.size())},
+                          {"frames", std::to_string(result.report.num_frames)},
+                          {"cameras", std::to_string(result.report.num_cameras)},
+                          {"seconds", fmt::format("{:.3f}", in.seconds_reading + timer.ElapsedSeconds())}};
+  for (const auto& [cls, n] : result.report.tracklets_per_class) summary["class:" + cls] = std::to_string(n);
+  WriteStageSummary(trial.dir, "track", summary);
   return result;
 }
 
 std::vector<fs::path> PlotTrialFolder(const RigConfig& config, const TrialFiles& trial, PlotOptions options,
                                       bool svg) {
+  RemoveStageSummary(trial.dir, "plot");
+  const Timer timer;
   if (!trial.trajectories)
     throw FileError(fmt::format("{}: no trajectories ({}); run `mvtrack track` first", trial.dir.string(),
                                 trial.TrajectoriesPath().filename().string()));
@@ -177,11 +194,14 @@ std::vector<fs::path> PlotTrialFolder(const RigConfig& config, const TrialFiles&
     else
       PlotFinalPositions(config.scene, cameras, offsets, tracklets, truth_rows, options, outputs[i]);
   }
+  WriteStageSummary(trial.dir, "plot", {{"seconds", fmt::format("{:.3f}", timer.ElapsedSeconds())}});
   return outputs;
 }
 
 EvaluationReport EvaluateTrialFolder(const RigConfig& config, const TrialFiles& trial,
                                      const EvaluationOptions& options) {
+  RemoveStageSummary(trial.dir, "evaluate");
+  const Timer timer;
   if (!trial.ground_truth)
     throw FileError(fmt::format("{}: no ground truth ({})", trial.dir.string(), trial.GroundTruthPath().string()));
   if (!trial.trajectories)
@@ -191,6 +211,11 @@ EvaluationReport EvaluateTrialFolder(const RigConfig& config, const TrialFiles& 
   const std::vector<Tracklet> tracks = ReadTrajectories(*trial.trajectories);
   EvaluationReport report = EvaluateTrajectories(truth, tracks, config.scene, options);
   WriteFileAtomically(TrialOutputPath(trial, "evaluation.json"), [&](std::ostream& out) { out << report.ToJson(); });
+  WriteStageSummary(trial.dir, "evaluate",
+                    {{"mota", fmt::format("{:.4f}", report.overall.clear.mota)},
+                     {"idf1", fmt::format("{:.4f}", report.overall.identity.idf1)},
+                     {"hota", fmt::format("{:.4f}", report.overall.hota.hota)},
+                     {"seconds", fmt::format("{:.3f}", timer.ElapsedSeconds())}});
   return report;
 }
 
