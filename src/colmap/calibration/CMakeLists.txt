@@ -5,6 +5,7 @@ mvtrack_add_library(NAME mvtrack_calibration
     calibrate.cc
     calibration_image.cc
     calibration_options.cc
+    intrinsics_refinement.cc
     joint_solver.cc
     observations.cc
     pnp_initialization.cc
@@ -14,4 +15,5 @@ mvtrack_add_library(NAME mvtrack_calibration
 
 mvtrack_add_test(NAME calibration_test
   SRCS background_test.cc calibrate_test.cc calibrate_bound_test.cc calibrate_real_test.cc
+    intrinsics_refinement_test.cc
   LINK mvtrack_calibration)

@@ -4,6 +4,15 @@
 
 namespace mvtrack {
 
+void IntrinsicsRefinementOptions::Check() const {
+  MVTRACK_CHECK_OPTION(min_trials >= 1, "calibration.refine_intrinsics.min_trials must be >= 1, got {}", min_trials);
+  MVTRACK_CHECK_OPTION(min_points >= 1, "calibration.refine_intrinsics.min_points must be >= 1, got {}", min_points);
+  MVTRACK_CHECK_OPTION(max_focal_sigma_ratio > 0, "calibration.refine_intrinsics.max_focal_sigma_ratio must be > 0, got {}",
+                       max_focal_sigma_ratio);
+  MVTRACK_CHECK_OPTION(max_distortion_sigma > 0, "calibration.refine_intrinsics.max_distortion_sigma must be > 0, got {}",
+                       max_distortion_sigma);
+}
+
 void CalibrationOptions::Check() const {
   MVTRACK_CHECK_OPTION(max_rms_px > 0, "calibration.max_rms_px must be > 0, got {}", max_rms_px);
   MVTRACK_CHECK_OPTION(robust_loss == "none" || robust_loss == "huber" || robust_loss == "cauchy",
@@ -32,6 +41,7 @@ void CalibrationOptions::Check() const {
                        function_tolerance);
   MVTRACK_CHECK_OPTION(background_frames >= 1, "calibration.background_frames must be >= 1, got {}",
                        background_frames);
+  refine_intrinsics.Check();
 }
 
 }  // namespace mvtrack

@@ -6,6 +6,35 @@
 
 namespace mvtrack {
 
+// `mvtrack calibrate --refine-intrinsics`: the rig's intrinsics solved jointly over many
+// trials' annotations (section `calibration: refine_intrinsics:`).
+struct IntrinsicsRefinementOptions {
+  // Solve fx and fy separately (else one f, keeping the config's fy/fx ratio).
+  bool separate_focal_lengths = false;
+  // Also solve the principal point (weakly observable from a few clicked points: off by default).
+  bool refine_principal_point = false;
+  // A camera's intrinsics are refined only when it is solved in at least this many trials ...
+  int min_trials = 3;
+  // ... with at least this many annotated points over those trials.
+  int min_points = 20;
+  // After the solve, a camera whose focal length has a standard deviation above this fraction
+  // of f, or whose k1 or k2 has one above max_distortion_sigma, is not observable from these
+  // trials: its intrinsics are held at the config's values and the solve is repeated.
+  double max_focal_sigma_ratio = 0.02;
+  double max_distortion_sigma = 0.1;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v("separate_focal_lengths", separate_focal_lengths);
+    v("refine_principal_point", refine_principal_point);
+    v("min_trials", min_trials);
+    v("min_points", min_points);
+    v("max_focal_sigma_ratio", max_focal_sigma_ratio);
+    v("max_distortion_sigma", max_distortion_sigma);
+  }
+  void Check() const;
+};
+
 struct CalibrationOptions {
   // A trial whose overall RMS reprojection error exceeds this is rejected (paper: 10 px).
   double max_rms_px = 10.0;
@@ -46,6 +75,7 @@ struct CalibrationOptions {
   bool compute_covariance = true;
   // Frames sampled (evenly over the video) for the median background of the pictures.
   int background_frames = 15;
+  IntrinsicsRefinementOptions refine_intrinsics;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -67,6 +97,7 @@ struct CalibrationOptions {
     v("function_tolerance", function_tolerance);
     v("compute_covariance", compute_covariance);
     v("background_frames", background_frames);
+    v("refine_intrinsics", refine_intrinsics);
   }
 
   // Throws OptionError for values out of range or an unknown robust loss.

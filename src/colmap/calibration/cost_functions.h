@@ -110,4 +110,44 @@ struct OffsetPriorCost {
   double weight;
 };
 
+// A landmark seen by a camera whose intrinsics are unknowns too (intrinsics refinement over
+// many trials). Intrinsics block [f, aspect, cx, cy, k1, k2] with fx = f, fy = f · aspect
+// (hold `aspect` constant for one shared focal length); p1, p2, k3 fixed. The offset block
+// [dx, dy] is held constant (zero) for a fixed landmark group.
+struct IntrinsicsLandmarkCost {
+  static constexpr int kNumIntrinsics = 6;
+
+  IntrinsicsLandmarkCost(const Intrinsics& fixed, const Eigen::Vector2d& observed_px,
+                         const Eigen::Vector3d& nominal_point_in_world)
+      : p1(fixed.p1), p2(fixed.p2), k3(fixed.k3), max_r2(fixed.MaxRadiusSquared()), observed(observed_px),
+        point(nominal_point_in_world) {}
+
+  template <typename T>
+  bool operator()(const T* world_from_cam_q, const T* centre_in_world, const T* offset_xy_m, const T* intrinsics,
+                  T* residual) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> world_from_cam(world_from_cam_q);
+    const Eigen::Matrix<T, 3, 1> x(T(point.x()) + offset_xy_m[0], T(point.y()) + offset_xy_m[1], T(point.z()));
+    const Eigen::Matrix<T, 3, 1> centre(centre_in_world[0], centre_in_world[1], centre_in_world[2]);
+    const Eigen::Matrix<T, 3, 1> point_in_cam = world_from_cam.conjugate() * (x - centre);
+    const T params[Intrinsics::kNumParams] = {intrinsics[0], intrinsics[0] * intrinsics[1], intrinsics[2],
+                                              intrinsics[3], intrinsics[4], intrinsics[5],
+                                              T(p1), T(p2), T(k3)};
+    T pixel[2];
+    if (!ImgFromCam(params, point_in_cam.data(), pixel, max_r2)) return false;
+    residual[0] = T(observed.x()) - pixel[0];
+    residual[1] = T(observed.y()) - pixel[1];
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Intrinsics& fixed, const Eigen::Vector2d& observed_px,
+                                     const Eigen::Vector3d& nominal_point_in_world) {
+    return new ceres::AutoDiffCostFunction<IntrinsicsLandmarkCost, 2, 4, 3, 2, kNumIntrinsics>(
+        new IntrinsicsLandmarkCost(fixed, observed_px, nominal_point_in_world));
+  }
+
+  double p1, p2, k3, max_r2;
+  Eigen::Vector2d observed;
+  Eigen::Vector3d point;
+};
+
 }  // namespace mvtrack
