@@ -81,3 +81,4 @@ tracking: {}
 simulation: {}
 evaluation: {}
 plotting: {}
+viewer: {}
