@@ -37,22 +37,28 @@ void PixelMahalanobis(const PixelInnovation& innovation, const Eigen::Vector2d& 
 }
 
 double EkfPixelUpdate(const Camera& camera, const Eigen::Vector2d& pixel, double sigma_px, Gaussian6* state) {
-  PixelInnovation lin;
-  if (!LinearisePixel(camera, *state, &lin)) return -std::numeric_limits<double>::infinity();
-  Eigen::Matrix<double, 2, 6> h = Eigen::Matrix<double, 2, 6>::Zero();
-  h.leftCols<3>() = lin.jacobian;
+  // H = [J 0] touches position only, so P Hᵀ = P[:, 0:3] Jᵀ and H P Hᵀ = J (P Hᵀ)[0:3, :].
+  Eigen::Matrix<double, 2, 3> j;
+  const auto predicted_px = camera.ProjectWorld(state->mean.head<3>(), &j);
+  if (!predicted_px) return -std::numeric_limits<double>::infinity();
+  const Eigen::Matrix<double, 6, 2> pht = state->cov.leftCols<3>() * j.transpose();
+  Eigen::Matrix2d s = j * pht.topRows<3>();
   const double r = sigma_px * sigma_px;
-  Eigen::Matrix2d s = lin.hph;
+  s(0, 1) = s(1, 0) = 0.5 * (s(0, 1) + s(1, 0));
   s(0, 0) += r;
   s(1, 1) += r;
-  const Eigen::Matrix2d s_inv = s.inverse();
-  const Eigen::Matrix<double, 6, 2> pht = state->cov.leftCols<3>() * lin.jacobian.transpose();
+  const double det = s(0, 0) * s(1, 1) - s(0, 1) * s(0, 1);
+  Eigen::Matrix2d s_inv;
+  s_inv << s(1, 1) / det, -s(0, 1) / det, -s(0, 1) / det, s(0, 0) / det;
   const Eigen::Matrix<double, 6, 2> k = pht * s_inv;
-  const Eigen::Vector2d nu = pixel - lin.predicted_px;
+  const Eigen::Vector2d nu = pixel - *predicted_px;
   state->mean += k * nu;
-  const Matrix6d ikh = Matrix6d::Identity() - k * h;
-  state->cov = ikh * state->cov * ikh.transpose() + r * k * k.transpose();
-  return -0.5 * (nu.dot(s_inv * nu) + std::log(s.determinant()) + 2.0 * kLog2Pi);
+  // P − K S Kᵀ = P − K (P Hᵀ)ᵀ, made exactly symmetric. With the optimal gain this equals the
+  // Joseph form; it is 6x cheaper and stays positive definite under thousands of tight
+  // updates (ekf_update_test: RepeatedTightUpdatesStayPositiveDefinite).
+  const Matrix6d kpht = k * pht.transpose();
+  state->cov -= 0.5 * (kpht + kpht.transpose());
+  return -0.5 * (nu.dot(s_inv * nu) + std::log(det) + 2.0 * kLog2Pi);
 }
 
 bool ImmPixelUpdate(const Camera& camera, const Eigen::Vector2d& pixel, double sigma_px, ImmState* state) {

@@ -28,9 +28,10 @@ bool LinearisePixel(const Camera& camera, const Gaussian6& state, PixelInnovatio
 void PixelMahalanobis(const PixelInnovation& innovation, const Eigen::Vector2d& pixel, double sigma_px,
                       double* d2, double* log_det_s);
 
-// EKF update of `state` with the pixel (Joseph form, so the covariance stays symmetric and
-// positive under thousands of tight updates). Returns the measurement log-likelihood, or
-// -infinity (state untouched) when the camera cannot see the state.
+// EKF update of `state` with the pixel (symmetric form P − K S Kᵀ, exactly symmetric and
+// tested to stay positive definite under thousands of tight updates). Returns the
+// measurement log-likelihood, or -infinity (state untouched) when the camera cannot see the
+// state.
 double EkfPixelUpdate(const Camera& camera, const Eigen::Vector2d& pixel, double sigma_px, Gaussian6* state);
 
 // IMM update: every model is updated, model probabilities re-weighted by their likelihoods.

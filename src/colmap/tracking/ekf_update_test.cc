@@ -59,6 +59,60 @@ TEST(EkfPixelUpdate, MovesTowardTheMeasurementAndShrinksCovariance) {
   EXPECT_GT(view.dot(pos_cov * view), 0.5 * 0.01);
 }
 
+// The textbook Joseph form, (I − KH) P (I − KH)ᵀ + K R Kᵀ, as the reference.
+Gaussian6 JosephUpdate(const Camera& cam, const Eigen::Vector2d& pixel, double sigma_px, const Gaussian6& g) {
+  PixelInnovation lin;
+  EXPECT_TRUE(LinearisePixel(cam, g, &lin));
+  Eigen::Matrix<double, 2, 6> h = Eigen::Matrix<double, 2, 6>::Zero();
+  h.leftCols<3>() = lin.jacobian;
+  const Eigen::Matrix2d s = h * g.cov * h.transpose() + sigma_px * sigma_px * Eigen::Matrix2d::Identity();
+  const Eigen::Matrix<double, 6, 2> k = g.cov * h.transpose() * s.inverse();
+  const Matrix6d ikh = Matrix6d::Identity() - k * h;
+  Gaussian6 out;
+  out.mean = g.mean + k * (pixel - lin.predicted_px);
+  out.cov = ikh * g.cov * ikh.transpose() + sigma_px * sigma_px * k * k.transpose();
+  return out;
+}
+
+TEST(EkfPixelUpdate, RepeatedTightUpdatesStayPositiveDefinite) {
+  // A resting object seen by 5 cameras for 10 minutes at 30 fps with the tightest noise the
+  // tracker uses (0.35 px, confidence 1) and the resting model's tiny process noise: the
+  // covariance shrinks by orders of magnitude and must stay symmetric positive definite and
+  // agree with the Joseph form.
+  const std::vector<Camera> cams = testing::RingCameras(5);
+  const MotionModels models = MakeMotionModels(TrackerOptions(), 1.0 / 30.0);
+  const MotionModel& rest = models.models[kRestModel];
+  const Eigen::Vector3d truth(0.8, -0.8, 0.75);
+  Gaussian6 g;
+  g.mean.head<3>() = truth + Eigen::Vector3d(0.02, -0.01, 0.015);
+  g.cov = Matrix6d::Identity() * 0.03 * 0.03;
+  double worst_relative = 0.0;
+  for (int frame = 0; frame < 18000; ++frame) {
+    g.mean = rest.transition * g.mean;
+    g.cov = rest.transition * g.cov * rest.transition.transpose() + rest.process_noise;
+    for (size_t c = 0; c < cams.size(); ++c) {
+      // Pixel noise of ±0.3 px, deterministic.
+      const Eigen::Vector2d pixel = *cams[c].ProjectWorld(truth) + 0.3 * Eigen::Vector2d(std::sin(frame * 1.7 + c),
+                                                                                           std::cos(frame * 2.3 + c));
+      const Gaussian6 reference = JosephUpdate(cams[c], pixel, 0.35, g);
+      ASSERT_TRUE(std::isfinite(EkfPixelUpdate(cams[c], pixel, 0.35, &g)));
+      ASSERT_EQ(g.cov, g.cov.transpose()) << "frame " << frame;
+      const double scale = reference.cov.norm();
+      worst_relative = std::max(worst_relative, (g.cov - reference.cov).norm() / scale);
+      ASSERT_LT((g.mean - reference.mean).norm(), 1e-9) << "frame " << frame;
+    }
+    if (frame % 600 == 0 || frame == 17999) {
+      const Eigen::LLT<Matrix6d> llt(g.cov);
+      ASSERT_EQ(llt.info(), Eigen::Success) << "frame " << frame;
+      ASSERT_GT(Eigen::SelfAdjointEigenSolver<Matrix6d>(g.cov).eigenvalues()(0), 0.0) << "frame " << frame;
+    }
+  }
+  EXPECT_LT(worst_relative, 1e-6);
+  // Converged: millimetre-level position sigma, close to the truth.
+  EXPECT_LT(std::sqrt(g.cov.topLeftCorner<3, 3>().trace()), 0.002);
+  EXPECT_LT((g.mean.head<3>() - truth).norm(), 0.002);
+}
+
 TEST(EkfPixelUpdate, BehindTheCameraLeavesTheStateUntouched) {
   const Camera cam = testing::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
   Gaussian6 g;
