@@ -10,16 +10,35 @@ namespace mvtrack {
 
 std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussian6>& tracks,
                                  const std::vector<PixelDetection>& detections, double gate_chi2) {
+  AssociationScratch scratch;
+  std::vector<int> match;
+  AssociateGlobal(camera, tracks, detections, gate_chi2, &scratch, &match);
+  return match;
+}
+
+void AssociateGlobal(const Camera& camera, const std::vector<Gaussian6>& tracks,
+                     const std::vector<PixelDetection>& detections, double gate_chi2, AssociationScratch* scratch,
+                     std::vector<int>* match) {
   const int nt = static_cast<int>(tracks.size());
   const int nd = static_cast<int>(detections.size());
-  std::vector<int> result(nt, -1);
-  if (nt == 0 || nd == 0) return result;
+  std::vector<int>& result = *match;
+  result.assign(nt, -1);
+  if (nt == 0 || nd == 0) return;
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(nt, nd, kInf);
+  Eigen::MatrixXd& cost = scratch->cost;
+  if (cost.rows() != nt || cost.cols() != nd) cost.resize(nt, nd);
+  cost.setConstant(kInf);
+  std::vector<int>& per_detection = scratch->candidates_per_detection;
+  per_detection.assign(nd, 0);
+  // True while every track and every detection has at most one candidate: then the only
+  // assignment with the most pairs is "each track its candidate", which is what
+  // MinCostAssignment returns, without solving.
+  bool disjoint = true;
   bool any = false;
   for (int t = 0; t < nt; ++t) {
     PixelInnovation lin;
     if (!LinearisePixel(camera, tracks[t], &lin)) continue;
+    int candidates = 0;
     for (int d = 0; d < nd; ++d) {
       double d2 = 0.0, log_det = 0.0;
       PixelMahalanobis(lin, detections[d].pixel, detections[d].sigma_px, &d2, &log_det);
@@ -27,18 +46,22 @@ std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussia
       // Negative log-likelihood: pure Mahalanobis distance would favour uncertain tracks.
       cost(t, d) = d2 + log_det;
       any = true;
+      if (++candidates > 1 || ++per_detection[d] > 1) disjoint = false;
+      if (disjoint) result[t] = d;
     }
   }
-  if (!any) return result;
+  if (!any) return;
+  if (disjoint) return;
   if (nt == 1 || nd == 1) {
     // The common case (one object of a class in view): the best allowed entry; ties go to the
     // lowest index, as in MinCostAssignment.
     Eigen::Index rt = 0, rd = 0;
     cost.minCoeff(&rt, &rd);
+    result.assign(nt, -1);
     result[rt] = static_cast<int>(rd);
-    return result;
+    return;
   }
-  return MinCostAssignment(cost);
+  result = MinCostAssignment(cost);
 }
 
 std::vector<int> AssociateNearestRay(const std::vector<Ray>& rays, const std::vector<Eigen::Vector3d>& track_positions,

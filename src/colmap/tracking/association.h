@@ -23,6 +23,18 @@ struct PixelDetection {
 std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussian6>& tracks,
                                  const std::vector<PixelDetection>& detections, double gate_chi2);
 
+// Buffers AssociateGlobal reuses between calls, so the tracker's per-frame loop does not
+// allocate once they have grown.
+struct AssociationScratch {
+  Eigen::MatrixXd cost;
+  std::vector<int> candidates_per_detection;
+};
+
+// Same, writing into *match (resized to the number of tracks).
+void AssociateGlobal(const Camera& camera, const std::vector<Gaussian6>& tracks,
+                     const std::vector<PixelDetection>& detections, double gate_chi2, AssociationScratch* scratch,
+                     std::vector<int>* match);
+
 // The paper's rule: each detection goes to the track whose position is nearest to its ray
 // (in front of the camera), when nearer than max_distance_m. Several detections may go to
 // one track. Returns, for each detection, its track or -1.

@@ -63,8 +63,14 @@ void DetectionSource::Frame(int frame, std::vector<FrameObservation>* out, Detec
       o.sigma_px = MeasurementSigmaPx(options_.sigma_px, std::clamp(d.confidence, 0.0, 1.0), options_.confidence_exponent);
       out->push_back(o);
     }
-    std::stable_sort(out->begin() + first, out->end(),
-                     [](const FrameObservation& a, const FrameObservation& b) { return a.class_index < b.class_index; });
+    // Stable insertion sort by class: a camera sees a few dozen detections per frame, and
+    // std::stable_sort would allocate a buffer every call.
+    for (size_t i = first + 1; i < out->size(); ++i) {
+      const FrameObservation o = (*out)[i];
+      size_t k = i;
+      for (; k > first && (*out)[k - 1].class_index > o.class_index; --k) (*out)[k] = (*out)[k - 1];
+      (*out)[k] = o;
+    }
   }
 }
 

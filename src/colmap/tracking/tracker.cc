@@ -49,6 +49,20 @@ class Tracker {
   std::vector<Track> finished_;
   int next_id_ = 0;
   TrackerReport report_;
+
+  // Per-frame buffers, kept so the frame loop does not allocate once they have grown.
+  std::vector<char> used_;
+  std::vector<int> members_;
+  std::vector<Gaussian6> predicted_;
+  std::vector<PixelDetection> dets_;
+  std::vector<int> match_;
+  AssociationScratch association_scratch_;
+  std::vector<Ray> rays_;
+  std::vector<int> ray_obs_;
+  std::vector<Eigen::Vector3d> positions_;
+  std::vector<std::vector<int>> unused_by_class_;
+  std::vector<InitiationRay> initiation_rays_;
+  std::vector<char> remove_;
 };
 
 void Tracker::Predict(int frame) {
@@ -74,12 +88,12 @@ void ForEachCameraClassRun(const std::vector<FrameObservation>& obs, F&& f) {
 }
 
 void Tracker::Associate(const std::vector<FrameObservation>& obs, std::vector<char>* used) {
-  std::vector<int> members;
-  std::vector<Gaussian6> predicted;
-  std::vector<PixelDetection> dets;
-  std::vector<Ray> rays;
-  std::vector<int> ray_obs;
-  std::vector<Eigen::Vector3d> positions;
+  std::vector<int>& members = members_;
+  std::vector<Gaussian6>& predicted = predicted_;
+  std::vector<PixelDetection>& dets = dets_;
+  std::vector<Ray>& rays = rays_;
+  std::vector<int>& ray_obs = ray_obs_;
+  std::vector<Eigen::Vector3d>& positions = positions_;
   ForEachCameraClassRun(obs, [&](size_t begin, size_t end) {
     const int camera = obs[begin].camera;
     const int cls = obs[begin].class_index;
@@ -114,9 +128,9 @@ void Tracker::Associate(const std::vector<FrameObservation>& obs, std::vector<ch
     for (int m : members) predicted.push_back(alive_[m].state.Combined());
     dets.clear();
     for (size_t o = begin; o < end; ++o) dets.push_back({obs[o].pixel, obs[o].sigma_px});
-    const std::vector<int> match = AssociateGlobal(cam, predicted, dets, options_.gate_chi2);
+    AssociateGlobal(cam, predicted, dets, options_.gate_chi2, &association_scratch_, &match_);
     for (size_t m = 0; m < members.size(); ++m)
-      if (match[m] >= 0) update(members[m], begin + match[m]);
+      if (match_[m] >= 0) update(members[m], begin + match_[m]);
   });
 }
 
@@ -124,12 +138,14 @@ void Tracker::Initiate(int frame, const std::vector<FrameObservation>& obs, cons
   const bool relaxed = frame % options_.relax_every_frames == 0;
   const double min_distance = relaxed ? options_.new_track_relaxed_distance_m : options_.new_track_min_distance_m;
   // Bucket the unused detections by class (the observations are sorted by camera, class).
-  std::vector<std::vector<int>> by_class(classes_.size());
+  std::vector<std::vector<int>>& by_class = unused_by_class_;
+  by_class.resize(classes_.size());
+  for (std::vector<int>& c : by_class) c.clear();
   for (size_t o = 0; o < obs.size(); ++o)
     if (!used[o]) by_class[obs[o].class_index].push_back(static_cast<int>(o));
-  std::vector<InitiationRay> rays;
-  std::vector<int> ray_obs;
-  std::vector<Eigen::Vector3d> existing;
+  std::vector<InitiationRay>& rays = initiation_rays_;
+  std::vector<int>& ray_obs = ray_obs_;
+  std::vector<Eigen::Vector3d>& existing = positions_;
   for (size_t cls = 0; cls < classes_.size(); ++cls) {
     if (by_class[cls].size() < 2) continue;
     rays.clear();
@@ -169,7 +185,8 @@ void Tracker::Initiate(int frame, const std::vector<FrameObservation>& obs, cons
 }
 
 void Tracker::DeleteYoungDuplicates(int frame) {
-  std::vector<char> remove(alive_.size(), 0);
+  std::vector<char>& remove = remove_;
+  remove.assign(alive_.size(), 0);
   for (size_t i = 0; i < alive_.size(); ++i) {
     const Track& young = alive_[i];
     if (frame - young.birth_frame >= options_.young_track_frames) continue;
@@ -207,7 +224,8 @@ void Tracker::EndLostTracks(int frame) {
 
 void Tracker::ProcessFrame(int frame, const std::vector<FrameObservation>& obs) {
   Predict(frame);
-  std::vector<char> used(obs.size(), 0);
+  std::vector<char>& used = used_;
+  used.assign(obs.size(), 0);
   Associate(obs, &used);
   for (size_t o = 0; o < obs.size(); ++o) report_.detections_used += used[o];
   for (Track& t : alive_) {
