@@ -15,3 +15,9 @@ mvtrack_add_library(NAME mvtrack_tracking
 mvtrack_add_test(NAME tracking_test
   SRCS association_test.cc ekf_update_test.cc imm_filter_test.cc initiation_test.cc tracker_test.cc
   LINK mvtrack_tracking)
+
+# The accuracy bars on a simulated 3-minute paper-preset trial (simulation + evaluation are
+# test-only dependencies: the library itself stays on io, camera, util).
+mvtrack_add_test(NAME tracking_accuracy_test
+  SRCS tracker_accuracy_test.cc
+  LINK mvtrack_tracking mvtrack_simulation mvtrack_evaluation)
