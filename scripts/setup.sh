@@ -14,7 +14,7 @@ PACKAGES=(
   libyaml-cpp-dev libyaml-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev libtomlplusplus-dev
   libcpp-httplib-dev nlohmann-json3-dev
-  python3-yaml
+  python3-yaml snakemake
 )
 
 if [[ "${MVTRACK_SKIP_APT:-0}" != "1" ]]; then
