@@ -49,4 +49,11 @@ if(MVTRACK_BUILD_TESTS)
     -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR} -DSHARED=${MVTRACK_SHARED_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_smoke_test.cmake)
   set_tests_properties(cli.pipeline_smoke PROPERTIES TIMEOUT 600)
+  # Shell scripts: they start mvtrack in the background and kill -9 it, or run snakemake.
+  add_test(NAME cli.detect_kill_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/detect_smoke_test.sh
+    $<TARGET_FILE:mvtrack> ${MVTRACK_SOURCE_DIR}/tests/data/tiny_yolo_v8.onnx ${CMAKE_CURRENT_BINARY_DIR}/detect_smoke)
+  set_tests_properties(cli.detect_kill_resume PROPERTIES TIMEOUT 600)
+  add_test(NAME cli.workflow_matches_batch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow_smoke_test.sh
+    $<TARGET_FILE:mvtrack> ${MVTRACK_SOURCE_DIR}/workflow/Snakefile ${CMAKE_CURRENT_BINARY_DIR}/workflow_smoke)
+  set_tests_properties(cli.workflow_matches_batch PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()

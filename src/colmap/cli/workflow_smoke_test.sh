@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# The Snakemake workflow (workflow/Snakefile) against `mvtrack batch` (issue #8): three
+# simulated 20-second trials, copied into two dataset folders; one processed by
+# `snakemake --cores 2`, the other by `mvtrack batch --jobs 2`. Tracking is deterministic, so
+# the camera poses, trajectories (YAML and CSV) and evaluations must be byte-identical.
+# Exits 77 (ctest: skipped) when snakemake is not installed.
+# Usage: workflow_smoke_test.sh MVTRACK SNAKEFILE WORK_DIR
+set -euo pipefail
+MVTRACK=$1 SNAKEFILE=$2 W=$3
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+if ! command -v snakemake >/dev/null; then
+  echo "snakemake not found: skipped (apt-get install snakemake)"
+  exit 77
+fi
+
+rm -rf "$W"
+mkdir -p "$W"
+for spec in "901 1 1" "901 2 2" "902 1 3"; do
+  read -r session trial seed <<<"$spec"
+  dir="$W/batch/s$session/t$(printf %02d "$trial")"
+  "$MVTRACK" --quiet simulate "$dir" --duration 20 --objects 6 --seed "$seed" --session "$session" --trial "$trial" >/dev/null
+done
+cp -r "$W/batch" "$W/workflow"
+
+"$MVTRACK" --quiet batch "$W/batch" --jobs 2 >"$W/batch.log" 2>&1 || { cat "$W/batch.log"; fail "mvtrack batch failed"; }
+(cd "$W" && snakemake -s "$SNAKEFILE" --cores 2 --config data_root="$W/workflow" mvtrack="$MVTRACK" \
+  >"$W/snakemake.log" 2>&1) || { tail -50 "$W/snakemake.log"; fail "snakemake failed"; }
+
+compared=0
+for dir in "$W"/batch/s*/t*; do
+  rel=${dir#"$W/batch/"}
+  prefix=$(basename "$(ls "$dir"/*.imageannotations.yaml)" | cut -c1-7)
+  for f in "$prefix.mocap.objecttracking.cameraposes.yaml" "$prefix.mocap.objecttracking.3dtrajetories.yaml" \
+           "$prefix.mocap.objecttracking.3dtrajetories.csv" "$prefix.evaluation.json"; do
+    [[ -s "$dir/$f" ]] || fail "batch wrote no $rel/$f"
+    cmp "$dir/$f" "$W/workflow/$rel/$f" || fail "$rel/$f differs between mvtrack batch and snakemake"
+    compared=$((compared + 1))
+  done
+  for f in "$prefix.mocap.objecttracking.3dtrajetories.png" "$prefix.mocap.objecttracking.3dtrajetories.finalpositions.png"; do
+    [[ -s "$W/workflow/$rel/$f" ]] || fail "snakemake wrote no $rel/$f"
+  done
+done
+((compared == 12)) || fail "compared $compared files, expected 12"
+
+summary="$W/workflow/mvtrack_workflow_summary.csv"
+[[ -s $summary && -s ${summary%.csv}.png ]] || fail "no workflow summary CSV/PNG"
+ok=$(grep -c ',ok,' "$summary" || true)
+((ok == 3)) || { cat "$summary"; fail "workflow summary: $ok of 3 trials ok"; }
+# The summary's figures come from the same stage records as batch's.
+cut -d, -f1,2,4-9,12- "$W/batch/mvtrack_batch_summary.csv" >"$W/batch_figures.csv"
+cut -d, -f1,2,4-9,12- "$summary" >"$W/workflow_figures.csv"
+cmp "$W/batch_figures.csv" "$W/workflow_figures.csv" || fail "summary figures differ (batch_figures.csv vs workflow_figures.csv)"
+
+# A second snakemake run finds everything up to date.
+(cd "$W" && snakemake -s "$SNAKEFILE" --cores 2 --config data_root="$W/workflow" mvtrack="$MVTRACK" -n \
+  >"$W/snakemake_again.log" 2>&1) || fail "snakemake dry run failed"
+grep -q "Nothing to be done" "$W/snakemake_again.log" || { cat "$W/snakemake_again.log"; fail "second run is not up to date"; }
+echo "snakemake and mvtrack batch agree on $compared files of 3 trials"
