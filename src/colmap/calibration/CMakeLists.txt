@@ -6,6 +6,7 @@ mvtrack_add_library(NAME mvtrack_calibration
     calibration_image.cc
     calibration_options.cc
     intrinsics_refinement.cc
+    intrinsics_report.cc
     joint_solver.cc
     observations.cc
     pnp_initialization.cc
