@@ -1,6 +1,7 @@
 # One file per subcommand; each adds itself to command.h and main.cc with one line.
 mvtrack_add_library(NAME mvtrack_cli
   SRCS
+    annotate_command.cc
     calibrate_command.cc
     config_command.cc
     convert_command.cc
@@ -10,6 +11,7 @@ mvtrack_add_library(NAME mvtrack_cli
     plot_command.cc
     simulate_command.cc
     track_command.cc
+    view_command.cc
   PUBLIC_LINK CLI11::CLI11 mvtrack_ui mvtrack_pipeline mvtrack_calibration mvtrack_detection mvtrack_evaluation mvtrack_io mvtrack_plotting mvtrack_simulation mvtrack_tracking mvtrack_util)
 
 add_executable(mvtrack main.cc)

@@ -18,5 +18,7 @@ void SetupSimulateCommand(CLI::App& app);
 void SetupPlotCommand(CLI::App& app);
 void SetupTrackCommand(CLI::App& app);
 void SetupPipelineCommands(CLI::App& app);  // demo, run, batch
+void SetupViewCommand(CLI::App& app);
+void SetupAnnotateCommand(CLI::App& app);
 
 }  // namespace mvtrack

@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   mvtrack::SetupPlotCommand(app);
   mvtrack::SetupTrackCommand(app);
   mvtrack::SetupPipelineCommands(app);
+  mvtrack::SetupViewCommand(app);
+  mvtrack::SetupAnnotateCommand(app);
 
   try {
     app.parse(argc, argv);
