@@ -44,7 +44,9 @@ void RunTrackCommand(const TrackCommandOptions& options) {
 
   PlotOptions plot_options;
   config.ReadSection("plotting", &plot_options);
-  for (const auto& path : PlotTrialFolder(config, trial, plot_options, /*svg=*/false))
+  // The tracklets just written are drawn from memory: reading the YAML back costs more than
+  // both plots.
+  for (const auto& path : PlotTrialFolder(config, trial, result.tracklets, plot_options, /*svg=*/false))
     std::cout << "      " << path.string() << "\n";
 }
 

@@ -98,7 +98,7 @@ DemoReport RunDemo(const RigConfig& config, const DemoOptions& options) {
   timer.Restart();
   PlotOptions plot;
   config.ReadSection("plotting", &plot);
-  report.plots = PlotTrialFolder(config, DiscoverTrial(layout.dir), plot, /*svg=*/false);
+  report.plots = PlotTrialFolder(config, DiscoverTrial(layout.dir), tracked.tracklets, plot, /*svg=*/false);
   report.timings.push_back({"plot", timer.ElapsedSeconds()});
 
   timer.Restart();

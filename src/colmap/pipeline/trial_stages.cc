@@ -1,6 +1,9 @@
 #include "colmap/pipeline/trial_stages.h"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
 
 #include "colmap/calibration/background.h"
 #include "colmap/calibration/calibration_image.h"
@@ -65,6 +68,32 @@ void WarnAboutCamerasInsideLandmarks(const SceneConfig& scene, const std::vector
   }
 }
 
+// Parsing the detection YAML is CPU-bound (~40 MB/s per core): the files are read on up to
+// one thread per core, each file on one thread. Results come back in input order; when
+// files fail, the first failing one (in input order) is rethrown.
+std::vector<CameraDetections> ReadDetectionFilesInParallel(const std::vector<fs::path>& files) {
+  std::vector<CameraDetections> out(files.size());
+  std::vector<std::exception_ptr> errors(files.size());
+  std::atomic<size_t> next{0};
+  const auto work = [&] {
+    for (size_t i = next++; i < files.size(); i = next++) {
+      try {
+        out[i] = ReadTsdDetections(files[i]);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  const size_t num_threads = std::min<size_t>(files.size(), std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> threads;
+  for (size_t t = 1; t < num_threads; ++t) threads.emplace_back(work);
+  work();
+  for (std::thread& t : threads) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  return out;
+}
+
 }  // namespace
 
 CalibrationResult CalibrateTrialFolder(const RigConfig& config, const TrialFiles& trial,
@@ -99,6 +128,7 @@ TrackingInputs ReadTrackingInputs(const RigConfig& config, const TrialFiles& tri
   const CameraPoses poses = ReadCameraPoses(*trial.camera_poses);
   TrackingInputs in;
   Timer timer;
+  std::vector<fs::path> files;
   for (const Camera& cam : MakeCameras(config.scene, poses)) {
     const auto it = trial.detections.find(cam.name());
     if (it == trial.detections.end()) {
@@ -106,11 +136,13 @@ TrackingInputs ReadTrackingInputs(const RigConfig& config, const TrialFiles& tri
                        trial.DetectionsPath(cam.name()).string());
       continue;
     }
-    in.detections.push_back(ReadTsdDetections(it->second));
     in.cameras.push_back(cam);
-    MVTRACK_LOG_DEBUG("camera '{}': {} detections in {} frames", cam.name(), in.detections.back().NumDetections(),
-                      in.detections.back().frames.size());
+    files.push_back(it->second);
   }
+  in.detections = ReadDetectionFilesInParallel(files);
+  for (size_t c = 0; c < in.cameras.size(); ++c)
+    MVTRACK_LOG_DEBUG("camera '{}': {} detections in {} frames", in.cameras[c].name(), in.detections[c].NumDetections(),
+                      in.detections[c].frames.size());
   for (const auto& [name, path] : trial.detections)
     if (!poses.Find(name))
       MVTRACK_LOG_WARN("camera '{}': detections but no pose in {}; skipped", name, trial.camera_poses->string());
@@ -148,8 +180,23 @@ TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial,
   ProgressReporter progress("track", num_frames);
   TrackerResult result = TrackObjects(in.cameras, in.detections, config.scene, options, &progress);
   progress.Finish();
-  WriteTsdTrajectories(trial.TrajectoriesPath(), result.tracklets);
-  WriteTrajectoriesCsv(trial.TrajectoriesCsvPath(), result.tracklets, config.scene.fps);
+  // The two files are independent: the CSV is written on a second thread meanwhile.
+  std::exception_ptr csv_error;
+  std::thread csv([&] {
+    try {
+      WriteTrajectoriesCsv(trial.TrajectoriesCsvPath(), result.tracklets, config.scene.fps);
+    } catch (...) {
+      csv_error = std::current_exception();
+    }
+  });
+  try {
+    WriteTsdTrajectories(trial.TrajectoriesPath(), result.tracklets);
+  } catch (...) {
+    csv.join();
+    throw;
+  }
+  csv.join();
+  if (csv_error) std::rethrow_exception(csv_error);
   MVTRACK_LOG_INFO("track: {} tracklets; wrote {}", result.tracklets.size(), trial.TrajectoriesPath().string());
   StageSummary summary = {{"tracklets", std::to_string(result.tracklets.size())},
                           {"frames", std::to_string(result.report.num_frames)},
@@ -162,11 +209,16 @@ TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial,
 
 std::vector<fs::path> PlotTrialFolder(const RigConfig& config, const TrialFiles& trial, PlotOptions options,
                                       bool svg) {
-  RemoveStageSummary(trial.dir, "plot");
-  const Timer timer;
   if (!trial.trajectories)
     throw FileError(fmt::format("{}: no trajectories ({}); run `mvtrack track` first", trial.dir.string(),
                                 trial.TrajectoriesPath().filename().string()));
+  return PlotTrialFolder(config, trial, ReadTrajectories(*trial.trajectories), std::move(options), svg);
+}
+
+std::vector<fs::path> PlotTrialFolder(const RigConfig& config, const TrialFiles& trial,
+                                      const std::vector<Tracklet>& tracklets, PlotOptions options, bool svg) {
+  RemoveStageSummary(trial.dir, "plot");
+  const Timer timer;
   std::optional<CameraPoses> poses;
   std::vector<Camera> cameras;
   if (trial.camera_poses) {
@@ -177,7 +229,6 @@ std::vector<fs::path> PlotTrialFolder(const RigConfig& config, const TrialFiles&
     for (const auto& c : config.scene.cameras)
       if (c.initial_pose) cameras.emplace_back(c.name, c.intrinsics, WorldFromCamFromTsd(*c.initial_pose));
   }
-  const std::vector<Tracklet> tracklets = ReadTrajectories(*trial.trajectories);
   std::optional<std::vector<GroundTruthRow>> truth;
   if (trial.ground_truth && options.show_truth) truth = ReadGroundTruth(*trial.ground_truth);
   if (options.trial_name.empty()) options.trial_name = trial.prefix;

@@ -53,6 +53,11 @@ TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial,
 // Returns the files written.
 std::vector<std::filesystem::path> PlotTrialFolder(const RigConfig& config, const TrialFiles& trial,
                                                    PlotOptions options, bool svg);
+// Same, drawing `tracklets` already in memory (the trial's trajectories, e.g. just tracked)
+// instead of reading the trajectories file back.
+std::vector<std::filesystem::path> PlotTrialFolder(const RigConfig& config, const TrialFiles& trial,
+                                                   const std::vector<Tracklet>& tracklets, PlotOptions options,
+                                                   bool svg);
 
 // Evaluates `*.3dtrajetories.yaml` against `groundtruth.csv` and writes
 // `*.evaluation.json`. Throws FileError when either is missing.
