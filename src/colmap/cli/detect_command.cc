@@ -85,6 +85,8 @@ void RunDetectCommand(const DetectCommandOptions& o) {
       continue;
     const std::filesystem::path out = trial.DetectionsPath(camera);
     if (std::filesystem::exists(out) && !o.force) {
+      // A kill between the output's rename and the checkpoint's removal leaves a stale one.
+      std::filesystem::remove(CheckpointPath(out));
       std::cout << camera << ": " << out.filename().string() << " exists, skipped (--force reruns)\n";
       continue;
     }

@@ -91,10 +91,10 @@ void RunBatchCommand(BatchCommandOptions o) {
   const std::filesystem::path plot = std::filesystem::path(summary).replace_extension(".png");
   PlotBatchSummary(rows, plot);
   std::cout << FormatBatchSummary(rows) << "wrote " << summary.string() << "\n      " << plot.string() << "\n";
+  if (o.summary_only) return;  // a report of the folders as they are; incomplete trials are in it
   int failed = 0;
   for (const auto& r : rows) failed += r.status == "ok" ? 0 : 1;
-  if (failed > 0) throw DataError(fmt::format("{} of {} trials {} (see the summary)", failed, rows.size(),
-                                              o.summary_only ? "incomplete" : "failed"));
+  if (failed > 0) throw DataError(fmt::format("{} of {} trials failed (see the summary)", failed, rows.size()));
 }
 
 }  // namespace

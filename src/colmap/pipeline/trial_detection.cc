@@ -24,7 +24,10 @@ int DetectTrialFolder(const RigConfig& config, const TrialFiles& trial, const st
   std::string broken;
   for (const auto& [camera, video] : trial.videos) {
     const std::filesystem::path out = trial.DetectionsPath(camera);
-    if (std::filesystem::exists(out)) continue;  // complete: files appear only when a camera is done
+    if (std::filesystem::exists(out)) {  // complete: files appear only when a camera is done
+      std::filesystem::remove(CheckpointPath(out));  // stale when a kill came right after the rename
+      continue;
+    }
     Detector detector(CreateOpenCvDnnBackend(model_path), model, options);
     video_options.progress_label = "detect " + camera;
     const VideoDetectionResult r = DetectVideo(video, out, detector, video_options);
