@@ -10,13 +10,15 @@ namespace mvtrack {
 
 std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussian6>& tracks,
                                  const std::vector<PixelDetection>& detections, double gate_chi2) {
+  std::vector<Gaussian3> positions;
+  for (const Gaussian6& t : tracks) positions.push_back({t.mean.head<3>(), t.cov.topLeftCorner<3, 3>()});
   AssociationScratch scratch;
   std::vector<int> match;
-  AssociateGlobal(camera, tracks, detections, gate_chi2, &scratch, &match);
+  AssociateGlobal(camera, positions, detections, gate_chi2, &scratch, &match);
   return match;
 }
 
-void AssociateGlobal(const Camera& camera, const std::vector<Gaussian6>& tracks,
+void AssociateGlobal(const Camera& camera, const std::vector<Gaussian3>& tracks,
                      const std::vector<PixelDetection>& detections, double gate_chi2, AssociationScratch* scratch,
                      std::vector<int>* match) {
   const int nt = static_cast<int>(tracks.size());

@@ -30,8 +30,8 @@ struct AssociationScratch {
   std::vector<int> candidates_per_detection;
 };
 
-// Same, writing into *match (resized to the number of tracks).
-void AssociateGlobal(const Camera& camera, const std::vector<Gaussian6>& tracks,
+// Same on the tracks' position parts, writing into *match (resized to the number of tracks).
+void AssociateGlobal(const Camera& camera, const std::vector<Gaussian3>& tracks,
                      const std::vector<PixelDetection>& detections, double gate_chi2, AssociationScratch* scratch,
                      std::vector<int>* match);
 

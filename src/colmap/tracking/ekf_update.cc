@@ -14,14 +14,24 @@ double MeasurementSigmaPx(double sigma_px, double confidence, double exponent) {
   return sigma_px * std::pow(2.0 - confidence, exponent);
 }
 
-bool LinearisePixel(const Camera& camera, const Gaussian6& state, PixelInnovation* innovation) {
-  const Eigen::Vector3d position = state.mean.head<3>();
+namespace {
+bool LinearisePosition(const Camera& camera, const Eigen::Vector3d& position, const Eigen::Matrix3d& cov,
+                       PixelInnovation* innovation) {
   const auto pixel = camera.ProjectWorld(position, &innovation->jacobian);
   if (!pixel) return false;
   innovation->predicted_px = *pixel;
   const Eigen::Matrix<double, 2, 3>& j = innovation->jacobian;
-  innovation->hph = j * state.cov.topLeftCorner<3, 3>() * j.transpose();
+  innovation->hph = j * cov * j.transpose();
   return true;
+}
+}  // namespace
+
+bool LinearisePixel(const Camera& camera, const Gaussian6& state, PixelInnovation* innovation) {
+  return LinearisePosition(camera, state.mean.head<3>(), state.cov.topLeftCorner<3, 3>(), innovation);
+}
+
+bool LinearisePixel(const Camera& camera, const Gaussian3& position, PixelInnovation* innovation) {
+  return LinearisePosition(camera, position.mean, position.cov, innovation);
 }
 
 void PixelMahalanobis(const PixelInnovation& innovation, const Eigen::Vector2d& pixel, double sigma_px,

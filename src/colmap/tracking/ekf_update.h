@@ -23,6 +23,7 @@ struct PixelInnovation {
 // Linearises the projection at the state's position. False when the camera cannot see it
 // (behind the camera or beyond the distortion fold).
 bool LinearisePixel(const Camera& camera, const Gaussian6& state, PixelInnovation* innovation);
+bool LinearisePixel(const Camera& camera, const Gaussian3& position, PixelInnovation* innovation);
 
 // Squared Mahalanobis distance of `pixel` and log det S for S = H P Hᵀ + sigma² I.
 void PixelMahalanobis(const PixelInnovation& innovation, const Eigen::Vector2d& pixel, double sigma_px,

@@ -17,12 +17,38 @@ double ScaleProbability(double p_at_30fps, double dt_s) {
 
 }  // namespace
 
+Matrix6d MotionModel::Transition(const Matrix6d& m) const {
+  Matrix6d out;
+  out.topRows<3>() = blocks(0, 0) * m.topRows<3>() + blocks(0, 1) * m.bottomRows<3>();
+  out.bottomRows<3>() = blocks(1, 0) * m.topRows<3>() + blocks(1, 1) * m.bottomRows<3>();
+  return out;
+}
+
+void MotionModel::Predict(const Gaussian6& from, Gaussian6* to) const {
+  const double a = blocks(0, 0), b = blocks(0, 1), c = blocks(1, 0), d = blocks(1, 1);
+  const auto p11 = from.cov.topLeftCorner<3, 3>();
+  const auto p12 = from.cov.topRightCorner<3, 3>();
+  const auto p21 = from.cov.bottomLeftCorner<3, 3>();
+  const auto p22 = from.cov.bottomRightCorner<3, 3>();
+  // X = F P, then X Fᵀ, block by block.
+  const Eigen::Matrix3d x11 = a * p11 + b * p21, x12 = a * p12 + b * p22;
+  const Eigen::Matrix3d x21 = c * p11 + d * p21, x22 = c * p12 + d * p22;
+  to->cov.topLeftCorner<3, 3>() = a * x11 + b * x12;
+  to->cov.topRightCorner<3, 3>() = c * x11 + d * x12;
+  to->cov.bottomLeftCorner<3, 3>() = a * x21 + b * x22;
+  to->cov.bottomRightCorner<3, 3>() = c * x21 + d * x22;
+  to->cov += process_noise;
+  to->mean.head<3>() = a * from.mean.head<3>() + b * from.mean.tail<3>();
+  to->mean.tail<3>() = c * from.mean.head<3>() + d * from.mean.tail<3>();
+}
+
 MotionModels MakeMotionModels(const TrackerOptions& options, double dt_s) {
   MotionModels m;
   const Eigen::Matrix3d i3 = Eigen::Matrix3d::Identity();
   MotionModel& rest = m.models[kRestModel];
   rest.transition.setZero();
   rest.transition.topLeftCorner<3, 3>() = i3;
+  rest.blocks << 1.0, 0.0, 0.0, 0.0;
   rest.process_noise.setZero();
   if (options.paper_mode) {
     m.num_models = 1;
@@ -38,6 +64,7 @@ MotionModels MakeMotionModels(const TrackerOptions& options, double dt_s) {
   MotionModel& move = m.models[kMoveModel];
   move.transition.setIdentity();
   move.transition.topRightCorner<3, 3>() = dt_s * i3;
+  move.blocks << 1.0, dt_s, 0.0, 1.0;
   const double qa = options.move_acceleration_noise_m_per_s2 * options.move_acceleration_noise_m_per_s2;
   move.process_noise.topLeftCorner<3, 3>() = qa * dt_s * dt_s * dt_s / 3.0 * i3;
   move.process_noise.topRightCorner<3, 3>() = qa * dt_s * dt_s / 2.0 * i3;
@@ -58,6 +85,22 @@ Gaussian6 ImmState::Combined() const {
   for (int j = 0; j < num_models; ++j) {
     const Vector6d d = models[j].mean - g.mean;
     g.cov += probability(j) * (models[j].cov + d * d.transpose());
+  }
+  return g;
+}
+
+Gaussian3 ImmState::CombinedPosition() const {
+  Gaussian3 g;
+  if (num_models == 1) {
+    g.mean = models[0].mean.head<3>();
+    g.cov = models[0].cov.topLeftCorner<3, 3>();
+    return g;
+  }
+  g.mean = probability(0) * models[0].mean.head<3>() + probability(1) * models[1].mean.head<3>();
+  g.cov.setZero();
+  for (int j = 0; j < num_models; ++j) {
+    const Eigen::Vector3d d = models[j].mean.head<3>() - g.mean;
+    g.cov += probability(j) * (models[j].cov.topLeftCorner<3, 3>() + d * d.transpose());
   }
   return g;
 }
@@ -110,9 +153,7 @@ void ImmPredict(const MotionModels& models, ImmState* state) {
     }
   }
   for (int j = 0; j < n; ++j) {
-    const MotionModel& m = models.models[j];
-    state->models[j].mean = m.transition * mixed[j].mean;
-    state->models[j].cov = m.transition * mixed[j].cov * m.transition.transpose() + m.process_noise;
+    models.models[j].Predict(mixed[j], &state->models[j]);
     state->last_predicted[j] = state->models[j];
   }
   state->probability = c;
@@ -123,7 +164,7 @@ PredictionRecord MakePredictionRecord(const MotionModels& models, const ImmState
   PredictionRecord r;
   r.start = state.last_start[j];
   r.predicted = state.last_predicted[j];
-  r.cross = models.models[j].transition * r.start.cov;
+  r.cross = models.models[j].Transition(r.start.cov);
   return r;
 }
 

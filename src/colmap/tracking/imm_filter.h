@@ -23,6 +23,12 @@ struct Gaussian6 {
   Matrix6d cov = Matrix6d::Identity();
 };
 
+// The position part of a state: what projection, association and initiation look at.
+struct Gaussian3 {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Identity();
+};
+
 inline constexpr int kMaxModels = 2;
 inline constexpr int kRestModel = 0;
 inline constexpr int kMoveModel = 1;
@@ -30,6 +36,15 @@ inline constexpr int kMoveModel = 1;
 struct MotionModel {
   Matrix6d transition = Matrix6d::Identity();  // F
   Matrix6d process_noise = Matrix6d::Zero();   // Q, per frame
+  // F = blocks ⊗ I₃: both models act on x, y, z alike, so F is four scaled 3x3 identities
+  // (rest: [1 0; 0 0], constant velocity: [1 dt; 0 1]). Predict() uses this structure.
+  Eigen::Matrix2d blocks = Eigen::Matrix2d::Identity();
+
+  // F x, F P Fᵀ + Q, written out on the 3x3 blocks (~10x fewer operations than the 6x6
+  // products). Tested against the products.
+  void Predict(const Gaussian6& from, Gaussian6* to) const;
+  // F m, on the blocks.
+  Matrix6d Transition(const Matrix6d& m) const;
 };
 
 // The model set for one frame interval dt_s.
@@ -54,6 +69,8 @@ struct ImmState {
 
   // Moment-matched mixture of the models.
   Gaussian6 Combined() const;
+  // Its position part only (mean and 3x3 covariance), at a quarter of the cost.
+  Gaussian3 CombinedPosition() const;
 };
 
 // A track's state at birth: position with an isotropic sigma, velocity zero.

@@ -27,6 +27,30 @@ TEST(MotionModels, SiUnitsAndAnyFps) {
   EXPECT_NEAR(paper.models[0].process_noise(0, 0), 0.1, 1e-15);
 }
 
+TEST(MotionModels, BlockPredictEqualsTheMatrixProducts) {
+  // A full, asymmetric-looking (but symmetric) covariance and a non-zero velocity.
+  Gaussian6 g;
+  g.mean << 0.8, -0.8, 0.75, 0.3, -0.2, 0.1;
+  Matrix6d a;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) a(i, j) = std::sin(1.0 + 7 * i + 3 * j);
+  g.cov = a * a.transpose() + 0.1 * Matrix6d::Identity();
+  for (const bool paper_mode : {false, true}) {
+    TrackerOptions o;
+    o.paper_mode = paper_mode;
+    const MotionModels m = MakeMotionModels(o, 1.0 / 25.0);
+    for (int j = 0; j < m.num_models; ++j) {
+      const MotionModel& model = m.models[j];
+      Gaussian6 out;
+      model.Predict(g, &out);
+      EXPECT_TRUE(out.mean.isApprox(model.transition * g.mean, 1e-14)) << j;
+      const Matrix6d expected = model.transition * g.cov * model.transition.transpose() + model.process_noise;
+      EXPECT_LT((out.cov - expected).norm(), 1e-14 * expected.norm()) << j;
+      EXPECT_LT((model.Transition(g.cov) - model.transition * g.cov).norm(), 1e-14 * g.cov.norm()) << j;
+    }
+  }
+}
+
 struct RunOutput {
   std::vector<FilterStep> steps;
   std::vector<double> move_probability;
@@ -110,6 +134,11 @@ TEST(Imm, CombinedIsTheMixtureMoment) {
   EXPECT_NEAR(g.mean(0), 0.25, 1e-15);
   EXPECT_NEAR(g.cov(0, 0), 0.01 + 0.75 * 0.25, 1e-15);
   EXPECT_NEAR(g.cov(1, 1), 0.01, 1e-15);
+  // The position part alone is the same.
+  const Gaussian3 p = s.CombinedPosition();
+  EXPECT_EQ(p.mean, g.mean.head<3>());
+  const Eigen::Matrix3d position_cov = g.cov.topLeftCorner<3, 3>();
+  EXPECT_EQ(p.cov, position_cov);
 }
 
 }  // namespace

@@ -53,7 +53,7 @@ class Tracker {
   // Per-frame buffers, kept so the frame loop does not allocate once they have grown.
   std::vector<char> used_;
   std::vector<int> members_;
-  std::vector<Gaussian6> predicted_;
+  std::vector<Gaussian3> predicted_;
   std::vector<PixelDetection> dets_;
   std::vector<int> match_;
   AssociationScratch association_scratch_;
@@ -89,7 +89,7 @@ void ForEachCameraClassRun(const std::vector<FrameObservation>& obs, F&& f) {
 
 void Tracker::Associate(const std::vector<FrameObservation>& obs, std::vector<char>* used) {
   std::vector<int>& members = members_;
-  std::vector<Gaussian6>& predicted = predicted_;
+  std::vector<Gaussian3>& predicted = predicted_;
   std::vector<PixelDetection>& dets = dets_;
   std::vector<Ray>& rays = rays_;
   std::vector<int>& ray_obs = ray_obs_;
@@ -118,14 +118,14 @@ void Tracker::Associate(const std::vector<FrameObservation>& obs, std::vector<ch
         ray_obs.push_back(static_cast<int>(o));
       }
       positions.clear();
-      for (int m : members) positions.push_back(alive_[m].state.Combined().mean.head<3>());
+      for (int m : members) positions.push_back(alive_[m].state.CombinedPosition().mean);
       const std::vector<int> match = AssociateNearestRay(rays, positions, options_.paper_association_distance_m);
       for (size_t d = 0; d < match.size(); ++d)
         if (match[d] >= 0) update(members[match[d]], ray_obs[d]);
       return;
     }
     predicted.clear();
-    for (int m : members) predicted.push_back(alive_[m].state.Combined());
+    for (int m : members) predicted.push_back(alive_[m].state.CombinedPosition());
     dets.clear();
     for (size_t o = begin; o < end; ++o) dets.push_back({obs[o].pixel, obs[o].sigma_px});
     AssociateGlobal(cam, predicted, dets, options_.gate_chi2, &association_scratch_, &match_);
@@ -161,7 +161,7 @@ void Tracker::Initiate(int frame, const std::vector<FrameObservation>& obs, cons
     }
     existing.clear();
     for (const Track& t : alive_)
-      if (t.class_index == static_cast<int>(cls)) existing.push_back(t.state.Combined().mean.head<3>());
+      if (t.class_index == static_cast<int>(cls)) existing.push_back(t.state.CombinedPosition().mean);
     const int min_cameras = classes_[cls].unique ? options_.unique_class_min_cameras : options_.multi_class_min_cameras;
     const std::vector<NewObject> found = FindNewObjects(cameras_, rays, min_cameras, existing, min_distance, options_);
     for (const NewObject& n : found) {
@@ -190,11 +190,11 @@ void Tracker::DeleteYoungDuplicates(int frame) {
   for (size_t i = 0; i < alive_.size(); ++i) {
     const Track& young = alive_[i];
     if (frame - young.birth_frame >= options_.young_track_frames) continue;
-    const Eigen::Vector3d p = young.state.Combined().mean.head<3>();
+    const Eigen::Vector3d p = young.state.CombinedPosition().mean;
     for (size_t j = 0; j < i && !remove[i]; ++j) {
       // alive_ is in birth order: j < i is older (or born in the same frame, found earlier).
       if (remove[j] || alive_[j].class_index != young.class_index) continue;
-      if ((alive_[j].state.Combined().mean.head<3>() - p).norm() < options_.merge_distance_m) remove[i] = 1;
+      if ((alive_[j].state.CombinedPosition().mean - p).norm() < options_.merge_distance_m) remove[i] = 1;
     }
   }
   size_t keep = 0;
