@@ -1,8 +1,18 @@
-// Speed and accuracy of the 3D tracker on a simulated 3-minute, 6-camera TSD trial (the
-// simulator's `paper` preset, 5,400 frames): the bar is ~1 million detections in under 1 s
-// on one core, after the detections are read. Counters report the accuracy at 0.15 m
-// (MOTA, IDF1, RMS resting/moving in cm, share of objects ending within 5 cm) for the
-// default tracker and for paper mode on the same detections.
+// Speed and accuracy of the 3D tracker on simulated 3-minute, 6-camera TSD trials (the
+// simulator's `paper` preset, 20 objects). The bar is ~1 million detections in under 1 s on
+// one core, after the detections are read:
+//   BM_TrackTsdTrial/30/0   the standard trial at the TSD's 30 fps (5,400 frames, ~471k
+//                           detections), default tracker;
+//   BM_TrackTsdTrial/30/1   the same detections in paper mode;
+//   BM_TrackTsdTrial/60/0   the same scene recorded at 60 fps (10,800 frames, ~943k
+//                           detections): the ~1M-detection trial of the bar. Twice the frame
+//                           rate doubles both the detections and the per-frame work (predict,
+//                           association, smoothing), so the cost per detection is the one of
+//                           a real trial, unlike piling more objects onto the table.
+// Counters: detections, det_per_s, and the accuracy at 0.15 m (MOTA, IDF1, RMS resting/moving
+// in cm, share of objects ending within 5 cm).
+
+#include <map>
 
 #include <benchmark/benchmark.h>
 
@@ -22,31 +32,32 @@ struct Input {
   size_t num_detections = 0;
 };
 
-const Input& TrialInput() {
-  static const Input input = [] {
-    SetLogLevel(LogLevel::kWarning);
-    Input in;
-    in.config = BuiltinTsdConfig();
-    SimulationOptions options = ReadSimulationOptions(in.config, "paper");
-    options.duration_s = 180.0;
-    in.trial = SimulateTrial(in.config, options);
-    for (const Camera& cam : in.trial.cameras) {
-      for (const auto& [name, dets] : in.trial.detections) {
-        if (name != cam.name()) continue;
-        in.detections.push_back(dets);
-        in.num_detections += dets.NumDetections();
-      }
+const Input& TrialInput(int fps) {
+  static std::map<int, Input> inputs;
+  auto it = inputs.find(fps);
+  if (it != inputs.end()) return it->second;
+  SetLogLevel(LogLevel::kWarning);
+  Input& in = inputs[fps];
+  in.config = BuiltinTsdConfig();
+  in.config.scene.fps = fps;
+  SimulationOptions options = ReadSimulationOptions(in.config, "paper");
+  options.duration_s = 180.0;
+  in.trial = SimulateTrial(in.config, options);
+  for (const Camera& cam : in.trial.cameras) {
+    for (const auto& [name, dets] : in.trial.detections) {
+      if (name != cam.name()) continue;
+      in.detections.push_back(dets);
+      in.num_detections += dets.NumDetections();
     }
-    return in;
-  }();
-  return input;
+  }
+  return in;
 }
 
 void BM_TrackTsdTrial(benchmark::State& state) {
-  const Input& in = TrialInput();
+  const Input& in = TrialInput(static_cast<int>(state.range(0)));
   TrackerOptions options;
   in.config.ReadSection("tracking", &options);
-  options.paper_mode = state.range(0) == 1;
+  options.paper_mode = state.range(1) == 1;
   TrackerResult result;
   for (auto _ : state) {
     result = TrackObjects(in.trial.cameras, in.detections, in.config.scene, options);
@@ -65,7 +76,12 @@ void BM_TrackTsdTrial(benchmark::State& state) {
   state.counters["final_5cm"] = eval.overall.positions.final_within_share;
   state.SetLabel(options.paper_mode ? "paper mode" : "default");
 }
-BENCHMARK(BM_TrackTsdTrial)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_TrackTsdTrial)
+    ->Args({30, 0})
+    ->Args({30, 1})
+    ->Args({60, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 }  // namespace mvtrack
