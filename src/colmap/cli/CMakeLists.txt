@@ -45,6 +45,9 @@ if(MVTRACK_BUILD_TESTS)
   add_test(NAME cli.evaluate COMMAND ${CMAKE_COMMAND}
     -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/evaluate_test.cmake)
+  add_test(NAME cli.track_bad_input COMMAND ${CMAKE_COMMAND}
+    -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/track_bad_input_test.cmake)
   add_test(NAME cli.evaluate_missing_inputs COMMAND mvtrack evaluate --truth /nonexistent.csv)
   set_tests_properties(cli.evaluate_missing_inputs PROPERTIES WILL_FAIL TRUE)
   add_test(NAME cli.pipeline_smoke COMMAND ${CMAKE_COMMAND}
