@@ -5,6 +5,7 @@ mvtrack_add_library(NAME mvtrack_calibration
     calibrate.cc
     calibration_image.cc
     calibration_options.cc
+    checkerboard_calibration.cc
     intrinsics_refinement.cc
     intrinsics_report.cc
     joint_solver.cc
@@ -16,5 +17,5 @@ mvtrack_add_library(NAME mvtrack_calibration
 
 mvtrack_add_test(NAME calibration_test
   SRCS background_test.cc calibrate_test.cc calibrate_bound_test.cc calibrate_real_test.cc
-    intrinsics_refinement_test.cc
-  LINK mvtrack_calibration)
+    intrinsics_refinement_test.cc checkerboard_calibration_test.cc
+  LINK mvtrack_calibration opencv_imgcodecs opencv_imgproc)

@@ -4,6 +4,15 @@
 
 namespace mvtrack {
 
+void CheckerboardOptions::Check() const {
+  MVTRACK_CHECK_OPTION(subpixel_window_px >= 1, "calibration.checkerboard.subpixel_window_px must be >= 1, got {}",
+                       subpixel_window_px);
+  MVTRACK_CHECK_OPTION(video_frames >= 1, "calibration.checkerboard.video_frames must be >= 1, got {}", video_frames);
+  MVTRACK_CHECK_OPTION(view_warning_px > 0, "calibration.checkerboard.view_warning_px must be > 0, got {}",
+                       view_warning_px);
+  MVTRACK_CHECK_OPTION(min_views >= 2, "calibration.checkerboard.min_views must be >= 2, got {}", min_views);
+}
+
 void IntrinsicsRefinementOptions::Check() const {
   MVTRACK_CHECK_OPTION(min_trials >= 1, "calibration.refine_intrinsics.min_trials must be >= 1, got {}", min_trials);
   MVTRACK_CHECK_OPTION(min_points >= 1, "calibration.refine_intrinsics.min_points must be >= 1, got {}", min_points);
@@ -42,6 +51,7 @@ void CalibrationOptions::Check() const {
   MVTRACK_CHECK_OPTION(background_frames >= 1, "calibration.background_frames must be >= 1, got {}",
                        background_frames);
   refine_intrinsics.Check();
+  checkerboard.Check();
 }
 
 }  // namespace mvtrack

@@ -35,6 +35,36 @@ struct IntrinsicsRefinementOptions {
   void Check() const;
 };
 
+// `mvtrack calibrate-intrinsics`: one camera's intrinsics from checkerboard images (OpenCV),
+// section `calibration: checkerboard:`; the board size comes from the command line.
+struct CheckerboardOptions {
+  // Also solve the tangential distortion p1, p2, and k3 (the TSD model has k1, k2 only).
+  bool tangential = false;
+  bool k3 = false;
+  // findChessboardCornersSB (sector-based, subpixel itself; ~2 s per 1280x720 image); else
+  // findChessboardCorners + cornerSubPix with `subpixel_window_px` (~25 ms per image).
+  bool sector_based = false;
+  int subpixel_window_px = 5;
+  // From a video, frames sampled evenly over its length.
+  int video_frames = 40;
+  // A view whose own RMS reprojection error exceeds this gets a warning (pixels).
+  double view_warning_px = 1.0;
+  // Fewer views with a detected board than this: refuse (the intrinsics need tilted views).
+  int min_views = 3;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v("tangential", tangential);
+    v("k3", k3);
+    v("sector_based", sector_based);
+    v("subpixel_window_px", subpixel_window_px);
+    v("video_frames", video_frames);
+    v("view_warning_px", view_warning_px);
+    v("min_views", min_views);
+  }
+  void Check() const;
+};
+
 struct CalibrationOptions {
   // A trial whose overall RMS reprojection error exceeds this is rejected (paper: 10 px).
   double max_rms_px = 10.0;
@@ -76,6 +106,7 @@ struct CalibrationOptions {
   // Frames sampled (evenly over the video) for the median background of the pictures.
   int background_frames = 15;
   IntrinsicsRefinementOptions refine_intrinsics;
+  CheckerboardOptions checkerboard;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -98,6 +129,7 @@ struct CalibrationOptions {
     v("compute_covariance", compute_covariance);
     v("background_frames", background_frames);
     v("refine_intrinsics", refine_intrinsics);
+    v("checkerboard", checkerboard);
   }
 
   // Throws OptionError for values out of range or an unknown robust loss.

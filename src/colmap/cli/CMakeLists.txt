@@ -3,6 +3,7 @@ mvtrack_add_library(NAME mvtrack_cli
   SRCS
     annotate_command.cc
     calibrate_command.cc
+    calibrate_intrinsics_command.cc
     config_command.cc
     convert_command.cc
     detect_command.cc

@@ -11,6 +11,7 @@ namespace mvtrack {
 // Registered in main.cc, one line each.
 void SetupConfigCommand(CLI::App& app);
 void SetupCalibrateCommand(CLI::App& app);
+void SetupCalibrateIntrinsicsCommand(CLI::App& app);
 void SetupConvertCommand(CLI::App& app);
 void SetupDetectCommand(CLI::App& app);
 void SetupEvaluateCommand(CLI::App& app);
