@@ -160,7 +160,7 @@ export class CameraView {
       ctx.lineWidth = (isSelected ? 2 : 1) * px;
       ctx.strokeStyle = isSelected ? '#fff' : '#000';
       ctx.stroke();
-      const text = `${id} ${track ? this.app.className(track.class) : ''}`;
+      const text = isSelected && track ? `${id} ${this.app.className(track.class)}` : `${id}`;
       ctx.lineWidth = 3 * px;
       ctx.strokeStyle = 'rgba(0, 0, 0, 0.75)';
       ctx.strokeText(text, u + 6 * px, v - 6 * px);

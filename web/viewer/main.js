@@ -29,6 +29,8 @@ class Viewer {
     });
     const views = document.getElementById('views');
     this.views = summary.cameras.map((c, i) => new CameraView(views, c, i, this));
+    this.layout();
+    window.addEventListener('resize', () => this.layout());
     this.map = new MapView(document.getElementById('map'), summary, this);
     this.list = new TrackList(document.getElementById('tracks'), document.getElementById('selected'), this);
     this.timeline = document.getElementById('timeline');
@@ -44,6 +46,23 @@ class Viewer {
     window.mvtrackViewer = this;
     const hash = new URLSearchParams(location.hash.slice(1));
     this.setFrame(Number(hash.get('frame') ?? 0));
+  }
+
+  // Columns of the camera grid that make the pictures largest in the space there is.
+  layout() {
+    const container = document.getElementById('views');
+    const gap = 4;
+    const width = container.clientWidth - 2 * gap;
+    const height = container.clientHeight - 2 * gap;
+    const n = this.views.length;
+    const aspect = n ? this.views[0].canvas.width / this.views[0].canvas.height : 16 / 9;
+    let best = { tile: 0, columns: 1 };
+    for (let columns = 1; columns <= n; ++columns) {
+      const rows = Math.ceil(n / columns);
+      const tile = Math.min((width - (columns - 1) * gap) / columns, ((height - (rows - 1) * gap) / rows) * aspect);
+      if (tile > best.tile) best = { tile, columns };
+    }
+    container.style.gridTemplateColumns = `repeat(${best.columns}, ${Math.floor(best.tile)}px)`;
   }
 
   classColour(index) { return this.summary.classes[index]?.colour ?? '#cccccc'; }

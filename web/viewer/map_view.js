@@ -39,7 +39,7 @@ export class MapView {
     ctx.fillStyle = '#17181b';
     ctx.fillRect(0, 0, this.canvas.width, this.canvas.height);
     this.drawGrid();
-    for (const g of this.summary.landmarks) this.polyline(g.outline, true, '#4b4e57', '#26282d');
+    for (const g of this.summary.landmarks) this.polyline(g.outline, true, '#6a6e7a', '#2b2d33');
     for (const c of this.summary.cameras) this.drawCamera(c);
     const selected = this.app.selected;
     if (options.truth)
@@ -80,7 +80,7 @@ export class MapView {
     const { ctx } = this;
     const [xa, ya] = this.fromScreen(0, this.canvas.height);
     const [xb, yb] = this.fromScreen(this.canvas.width, 0);
-    ctx.strokeStyle = '#202226';
+    ctx.strokeStyle = '#222429';
     ctx.lineWidth = 1;
     ctx.beginPath();
     for (let x = Math.ceil(xa / GRID_M) * GRID_M; x <= xb; x += GRID_M) {

@@ -3,12 +3,15 @@
 // TSD trial folder with its ground truth (see simulation/simulator.h) and prints a summary;
 // with --render-videos also a synthetic video per camera (simulation/video_renderer.h).
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <optional>
 
 #include "colmap/cli/command.h"
 #include "colmap/io/scene_config.h"
 #include "colmap/io/trial.h"
+#include "colmap/plotting/palette.h"
 #include "colmap/simulation/simulator.h"
 #include "colmap/simulation/video_renderer.h"
 #include "colmap/util/logging.h"
@@ -28,6 +31,20 @@ struct SimulateCommandOptions {
   bool render_videos = false;
 };
 
+// Share of white mixed into the plots' class colours for the video's objects, so the
+// viewer's overlays (drawn in the pure colours) stand out on them.
+constexpr double kVideoColourWhite = 0.35;
+
+ClassColourBgr LightPaletteColours(const SceneConfig& scene) {
+  return [scene](const std::string& class_name) {
+    const Rgb c = StyleColour(std::max(0, scene.TrackedClassIndex(class_name)));
+    auto byte = [](double v) {
+      return static_cast<std::uint8_t>(std::lround(255.0 * ((1.0 - kVideoColourWhite) * v + kVideoColourWhite)));
+    };
+    return std::array<std::uint8_t, 3>{byte(c.b), byte(c.g), byte(c.r)};
+  };
+}
+
 void RunSimulateCommand(const SimulateCommandOptions& cli) {
   const RigConfig config = LoadRigConfigOrDefault(
       cli.config_path.empty() ? std::nullopt : std::optional<std::filesystem::path>(cli.config_path));
@@ -45,7 +62,7 @@ void RunSimulateCommand(const SimulateCommandOptions& cli) {
             << "; true poses: " << TrueCameraPosesPath(layout).filename().string() << ", truth: "
             << layout.GroundTruthPath().filename().string() << ")\n";
   if (cli.render_videos) {
-    const VideoRenderReport r = RenderSimulatedVideos(trial, config.scene, layout, options.video);
+    const VideoRenderReport r = RenderSimulatedVideos(trial, LightPaletteColours(config.scene), layout, options.video);
     std::cout << fmt::format("rendered {} videos of {} frames ({}x{}, {}) in {:.1f} s\n", r.videos.size(),
                              r.num_frames, r.width, r.height, options.video.fourcc, r.seconds);
   }

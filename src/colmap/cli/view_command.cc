@@ -9,6 +9,7 @@
 #include "colmap/io/trial.h"
 #include "colmap/ui/viewer_server.h"
 #include "colmap/ui/web_server.h"
+#include "colmap/util/logging.h"
 
 namespace mvtrack {
 namespace {
@@ -32,7 +33,9 @@ void RunViewCommand(const ViewCommandOptions& cli) {
   WebServer server(options.server);
   app.AddRoutes(server);
   server.Bind();
-  std::cout << "mvtrack view: " << server.Url("/view/") << "  (Ctrl-C to stop)" << std::endl;
+  // The URL alone on its line: scripts (and tests/e2e) wait for it.
+  std::cout << server.Url("/view/") << std::endl;
+  MVTRACK_LOG_INFO("view: serving {} (Ctrl-C to stop)", server.Url("/view/"));
   server.Run();
 }
 

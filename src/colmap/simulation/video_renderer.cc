@@ -175,12 +175,15 @@ std::array<std::uint8_t, 3> SyntheticClassColourBgr(int class_index) {
   return {c[0], c[1], c[2]};
 }
 
-SimulatedVideoRenderer::SimulatedVideoRenderer(const SimulatedTrial& trial, const SceneConfig& scene,
+ClassColourBgr SyntheticClassColours(const SceneConfig& scene) {
+  return [scene](const std::string& class_name) { return SyntheticClassColourBgr(scene.TrackedClassIndex(class_name)); };
+}
+
+SimulatedVideoRenderer::SimulatedVideoRenderer(const SimulatedTrial& trial, const ClassColourBgr& class_colour,
                                                const VideoRenderOptions& options)
     : trial_(trial), options_(options) {
   options_.Check();
-  for (const SimulatedObject& o : trial.scene.objects)
-    object_bgr_.push_back(SyntheticClassColourBgr(scene.TrackedClassIndex(o.class_name)));
+  for (const SimulatedObject& o : trial.scene.objects) object_bgr_.push_back(class_colour(o.class_name));
   for (const Camera& camera : trial.cameras) {
     RenderedFrame f;
     RenderedVideoSize(camera, options_, &f.width, &f.height);
@@ -246,10 +249,10 @@ RenderedFrame SimulatedVideoRenderer::Render(int camera_index, int frame) const 
   return out;
 }
 
-VideoRenderReport RenderSimulatedVideos(const SimulatedTrial& trial, const SceneConfig& scene,
+VideoRenderReport RenderSimulatedVideos(const SimulatedTrial& trial, const ClassColourBgr& class_colour,
                                         const TrialFiles& layout, const VideoRenderOptions& options) {
   const Timer timer;
-  const SimulatedVideoRenderer renderer(trial, scene, options);
+  const SimulatedVideoRenderer renderer(trial, class_colour, options);
   std::error_code ec;
   std::filesystem::create_directories(layout.dir, ec);
   if (ec) throw FileError(fmt::format("{}: cannot create folder: {}", layout.dir.string(), ec.message()));

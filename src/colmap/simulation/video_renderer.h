@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,16 +31,23 @@ struct RenderedFrame {
 // numbers (codecs want even sizes).
 void RenderedVideoSize(const Camera& camera, const VideoRenderOptions& options, int* width, int* height);
 
-// BGR colour (0–255) of tracked class `class_index` in the synthetic videos: golden-angle hue
-// steps, so each class keeps one colour across trials and neighbours differ.
+// BGR colour (0–255) of tracked class `class_index`: golden-angle hue steps, so each class
+// keeps one colour across trials and neighbours differ.
 std::array<std::uint8_t, 3> SyntheticClassColourBgr(int class_index);
+
+// The colour an object of a class is drawn in (BGR). The CLI passes the plots' class palette
+// (plotting/palette.h, a layer above) so the videos match the viewer's overlays.
+using ClassColourBgr = std::function<std::array<std::uint8_t, 3>(const std::string& class_name)>;
+// SyntheticClassColourBgr of the class's tracked index in `scene`.
+ClassColourBgr SyntheticClassColours(const SceneConfig& scene);
 
 // Renders frames of one simulated trial; the static part of each camera's picture (floor,
 // table, counter) is drawn once at construction. The trial must outlive the renderer.
 class SimulatedVideoRenderer {
  public:
   // Throws OptionError for bad options.
-  SimulatedVideoRenderer(const SimulatedTrial& trial, const SceneConfig& scene, const VideoRenderOptions& options);
+  SimulatedVideoRenderer(const SimulatedTrial& trial, const ClassColourBgr& class_colour,
+                         const VideoRenderOptions& options);
 
   int num_cameras() const { return static_cast<int>(backgrounds_.size()); }
   // Frame `frame` (0 ≤ frame < num_frames) of camera `camera_index` (into trial.cameras).
@@ -64,7 +72,7 @@ struct VideoRenderReport {
 // temporary file renamed at the end, cameras in parallel over the machine's cores, logging
 // progress. Throws OptionError for bad options and FileError when OpenCV cannot write the
 // codec or the file.
-VideoRenderReport RenderSimulatedVideos(const SimulatedTrial& trial, const SceneConfig& scene,
+VideoRenderReport RenderSimulatedVideos(const SimulatedTrial& trial, const ClassColourBgr& class_colour,
                                         const TrialFiles& layout, const VideoRenderOptions& options);
 
 }  // namespace mvtrack

@@ -73,14 +73,14 @@ TEST(VideoRendererTest, ObjectIsDrawnInItsColourAtItsProjectionUnlessThePersonCo
   const Eigen::Vector2d centre = *camera.ProjectWorld(open_view.motion.object_positions[0]);
   const int x = static_cast<int>(centre.x() * 0.5), y = static_cast<int>(centre.y() * 0.5);
   {
-    const RenderedFrame f = SimulatedVideoRenderer(open_view, config.scene, options).Render(0, 0);
+    const RenderedFrame f = SimulatedVideoRenderer(open_view, SyntheticClassColours(config.scene), options).Render(0, 0);
     EXPECT_LE(ColourDistance(f, x, y, plate_bgr), 3);
     // The plate is 0.26 m wide ≈ 70 px at 2.8 m in the full image: 35 px left of its centre
     // (in the half-size video) is no longer plate.
     EXPECT_GT(ColourDistance(f, x - 35, y, plate_bgr), 60);
   }
   const SimulatedTrial hidden = OnePlateTrial(true);
-  const RenderedFrame f = SimulatedVideoRenderer(hidden, config.scene, options).Render(0, 0);
+  const RenderedFrame f = SimulatedVideoRenderer(hidden, SyntheticClassColours(config.scene), options).Render(0, 0);
   EXPECT_GT(ColourDistance(f, x, y, plate_bgr), 60);
 }
 
@@ -102,12 +102,12 @@ TEST(VideoRendererTest, WrittenVideoReadsBackWithItsFramesInOrder) {
   std::filesystem::remove_all(layout.dir);
   VideoRenderOptions options;
   options.scale = 0.25;
-  const VideoRenderReport report = RenderSimulatedVideos(trial, config.scene, layout, options);
+  const VideoRenderReport report = RenderSimulatedVideos(trial, SyntheticClassColours(config.scene), layout, options);
   ASSERT_EQ(report.videos.size(), trial.cameras.size());
   EXPECT_EQ(report.num_frames, 60);
   EXPECT_EQ(report.width, 320);
   EXPECT_EQ(report.height, 180);
-  const SimulatedVideoRenderer renderer(trial, config.scene, options);
+  const SimulatedVideoRenderer renderer(trial, SyntheticClassColours(config.scene), options);
   for (size_t cam = 0; cam < report.videos.size(); ++cam) {
     ASSERT_TRUE(std::filesystem::exists(report.videos[cam]));
     EXPECT_EQ(report.videos[cam].filename().string(), "s900t01.video." + trial.cameras[cam].name() + ".data.mp4");

@@ -164,8 +164,8 @@ TEST(FrameSourceTest, DecodesTheRenderedVideoAtTheRequestedFrame) {
   layout.prefix = "s001t01";
   VideoRenderOptions render;
   const RigConfig config = BuiltinTsdConfig();
-  RenderSimulatedVideos(trial, config.scene, layout, render);
-  const SimulatedVideoRenderer renderer(trial, config.scene, render);
+  RenderSimulatedVideos(trial, SyntheticClassColours(config.scene), layout, render);
+  const SimulatedVideoRenderer renderer(trial, SyntheticClassColours(config.scene), render);
 
   FrameSource source(layout.VideoPath("front"), FrameSourceOptions{});
   EXPECT_TRUE(source.is_video());
@@ -209,7 +209,7 @@ class ViewerAppTest : public ::testing::Test {
     WriteSimulatedTrial(trial_, layout_);
     VideoRenderOptions render;
     render.scale = 0.25;
-    RenderSimulatedVideos(trial_, config_.scene, layout_, render);
+    RenderSimulatedVideos(trial_, SyntheticClassColours(config_.scene), layout_, render);
     std::vector<Tracklet> tracklets;
     for (const GroundTruthRow& r : trial_.ground_truth) {
       if (static_cast<int>(tracklets.size()) < r.object_id) tracklets.resize(static_cast<size_t>(r.object_id));
