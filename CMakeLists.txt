@@ -61,6 +61,9 @@ set(MVTRACK_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder holdin
 set(MVTRACK_SOURCE_DIR "${CMAKE_SOURCE_DIR}")
 
 add_subdirectory(src/colmap)
+if(MVTRACK_BUILD_TESTS)
+  add_subdirectory(tests/e2e)  # web apps in headless Chromium (node + playwright-core)
+endif()
 if(MVTRACK_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

@@ -9,4 +9,5 @@ set(MVTRACK_UI_ANNOTATE_SRCS
   trial_images.cc
   web_server.cc)
 set(MVTRACK_UI_ANNOTATE_TESTS
+  annotate_server_test.cc
   web_server_test.cc)

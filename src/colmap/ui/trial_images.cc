@@ -1,5 +1,6 @@
 #include "colmap/ui/trial_images.h"
 
+#include <cmath>
 #include <filesystem>
 #include <vector>
 
@@ -69,12 +70,28 @@ CanvasPoses FindCanvasPoses(const TrialFiles& trial) {
 
 TrialImage LoadTrialImage(const TrialFiles& trial, const SceneConfig& scene, const CameraConfig& camera,
                           const CanvasPoses& canvas_poses, int background_frames) {
-  const auto video = trial.videos.find(camera.name);
-  if (video != trial.videos.end())
-    return {MedianBackground(video->second, background_frames),
-            fmt::format("video background (median of {} frames)", background_frames)};
-
   const Intrinsics& intrinsics = camera.intrinsics;
+  const auto video = trial.videos.find(camera.name);
+  if (video != trial.videos.end()) {
+    ImageBgr8 background = MedianBackground(video->second, background_frames);
+    std::string source = fmt::format("video background (median of {} frames)", background_frames);
+    if (background.width != intrinsics.width_px || background.height != intrinsics.height_px) {
+      // A video recorded (or rendered) at a lower resolution: shown in the camera's pixels so
+      // clicks are in the calibration's coordinates. Another aspect ratio is not that camera.
+      if (std::abs(background.width * intrinsics.height_px - background.height * intrinsics.width_px) >
+          std::max(intrinsics.width_px, intrinsics.height_px))
+        throw DataError(fmt::format("{}: video is {}x{}, camera '{}' is {}x{} (another aspect ratio)",
+                                    video->second.string(), background.width, background.height, camera.name,
+                                    intrinsics.width_px, intrinsics.height_px));
+      source += fmt::format(", scaled from {}x{}", background.width, background.height);
+      cv::Mat small(background.height, background.width, CV_8UC3, background.bgr.data());
+      cv::Mat scaled;
+      cv::resize(small, scaled, cv::Size(intrinsics.width_px, intrinsics.height_px), 0, 0, cv::INTER_LINEAR);
+      background = FromMat(scaled);
+    }
+    return {std::move(background), source};
+  }
+
   cv::Mat canvas(intrinsics.height_px, intrinsics.width_px, CV_8UC3, kCanvasColour);
   for (int x = kGridStepPx; x < canvas.cols; x += kGridStepPx)
     cv::line(canvas, {x, 0}, {x, canvas.rows - 1}, kGridColour, 1);

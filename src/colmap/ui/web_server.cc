@@ -135,6 +135,7 @@ void WebServer::ServeAssets(const std::string& url_prefix, const std::string& as
     impl_->server.Get("/", [url_prefix](const httplib::Request&, httplib::Response& response) {
       response.set_redirect(url_prefix);
     });
+    impl_->server.Get("/favicon.ico", [](const httplib::Request&, httplib::Response& response) { response.status = 204; });
     redirect_root_set_ = true;
   }
 }

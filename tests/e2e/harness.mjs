@@ -1,0 +1,66 @@
+// Shared helpers of the end-to-end tests: start an `mvtrack <app> ... --port 0` server and
+// read its URL line, drive Debian's Chromium headless through playwright-core, stop all.
+
+import { spawn, execFileSync } from 'node:child_process';
+import { existsSync } from 'node:fs';
+import { createInterface } from 'node:readline';
+
+// ctest treats this exit code as "skipped" (SKIP_RETURN_CODE in CMakeLists.txt).
+export const SKIP = 77;
+export const CHROMIUM = process.env.MVTRACK_CHROMIUM || '/usr/bin/chromium';
+
+// --name value pairs of process.argv.
+export function args() {
+  const out = {};
+  const argv = process.argv.slice(2);
+  for (let i = 0; i < argv.length; i += 2) out[argv[i].replace(/^--/, '')] = argv[i + 1];
+  return out;
+}
+
+export function runMvtrack(mvtrack, argv) {
+  return execFileSync(mvtrack, argv, { encoding: 'utf8', stdio: ['ignore', 'pipe', 'inherit'] });
+}
+
+// Starts `mvtrack <argv> --port 0` and resolves with {url, stop} once the server printed
+// its URL. stop() sends SIGTERM and waits for the exit code (rejects when it is not 0).
+export function startApp(mvtrack, argv, { timeoutMs = 120000 } = {}) {
+  const child = spawn(mvtrack, [...argv, '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
+  const exited = new Promise((resolve) => child.on('exit', (code, signal) => resolve({ code, signal })));
+  const url = new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error(`no URL from mvtrack ${argv.join(' ')} in ${timeoutMs} ms`)), timeoutMs);
+    const lines = createInterface({ input: child.stdout });
+    lines.on('line', (line) => {
+      if (/^http:\/\/\S+$/.test(line.trim())) { clearTimeout(timer); resolve(line.trim()); }
+    });
+    exited.then(({ code }) => { clearTimeout(timer); reject(new Error(`mvtrack ${argv.join(' ')} exited with ${code} before serving`)); });
+  });
+  const stop = async () => {
+    if (child.exitCode === null) child.kill('SIGTERM');
+    const { code, signal } = await exited;
+    if (code !== 0) throw new Error(`mvtrack ${argv[0]} ended with code ${code} signal ${signal}`);
+  };
+  return url.then((u) => ({ url: u, stop }), async (error) => { child.kill('SIGKILL'); throw error; });
+}
+
+// playwright-core's Chromium on Debian's binary; exits with SKIP when either is missing.
+export async function launchBrowser() {
+  let playwright;
+  try {
+    playwright = await import('playwright-core');
+  } catch {
+    console.log('SKIP: playwright-core is not installed (run npm ci in tests/e2e; scripts/setup.sh does)');
+    process.exit(SKIP);
+  }
+  if (!existsSync(CHROMIUM)) {
+    console.log(`SKIP: no Chromium at ${CHROMIUM} (apt-get install chromium; scripts/setup.sh does)`);
+    process.exit(SKIP);
+  }
+  return playwright.chromium.launch({ executablePath: CHROMIUM, headless: true,
+                                      args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage'] });
+}
+
+export async function getJson(url) {
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`${url}: ${response.status} ${await response.text()}`);
+  return response.json();
+}
