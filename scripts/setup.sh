@@ -15,7 +15,10 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev libtomlplusplus-dev
   libcpp-httplib-dev nlohmann-json3-dev
   python3-yaml snakemake
+  chromium  # end-to-end tests of the web apps (tests/e2e, driven by playwright-core)
 )
+# node and npm run the end-to-end tests; Debian's when none is installed already.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then PACKAGES+=(nodejs npm); fi
 
 if [[ "${MVTRACK_SKIP_APT:-0}" != "1" ]]; then
   missing=()
@@ -29,6 +32,11 @@ if [[ "${MVTRACK_SKIP_APT:-0}" != "1" ]]; then
     $SUDO apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
   fi
+fi
+
+# playwright-core for the end-to-end tests, pinned by tests/e2e/package-lock.json.
+if command -v npm >/dev/null && [[ ! -d tests/e2e/node_modules/playwright-core ]]; then
+  (cd tests/e2e && npm ci --no-audit --no-fund --loglevel=error) || echo "setup: npm ci failed; e2e tests will be skipped"
 fi
 
 BUILD_DIR="${MVTRACK_BUILD_DIR:-build}"
