@@ -150,9 +150,15 @@ TEST(CalibrateBadInput, NanPixelIsAClearError) {
         }
       },
       DataError);
-  // The reader already rejects NaN in a file, naming the line.
+  // The reader already rejects NaN in a file, naming the file, line and point.
   std::istringstream in("ceiling:\n  origin:\n    ul: [.nan, 3]\n");
-  EXPECT_THROW(ReadImageAnnotations(in, "bad.yaml"), ParseError);
+  try {
+    ReadImageAnnotations(in, "bad.yaml");
+    FAIL() << "expected ParseError";
+  } catch (const ParseError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("bad.yaml:3"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("ul"));
+  }
 }
 
 TEST(CalibrateBadInput, PointOutsideTheImageIsDroppedWithAWarning) {
@@ -168,9 +174,20 @@ TEST(CalibrateBadInput, PointOutsideTheImageIsDroppedWithAWarning) {
 }
 
 TEST(CalibrateBadInput, EmptyAnnotationsAreAClearError) {
-  EXPECT_THROW(CalibrateTrial(BuiltinTsdConfig().scene, ImageAnnotations{}, {}), DataError);
+  try {
+    CalibrateTrial(BuiltinTsdConfig().scene, ImageAnnotations{}, {});
+    FAIL() << "expected DataError";
+  } catch (const DataError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("hold no camera"));
+  }
   std::istringstream empty("");
-  EXPECT_THROW(ReadImageAnnotations(empty, "empty.yaml"), ParseError);
+  try {
+    ReadImageAnnotations(empty, "empty.yaml");
+    FAIL() << "expected ParseError";
+  } catch (const ParseError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("empty.yaml"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("empty file"));
+  }
 }
 
 TEST(CalibrateBadInput, NoUsableCameraIsAClearError) {
