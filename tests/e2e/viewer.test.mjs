@@ -1,6 +1,6 @@
 // End-to-end: look at a simulated, calibrated and tracked trial in headless Chromium.
 //   node viewer.test.mjs --mvtrack <binary> --source <repo root> --work <scratch dir>
-//                        [--screenshot <png>] [--trial <existing tracked trial> --frame <n>]
+//                        [--screenshot <png>] [--trial <existing tracked trial> --frame <n> --select <track>]
 // Simulates a short trial with rendered videos, calibrates it from the simulated clicks and
 // tracks it (the real commands), loads the viewer, scrubs to a frame with the timeline and
 // the arrow keys, and checks what the page drew: every object the truth puts in a camera's
@@ -19,7 +19,7 @@ const MAX_TRACK_TO_TRUTH_PX = 30;
 const MIN_MATCHED_FRACTION = 0.9;
 const MAX_COLOUR_DISTANCE = 60;  // sum of |ΔR|+|ΔG|+|ΔB| at a drawn track's centre dot
 
-const { mvtrack, source, work, screenshot, trial: givenTrial, frame: givenFrame } = args();
+const { mvtrack, source, work, screenshot, trial: givenTrial, frame: givenFrame, select } = args();
 assert.ok(mvtrack && source && work, 'usage: --mvtrack <binary> --source <repo> --work <dir>');
 let trial = givenTrial;
 if (!trial) {
@@ -119,7 +119,7 @@ try {
 
   if (screenshot) {
     await page.evaluate((f) => window.mvtrackViewer.setFrame(f), target);
-    await page.locator(`#tracks tr[data-id="${chosen.id}"]`).click();
+    await page.locator(`#tracks tr[data-id="${select ?? chosen.id}"]`).click();
     await page.waitForFunction(
       (f) => window.mvtrackViewer.drawn.frame === f && window.mvtrackViewer.views.every((v) => v.ready(f)), target);
     await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));

@@ -69,8 +69,8 @@ class Viewer {
   className(index) { return this.summary.classes[index]?.name ?? '?'; }
   track(id) { return id === null ? undefined : this.tracksById.get(id); }
   formatTime(frame) {
-    const s = frame / this.summary.fps;
-    return `${Math.floor(s / 60)}:${(s % 60).toFixed(1).padStart(4, '0')}`;
+    const tenths = Math.round((frame / this.summary.fps) * 10);  // rounded first: no "0:60.0"
+    return `${Math.floor(tenths / 600)}:${((tenths % 600) / 10).toFixed(1).padStart(4, '0')}`;
   }
 
   setFrame(frame) {
