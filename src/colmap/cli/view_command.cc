@@ -1,4 +1,4 @@
-// `mvtrack view <trial-dir> [--config rig.yaml] [--port 8090] [--host 127.0.0.1]`: serves the
+// `mvtrack view <trial-dir> [--config rig.yaml] [--port 0] [--host 127.0.0.1]`: serves the
 // trial viewer (ui/viewer_server.h) on loopback, prints its URL and serves until Ctrl-C.
 
 #include <iostream>
@@ -46,7 +46,7 @@ void SetupViewCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("view", "Look at a trial: videos, detections, 3D tracks and truth in the browser");
   cmd->add_option("trial-dir", options->trial_dir, "Trial folder (sSSStTT.* files)")->required();
   cmd->add_option("--config,-c", options->config_path, "Rig config YAML (default: built-in TSD)");
-  cmd->add_option("--port,-p", options->port, "Port (default: the config's viewer.server.port; 0 picks a free one)")
+  cmd->add_option("--port,-p", options->port, "Port (default: the config's viewer.server.port, 0: a free one)")
       ->check(CLI::Range(0, 65535));
   cmd->add_option("--host", options->host, "Address to bind (default 127.0.0.1: this machine only)");
   cmd->callback([options] { RunViewCommand(*options); });
