@@ -45,9 +45,10 @@ void RunAnnotateCommand(const AnnotateCommandOptions& cli) {
   server.Bind();
   std::cout << server.Url(kAnnotatePagePath) << std::endl;  // one line, flushed: tests wait for it
   server.Run();
-  const ImageAnnotations saved = session.CurrentAnnotations();
-  std::cerr << "annotate: stopped; " << saved.cameras.size() << " cameras annotated in "
-            << session.StateJson()["annotations_path"].get<std::string>() << "\n";
+  // Every change was written when it was made; there is nothing left to save here.
+  std::cerr << "annotate: stopped; " << session.CurrentAnnotations().cameras.size()
+            << " cameras with clicks (changes were saved to "
+            << session.StateJson()["annotations_path"].get<std::string>() << " as they were made)\n";
 }
 
 }  // namespace
