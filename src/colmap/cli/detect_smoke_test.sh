@@ -54,7 +54,8 @@ for _ in $(seq 1 3000); do
   partial_lines=0
   for p in "$W"/killed/*.yolodetections.yaml.partial; do
     # The checkpoint of a camera still running (a finished camera's goes right after its output appears).
-    [[ -e $p && ! -e ${p%.partial} ]] && partial_lines=$(wc -l <"$p")
+    # It can vanish between the test and the read (the camera finishing): count it as empty.
+    if [[ -e $p && ! -e ${p%.partial} ]]; then partial_lines=$(wc -l <"$p" 2>/dev/null || echo 0); fi
   done
   if ((done_files >= 1 && partial_lines >= 20)); then
     kill -9 "$pid"
