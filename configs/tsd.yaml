@@ -82,3 +82,4 @@ simulation: {}
 evaluation: {}
 plotting: {}
 viewer: {}
+annotate: {}

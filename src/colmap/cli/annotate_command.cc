@@ -21,14 +21,21 @@ struct AnnotateCommandOptions {
   std::string trial_dir;
   std::string from_dir;
   std::string config_path;
-  WebServerOptions server;
+  std::optional<int> port;
+  std::optional<std::string> host;
 };
 
 void RunAnnotateCommand(const AnnotateCommandOptions& cli) {
   RigConfig config = LoadRigConfigOrDefault(
       cli.config_path.empty() ? std::nullopt : std::optional<std::filesystem::path>(cli.config_path));
+  AnnotateOptions annotate;
+  config.ReadSection("annotate", &annotate);
+  if (cli.port) annotate.server.port = *cli.port;
+  if (cli.host) annotate.server.host = *cli.host;
+  annotate.Check();
   AnnotateSessionOptions options;
   config.ReadSection("calibration", &options.calibration);
+  options.transfer = annotate.transfer;
   TrialFiles trial = DiscoverTrial(cli.trial_dir);
   std::optional<TrialFiles> from;
   if (!cli.from_dir.empty()) from = DiscoverTrial(cli.from_dir);
@@ -40,7 +47,7 @@ void RunAnnotateCommand(const AnnotateCommandOptions& cli) {
         std::cerr << "from " << cli.from_dir << ": " << camera["name"].get<std::string>() << ": "
                   << camera["transfer"]["detail"].get<std::string>() << "\n";
   }
-  WebServer server(cli.server);
+  WebServer server(annotate.server);
   AddAnnotateRoutes(server, session);
   server.Bind();
   std::cout << server.Url(kAnnotatePagePath) << std::endl;  // one line, flushed: tests wait for it
@@ -60,8 +67,8 @@ void SetupAnnotateCommand(CLI::App& app) {
   cmd->add_option("--from", options->from_dir, "Start from this other trial's annotations (cameras that did not move)")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--config,-c", options->config_path, "Rig config YAML (default: built-in TSD)");
-  cmd->add_option("--port", options->server.port, "Port (0: a free one)")->check(CLI::Range(0, 65535));
-  cmd->add_option("--host", options->server.host, "Address to listen on (default: loopback only)");
+  cmd->add_option("--port", options->port, "Port (default: the config's annotate.server.port, 0: a free one)")->check(CLI::Range(0, 65535));
+  cmd->add_option("--host", options->host, "Address to listen on (default: loopback only)");
   cmd->callback([options] { RunAnnotateCommand(*options); });
 }
 

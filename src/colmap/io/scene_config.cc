@@ -179,7 +179,7 @@ void SceneConfig::Check() const {
 
 const std::vector<std::string>& RigConfig::SectionNames() {
   static const std::vector<std::string> kNames = {"calibration", "detection", "tracking", "simulation",
-                                                  "evaluation", "plotting", "viewer"};
+                                                  "evaluation", "plotting", "viewer", "annotate"};
   return kNames;
 }
 

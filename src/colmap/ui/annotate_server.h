@@ -15,6 +15,23 @@ namespace mvtrack {
 
 inline constexpr const char* kAnnotatePagePath = "/annotate/";
 
+// Rig config section `annotate:`: the `--from` registration and the server. The solve and the
+// background images use the `calibration:` section, as `mvtrack calibrate` does.
+struct AnnotateOptions {
+  ImageTransferOptions transfer;
+  WebServerOptions server;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v("transfer", transfer);
+    v("server", server);
+  }
+  void Check() const {
+    transfer.Check();
+    server.Check();
+  }
+};
+
 // Registers the pages and routes; `session` must outlive `server`.
 void AddAnnotateRoutes(WebServer& server, AnnotateSession& session);
 
