@@ -14,27 +14,8 @@ namespace mvtrack {
 
 namespace {
 
-template <typename T>
-std::optional<T> SummaryValue(const RunTrialReport& report, const std::string& stage, const std::string& key) {
-  const StageOutcome* s = report.Find(stage);
-  if (!s) return std::nullopt;
-  const auto it = s->summary.find(key);
-  if (it == s->summary.end()) return std::nullopt;
-  try {
-    if constexpr (std::is_same_v<T, int>) return std::stoi(it->second);
-    else return std::stod(it->second);
-  } catch (const std::exception&) {
-    return std::nullopt;  // a summary from another version: leave the cell empty
-  }
-}
-
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
+// A number of a stage summary; empty when absent or unparsable (a summary from another
+// version of mvtrack: leave the cell empty rather than fail the whole table).
 template <typename T>
 std::optional<T> Number(const StageSummary& summary, const std::string& key) {
   const auto it = summary.find(key);
@@ -45,6 +26,20 @@ std::optional<T> Number(const StageSummary& summary, const std::string& key) {
   } catch (const std::exception&) {
     return std::nullopt;
   }
+}
+
+template <typename T>
+std::optional<T> SummaryValue(const RunTrialReport& report, const std::string& stage, const std::string& key) {
+  const StageOutcome* s = report.Find(stage);
+  if (!s) return std::nullopt;
+  return Number<T>(s->summary, key);
+}
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
 }
 
 // The first output the folder's inputs call for that is missing; empty when complete.
