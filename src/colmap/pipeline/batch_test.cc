@@ -13,8 +13,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// One folder per test: ctest runs the tests of this file as parallel processes.
 fs::path MakeDataset() {
-  const fs::path root = fs::temp_directory_path() / "mvtrack_batch_test";
+  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path root =
+      fs::temp_directory_path() / fmt::format("mvtrack_batch_test_{}_{}", test->test_suite_name(), test->name());
   fs::remove_all(root);
   for (const auto& [session, trial] : std::vector<std::pair<int, int>>{{1, 1}, {1, 2}, {2, 1}, {3, 4}}) {
     const fs::path dir = root / fmt::format("s{:03d}", session) / fmt::format("t{:02d}", trial);
