@@ -154,18 +154,30 @@ void ImmPredict(const MotionModels& models, ImmState* state) {
   }
   for (int j = 0; j < n; ++j) {
     models.models[j].Predict(mixed[j], &state->models[j]);
-    state->last_predicted[j] = state->models[j];
   }
   state->probability = c;
 }
 
-PredictionRecord MakePredictionRecord(const MotionModels& models, const ImmState& state) {
-  const int j = (state.num_models > 1 && state.probability(1) > state.probability(0)) ? 1 : 0;
-  PredictionRecord r;
-  r.start = state.last_start[j];
-  r.predicted = state.last_predicted[j];
-  r.cross = models.models[j].Transition(r.start.cov);
-  return r;
+int MostProbableModel(const ImmState& state) {
+  return (state.num_models > 1 && state.probability(1) > state.probability(0)) ? 1 : 0;
+}
+
+PackedGaussian6 PackedGaussian6::Pack(const Gaussian6& g) {
+  PackedGaussian6 p;
+  for (int i = 0; i < 6; ++i) p.mean[i] = g.mean(i);
+  int n = 0;
+  for (int c = 0; c < 6; ++c)
+    for (int r = c; r < 6; ++r) p.cov_lower[n++] = g.cov(r, c);
+  return p;
+}
+
+Gaussian6 PackedGaussian6::Unpack() const {
+  Gaussian6 g;
+  for (int i = 0; i < 6; ++i) g.mean(i) = mean[i];
+  int n = 0;
+  for (int c = 0; c < 6; ++c)
+    for (int r = c; r < 6; ++r) g.cov(r, c) = g.cov(c, r) = cov_lower[n++];
+  return g;
 }
 
 }  // namespace mvtrack

@@ -5,7 +5,8 @@
 // and m/s. The paper's position-only random walk is the one-model case (paper_mode).
 //
 // Each frame: ImmPredict() (mixing + prediction), any number of ImmPixelUpdate() calls with
-// single-pixel measurements (ekf_update.h), then MakePredictionRecord() for the smoother.
+// single-pixel measurements (ekf_update.h), then MostProbableModel() and that model's
+// last_start for the smoother (rts_smoother.h).
 
 #include <array>
 
@@ -21,6 +22,18 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 struct Gaussian6 {
   Vector6d mean = Vector6d::Zero();
   Matrix6d cov = Matrix6d::Identity();
+};
+
+// A Gaussian6 stored in 27 numbers instead of 42 (the covariance's lower triangle, column by
+// column): a track keeps two per frame for the smoother, and at 1M detections per trial the
+// memory traffic of the full matrices cost more than the filter arithmetic.
+struct PackedGaussian6 {
+  std::array<double, 6> mean{};
+  std::array<double, 21> cov_lower{};
+
+  static PackedGaussian6 Pack(const Gaussian6& g);
+  // Exact inverse of Pack for a symmetric covariance.
+  Gaussian6 Unpack() const;
 };
 
 // The position part of a state: what projection, association and initiation look at.
@@ -62,10 +75,9 @@ struct ImmState {
   std::array<Gaussian6, kMaxModels> models;
   Eigen::Vector2d probability = Eigen::Vector2d(1.0, 0.0);  // model probabilities, sum 1
   int num_models = 2;
-  // Left by the last ImmPredict, for the smoother: each model's mixed starting state (at k)
-  // and its prediction (for k+1), before any measurement of k+1.
+  // Left by the last ImmPredict, for the smoother: each model's mixed starting state at k
+  // (its prediction for k+1 is MotionModel::Predict of it).
   std::array<Gaussian6, kMaxModels> last_start;
-  std::array<Gaussian6, kMaxModels> last_predicted;
 
   // Moment-matched mixture of the models.
   Gaussian6 Combined() const;
@@ -77,20 +89,12 @@ struct ImmState {
 ImmState MakeInitialState(const MotionModels& models, const TrackerOptions& options,
                           const Eigen::Vector3d& position_in_world, const Eigen::Matrix3d& position_cov);
 
-// What the RTS smoother needs about one prediction k → k+1, conditioned on the model that
-// is most probable at k+1 after its measurements ("most-likely-model" IMM smoothing: the
-// resting model then smooths position only, the moving one position and velocity).
-struct PredictionRecord {
-  Gaussian6 start;                    // the model's (mixed) state at k
-  Gaussian6 predicted;                // its prediction for k+1
-  Matrix6d cross = Matrix6d::Zero();  // Cov(x_{k+1}, x_k) under that model: F P_start
-};
-
 // Mixing + prediction by one frame.
 void ImmPredict(const MotionModels& models, ImmState* state);
 
-// The record of the last ImmPredict for the model now most probable (call after the frame's
-// updates).
-PredictionRecord MakePredictionRecord(const MotionModels& models, const ImmState& state);
+// The model now most probable (call after the frame's updates). The RTS smoother runs
+// through it from the previous frame ("most-likely-model" IMM smoothing: the resting model
+// then smooths position only, the moving one position and velocity).
+int MostProbableModel(const ImmState& state);
 
 }  // namespace mvtrack

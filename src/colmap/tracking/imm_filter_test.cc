@@ -53,6 +53,7 @@ TEST(MotionModels, BlockPredictEqualsTheMatrixProducts) {
 
 struct RunOutput {
   std::vector<FilterStep> steps;
+  std::vector<Gaussian3> filtered;
   std::vector<double> move_probability;
 };
 
@@ -74,17 +75,21 @@ RunOutput FilterTrajectory(const TrackerOptions& options, const std::vector<Eige
       const Eigen::Vector2d px = *cam.ProjectWorld(truth[f]) + sigma * Eigen::Vector2d(noise(rng), noise(rng));
       if (ImmPixelUpdate(cam, px, sigma, &state)) ++step.num_cameras;
     }
-    step.estimate = state.Combined();
-    if (f > 0) step.prediction = MakePredictionRecord(models, state);
+    step.filtered = PackedGaussian6::Pack(state.Combined());
+    if (f > 0) {
+      step.model = MostProbableModel(state);
+      step.start = PackedGaussian6::Pack(state.last_start[step.model]);
+    }
     out.steps.push_back(step);
+    out.filtered.push_back(state.CombinedPosition());
     out.move_probability.push_back(state.probability(kMoveModel));
   }
   return out;
 }
 
-double RmsError(const std::vector<FilterStep>& steps, const std::vector<Eigen::Vector3d>& truth, int from, int to) {
+double RmsError(const std::vector<Gaussian3>& estimates, const std::vector<Eigen::Vector3d>& truth, int from, int to) {
   double sum = 0;
-  for (int f = from; f < to; ++f) sum += (steps[f].estimate.mean.head<3>() - truth[f]).squaredNorm();
+  for (int f = from; f < to; ++f) sum += (estimates[f].mean - truth[f]).squaredNorm();
   return std::sqrt(sum / (to - from));
 }
 
@@ -97,8 +102,8 @@ TEST(Imm, RestMoveRestSwitchesModelsAndRtsReducesError) {
   EXPECT_GT(imm.move_probability[115], 0.9);
   EXPECT_LT(imm.move_probability[210], 0.1);
 
-  const double rest_filtered = RmsError(imm.steps, truth, 30, 85);
-  const double move_filtered = RmsError(imm.steps, truth, 95, 126);
+  const double rest_filtered = RmsError(imm.filtered, truth, 30, 85);
+  const double move_filtered = RmsError(imm.filtered, truth, 95, 126);
   EXPECT_LT(rest_filtered, 0.004);
   EXPECT_LT(move_filtered, 0.03);
 
@@ -106,22 +111,24 @@ TEST(Imm, RestMoveRestSwitchesModelsAndRtsReducesError) {
   TrackerOptions paper;
   paper.paper_mode = true;
   RunOutput rw = FilterTrajectory(paper, truth);
-  EXPECT_GT(RmsError(rw.steps, truth, 30, 85), rest_filtered);
+  EXPECT_GT(RmsError(rw.filtered, truth, 30, 85), rest_filtered);
 
-  std::vector<FilterStep> smoothed = imm.steps;
-  RtsSmooth(&smoothed);
+  std::vector<Gaussian3> smoothed(imm.steps.size());
+  RtsSmooth(MakeMotionModels(options, 1.0 / 30.0), imm.steps, [&](size_t k, const Gaussian6& g) {
+    smoothed[k].mean = g.mean.head<3>();
+    smoothed[k].cov = g.cov.topLeftCorner<3, 3>();
+  });
   const double rest_smoothed = RmsError(smoothed, truth, 30, 85);
   const double move_smoothed = RmsError(smoothed, truth, 95, 126);
   EXPECT_LT(rest_smoothed, rest_filtered);
   // Far from the start of the motion the smoother gains most (the resting model's random walk
   // spreads the first millimetres of motion back over a few dozen frames).
-  EXPECT_LT(RmsError(smoothed, truth, 20, 50), 0.7 * RmsError(imm.steps, truth, 20, 50));
+  EXPECT_LT(RmsError(smoothed, truth, 20, 50), 0.7 * RmsError(imm.filtered, truth, 20, 50));
   EXPECT_LT(move_smoothed, move_filtered);
   // Smoothing never increases the covariance (away from the model switches, where the
   // smoother runs through the other model than the filter's mixture).
   for (int f : {40, 60, 80, 160, 180, 200})
-    EXPECT_LE((smoothed[f].estimate.cov.topLeftCorner<3, 3>().trace()),
-              (imm.steps[f].estimate.cov.topLeftCorner<3, 3>().trace() * (1 + 1e-9)));
+    EXPECT_LE(smoothed[f].cov.trace(), imm.filtered[f].cov.trace() * (1 + 1e-9));
 }
 
 TEST(Imm, CombinedIsTheMixtureMoment) {
@@ -139,6 +146,22 @@ TEST(Imm, CombinedIsTheMixtureMoment) {
   EXPECT_EQ(p.mean, g.mean.head<3>());
   const Eigen::Matrix3d position_cov = g.cov.topLeftCorner<3, 3>();
   EXPECT_EQ(p.cov, position_cov);
+}
+
+TEST(Imm, PackedGaussianRoundTripsExactly) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Gaussian6 g;
+  Matrix6d a;
+  for (int i = 0; i < 36; ++i) a(i) = n(rng);
+  g.cov = a * a.transpose();
+  for (int i = 0; i < 6; ++i) g.mean(i) = n(rng);
+  const Gaussian6 back = PackedGaussian6::Pack(g).Unpack();
+  EXPECT_EQ(back.mean, g.mean);
+  EXPECT_EQ(back.cov, g.cov);
+  // The pack keeps the lower triangle: its (5, 0) entry is the last of the first column.
+  EXPECT_EQ(PackedGaussian6::Pack(g).cov_lower[5], g.cov(5, 0));
+  EXPECT_EQ(PackedGaussian6::Pack(g).cov_lower[20], g.cov(5, 5));
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "colmap/util/error.h"
+
 namespace mvtrack {
 namespace {
 
@@ -44,20 +46,23 @@ bool SolveSpd6(const Matrix6d& a, const Matrix6d& b, Matrix6d* x) {
 // model, the mixed state of the chosen model for the IMM), x_p, P_p the prediction for k+1
 // and C = Cov(x_{k+1}, x_k) = F P_0, the smoother gain is G = Cᵀ P_p⁻¹ = P_0 Fᵀ P_p⁻¹; then
 //   x_s(k) = x_0 + G (x_s(k+1) − x_p),  P_s(k) = P_0 + G (P_s(k+1) − P_p) Gᵀ.
-void RtsSmooth(std::vector<FilterStep>* steps) {
-  std::vector<FilterStep>& s = *steps;
+void RtsStepBack(const MotionModels& models, const FilterStep& step, const FilterStep& next, Gaussian6* smoothed) {
+  MVTRACK_CHECK(next.model >= 0 && next.model < models.num_models);
+  const MotionModel& model = models.models[next.model];
+  const Gaussian6 start = next.start.Unpack();
+  Gaussian6 predicted;
+  model.Predict(start, &predicted);
+  const Matrix6d cross = model.Transition(start.cov);
   Matrix6d gain_t;
-  for (int k = static_cast<int>(s.size()) - 2; k >= 0; --k) {
-    const PredictionRecord& next = s[k + 1].prediction;
-    if (!SolveSpd6(next.predicted.cov, next.cross, &gain_t) || !gain_t.allFinite()) continue;
-    const Matrix6d gain = gain_t.transpose();
-    Gaussian6& cur = s[k].estimate;
-    const Gaussian6& smoothed_next = s[k + 1].estimate;
-    cur.mean = next.start.mean + gain * (smoothed_next.mean - next.predicted.mean);
-    const Matrix6d delta = smoothed_next.cov - next.predicted.cov;
-    cur.cov = next.start.cov + gain * delta * gain_t;
-    cur.cov = 0.5 * (cur.cov + cur.cov.transpose());
+  if (!SolveSpd6(predicted.cov, cross, &gain_t) || !gain_t.allFinite()) {
+    *smoothed = step.filtered.Unpack();
+    return;
   }
+  const Matrix6d gain = gain_t.transpose();
+  smoothed->mean = start.mean + gain * (smoothed->mean - predicted.mean);
+  const Matrix6d delta = smoothed->cov - predicted.cov;
+  smoothed->cov = start.cov + gain * delta * gain_t;
+  smoothed->cov = 0.5 * (smoothed->cov + smoothed->cov.transpose());
 }
 
 }  // namespace mvtrack

@@ -6,6 +6,7 @@
 #include "colmap/tracking/ekf_update.h"
 #include "colmap/tracking/initiation.h"
 #include "colmap/tracking/rts_smoother.h"
+#include "colmap/util/chunked_vector.h"
 #include "colmap/util/error.h"
 #include "colmap/util/logging.h"
 #include "colmap/util/timer.h"
@@ -20,7 +21,7 @@ struct Track {
   int last_measurement_frame = 0;
   int num_measurements = 0;  // frames with at least one update
   ImmState state;
-  std::vector<FilterStep> steps;
+  ChunkedVector<FilterStep> steps;  // one per frame since birth
 };
 
 class Tracker {
@@ -230,8 +231,11 @@ void Tracker::ProcessFrame(int frame, const std::vector<FrameObservation>& obs) 
   for (size_t o = 0; o < obs.size(); ++o) report_.detections_used += used[o];
   for (Track& t : alive_) {
     FilterStep& step = t.steps.back();
-    step.estimate = t.state.Combined();
-    if (t.birth_frame < frame) step.prediction = MakePredictionRecord(models_, t.state);
+    step.filtered = PackedGaussian6::Pack(t.state.Combined());
+    if (t.birth_frame < frame) {
+      step.model = MostProbableModel(t.state);
+      step.start = PackedGaussian6::Pack(t.state.last_start[step.model]);
+    }
     if (step.num_cameras > 0) {
       t.last_measurement_frame = frame;
       ++t.num_measurements;
@@ -239,7 +243,7 @@ void Tracker::ProcessFrame(int frame, const std::vector<FrameObservation>& obs) 
   }
   Initiate(frame, obs, used);
   for (Track& t : alive_)
-    if (t.birth_frame == frame) t.steps.back().estimate = t.state.Combined();
+    if (t.birth_frame == frame) t.steps.back().filtered = PackedGaussian6::Pack(t.state.Combined());
   DeleteYoungDuplicates(frame);
   EndLostTracks(frame);
 }
@@ -264,19 +268,23 @@ TrackerResult Tracker::TakeResult() {
   TrackerResult result;
   Timer smoothing;
   for (Track& t : finished_) {
-    if (options_.smooth && !options_.paper_mode) RtsSmooth(&t.steps);
     Tracklet out;
     out.id = static_cast<int>(result.tracklets.size());
     out.class_name = classes_[t.class_index].name;
-    out.points.reserve(t.steps.size());
-    for (const FilterStep& s : t.steps) {
-      TrajectoryPoint p;
-      p.frame = s.frame;
-      p.position_in_world = s.estimate.mean.head<3>();
-      p.covariance_m2 = s.estimate.cov.topLeftCorner<3, 3>();
-      p.num_cameras = s.num_cameras;
-      out.points.push_back(p);
+    out.points.resize(t.steps.size());
+    const auto emit = [&](size_t k, const Gaussian6& g) {
+      TrajectoryPoint& p = out.points[k];
+      p.frame = t.steps[k].frame;
+      p.position_in_world = g.mean.head<3>();
+      p.covariance_m2 = g.cov.topLeftCorner<3, 3>();
+      p.num_cameras = t.steps[k].num_cameras;
+    };
+    if (options_.smooth && !options_.paper_mode) {
+      RtsSmooth(models_, t.steps, emit);
+    } else {
+      for (size_t k = 0; k < t.steps.size(); ++k) emit(k, t.steps[k].filtered.Unpack());
     }
+    t.steps.clear();
     ++report_.tracklets_per_class[out.class_name];
     result.tracklets.push_back(std::move(out));
   }
