@@ -21,6 +21,13 @@ std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussia
 void AssociateGlobal(const Camera& camera, const std::vector<Gaussian3>& tracks,
                      const std::vector<PixelDetection>& detections, double gate_chi2, AssociationScratch* scratch,
                      std::vector<int>* match) {
+  std::vector<LinearisedTrack> linearised(tracks.size());
+  for (size_t t = 0; t < tracks.size(); ++t) linearised[t].visible = LinearisePixel(camera, tracks[t], &linearised[t].pixel);
+  AssociateGlobal(linearised, detections, gate_chi2, scratch, match);
+}
+
+void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, const std::vector<PixelDetection>& detections,
+                     double gate_chi2, AssociationScratch* scratch, std::vector<int>* match) {
   const int nt = static_cast<int>(tracks.size());
   const int nd = static_cast<int>(detections.size());
   std::vector<int>& result = *match;
@@ -38,8 +45,8 @@ void AssociateGlobal(const Camera& camera, const std::vector<Gaussian3>& tracks,
   bool disjoint = true;
   bool any = false;
   for (int t = 0; t < nt; ++t) {
-    PixelInnovation lin;
-    if (!LinearisePixel(camera, tracks[t], &lin)) continue;
+    if (!tracks[t].visible) continue;
+    const PixelInnovation& lin = tracks[t].pixel;
     int candidates = 0;
     for (int d = 0; d < nd; ++d) {
       double d2 = 0.0, log_det = 0.0;

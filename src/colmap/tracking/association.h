@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "colmap/camera/camera.h"
+#include "colmap/tracking/ekf_update.h"
 #include "colmap/tracking/imm_filter.h"
 
 namespace mvtrack {
@@ -34,6 +35,17 @@ struct AssociationScratch {
 void AssociateGlobal(const Camera& camera, const std::vector<Gaussian3>& tracks,
                      const std::vector<PixelDetection>& detections, double gate_chi2, AssociationScratch* scratch,
                      std::vector<int>* match);
+
+// A track as one camera sees it: its position part linearised in that camera (LinearisePixel),
+// or not visible there. The tracker keeps these for the update of the matched tracks.
+struct LinearisedTrack {
+  bool visible = false;
+  PixelInnovation pixel;
+};
+
+// Same on tracks already linearised in the camera.
+void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, const std::vector<PixelDetection>& detections,
+                     double gate_chi2, AssociationScratch* scratch, std::vector<int>* match);
 
 // The paper's rule: each detection goes to the track whose position is nearest to its ray
 // (in front of the camera), when nearer than max_distance_m. Several detections may go to

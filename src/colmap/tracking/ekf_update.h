@@ -18,6 +18,7 @@ struct PixelInnovation {
   Eigen::Vector2d predicted_px = Eigen::Vector2d::Zero();
   Eigen::Matrix<double, 2, 3> jacobian = Eigen::Matrix<double, 2, 3>::Zero();  // d(pixel)/d(position)
   Eigen::Matrix2d hph = Eigen::Matrix2d::Zero();  // H P Hᵀ, without the measurement noise
+  Eigen::Vector3d linearised_at = Eigen::Vector3d::Zero();  // the position, in the world
 };
 
 // Linearises the projection at the state's position. False when the camera cannot see it
@@ -35,8 +36,19 @@ void PixelMahalanobis(const PixelInnovation& innovation, const Eigen::Vector2d& 
 // state.
 double EkfPixelUpdate(const Camera& camera, const Eigen::Vector2d& pixel, double sigma_px, Gaussian6* state);
 
+// The same update with a linearisation made at a nearby position (the IMM mixture's, shared
+// by association and both models: one projection per track and camera instead of three).
+// The state's predicted pixel is taken to first order, h(x) ≈ predicted_px + J (x −
+// linearised_at): exact at the linearisation point, and for the few millimetres the IMM's
+// models differ by, second-order errors are far below a pixel noise.
+double EkfPixelUpdate(const PixelInnovation& linearised, const Eigen::Vector2d& pixel, double sigma_px,
+                      Gaussian6* state);
+
 // IMM update: every model is updated, model probabilities re-weighted by their likelihoods.
 // Returns false (state untouched) when no model is visible in the camera.
 bool ImmPixelUpdate(const Camera& camera, const Eigen::Vector2d& pixel, double sigma_px, ImmState* state);
+// Same with one linearisation for all models (see EkfPixelUpdate above).
+void ImmPixelUpdate(const PixelInnovation& linearised, const Eigen::Vector2d& pixel, double sigma_px,
+                    ImmState* state);
 
 }  // namespace mvtrack

@@ -126,5 +126,51 @@ TEST(EkfPixelUpdate, BehindTheCameraLeavesTheStateUntouched) {
   EXPECT_FALSE(ImmPixelUpdate(cam, Eigen::Vector2d(640, 360), 1.0, &s));
 }
 
+TEST(EkfPixelUpdate, SharedLinearisationEqualsTheCamerasAtItsPointAndNearlyNearby) {
+  const Camera cam = testing::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
+  Gaussian6 g;
+  g.mean.head<3>() = Eigen::Vector3d(0.8, -0.8, 0.75);
+  g.cov = 1e-4 * Matrix6d::Identity();
+  const Eigen::Vector2d pixel = *cam.ProjectWorld(Eigen::Vector3d(0.81, -0.795, 0.752));
+  PixelInnovation lin;
+  ASSERT_TRUE(LinearisePixel(cam, g, &lin));
+  EXPECT_EQ(lin.linearised_at, g.mean.head<3>());
+  Gaussian6 a = g, b = g;
+  EXPECT_DOUBLE_EQ(EkfPixelUpdate(cam, pixel, 0.5, &a), EkfPixelUpdate(lin, pixel, 0.5, &b));
+  EXPECT_LT((a.mean - b.mean).norm(), 1e-15);
+  EXPECT_LT((a.cov - b.cov).norm(), 1e-18);
+  // A model 5 mm away from the linearisation point (the IMM's models differ by about that
+  // while an object starts moving): the first-order pixel is off by far less than the noise.
+  Gaussian6 c = g, d = g;
+  c.mean.head<3>() += Eigen::Vector3d(0.003, -0.004, 0.0);
+  d.mean = c.mean;
+  EkfPixelUpdate(cam, pixel, 0.5, &c);
+  EkfPixelUpdate(lin, pixel, 0.5, &d);
+  EXPECT_LT((c.mean.head<3>() - d.mean.head<3>()).norm(), 2e-5);
+}
+
+TEST(ImmPixelUpdate, SharedLinearisationReweightsModelsLikeTheCameraUpdate) {
+  const Camera cam = testing::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
+  ImmState s;
+  s.models[0].mean.head<3>() = Eigen::Vector3d(0.8, -0.8, 0.75);
+  s.models[1].mean.head<3>() = Eigen::Vector3d(0.8, -0.798, 0.75);
+  s.models[0].cov = 1e-6 * Matrix6d::Identity();
+  s.models[1].cov = 1e-4 * Matrix6d::Identity();
+  s.probability << 0.9, 0.1;
+  // The measurement fits the moving model (1 cm across the view): its probability must rise
+  // either way.
+  const Eigen::Vector2d pixel = *cam.ProjectWorld(Eigen::Vector3d(0.8, -0.79, 0.75));
+  ImmState exact = s, shared = s;
+  ASSERT_TRUE(ImmPixelUpdate(cam, pixel, 0.5, &exact));
+  PixelInnovation lin;
+  ASSERT_TRUE(LinearisePixel(cam, s.CombinedPosition(), &lin));
+  ImmPixelUpdate(lin, pixel, 0.5, &shared);
+  EXPECT_GT(exact.probability(1), 0.5);
+  EXPECT_NEAR(shared.probability(1), exact.probability(1), 1e-3);
+  EXPECT_NEAR(shared.probability.sum(), 1.0, 1e-12);
+  for (int j = 0; j < 2; ++j)
+    EXPECT_LT((shared.models[j].mean.head<3>() - exact.models[j].mean.head<3>()).norm(), 2e-5) << j;
+}
+
 }  // namespace
 }  // namespace mvtrack

@@ -24,6 +24,11 @@ Matrix6d MotionModel::Transition(const Matrix6d& m) const {
   return out;
 }
 
+bool MotionModel::HoldsVelocityAtZero() const {
+  return blocks(1, 0) == 0.0 && blocks(1, 1) == 0.0 && process_noise.topRightCorner<3, 3>().isZero(0.0) &&
+         process_noise.bottomLeftCorner<3, 3>().isZero(0.0);
+}
+
 void MotionModel::Predict(const Gaussian6& from, Gaussian6* to) const {
   const double a = blocks(0, 0), b = blocks(0, 1), c = blocks(1, 0), d = blocks(1, 1);
   const auto p11 = from.cov.topLeftCorner<3, 3>();

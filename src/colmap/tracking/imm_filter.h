@@ -58,6 +58,9 @@ struct MotionModel {
   void Predict(const Gaussian6& from, Gaussian6* to) const;
   // F m, on the blocks.
   Matrix6d Transition(const Matrix6d& m) const;
+  // True when F sets velocity to zero (bottom blocks 0) and Q does not couple position and
+  // velocity: the prediction's covariance is then block-diagonal (the smoother uses this).
+  bool HoldsVelocityAtZero() const;
 };
 
 // The model set for one frame interval dt_s.

@@ -7,36 +7,70 @@
 namespace mvtrack {
 namespace {
 
-// Solves a X = b for symmetric positive definite `a` by Cholesky, written out for 6x6: Eigen's
+// Solves a X = b for symmetric positive definite `a` by Cholesky, written out: Eigen's
 // fixed-size LDLT/LLT solve with a matrix right-hand side goes through its general blocked
 // kernels, which cost more than the rest of the smoother. False when `a` is not positive
 // definite (X untouched).
-bool SolveSpd6(const Matrix6d& a, const Matrix6d& b, Matrix6d* x) {
-  Matrix6d l = Matrix6d::Zero();
-  for (int j = 0; j < 6; ++j) {
+template <int N, int M>
+bool SolveSpd(const Eigen::Matrix<double, N, N>& a, const Eigen::Matrix<double, N, M>& b,
+              Eigen::Matrix<double, N, M>* x) {
+  Eigen::Matrix<double, N, N> l = Eigen::Matrix<double, N, N>::Zero();
+  for (int j = 0; j < N; ++j) {
     double d = a(j, j);
     for (int k = 0; k < j; ++k) d -= l(j, k) * l(j, k);
     if (!(d > 0.0)) return false;
     l(j, j) = std::sqrt(d);
-    for (int i = j + 1; i < 6; ++i) {
+    for (int i = j + 1; i < N; ++i) {
       double v = a(i, j);
       for (int k = 0; k < j; ++k) v -= l(i, k) * l(j, k);
       l(i, j) = v / l(j, j);
     }
   }
-  for (int c = 0; c < 6; ++c) {
-    double y[6];
-    for (int i = 0; i < 6; ++i) {
+  for (int c = 0; c < M; ++c) {
+    double y[N];
+    for (int i = 0; i < N; ++i) {
       double v = b(i, c);
       for (int k = 0; k < i; ++k) v -= l(i, k) * y[k];
       y[i] = v / l(i, i);
     }
-    for (int i = 5; i >= 0; --i) {
+    for (int i = N - 1; i >= 0; --i) {
       double v = y[i];
-      for (int k = i + 1; k < 6; ++k) v -= l(k, i) * (*x)(k, c);
+      for (int k = i + 1; k < N; ++k) v -= l(k, i) * (*x)(k, c);
       (*x)(i, c) = v / l(i, i);
     }
   }
+  return true;
+}
+
+// The step through a model that holds velocity at zero (the resting model): F = [a I, b I;
+// 0, 0] with Q block-diagonal makes P_p block-diagonal and the bottom rows of C zero, so the
+// gain has only three non-zero columns, G = [C_topᵀ P_p,11⁻¹, 0], and only the position
+// blocks of the smoothed-minus-predicted differences enter: a third of the general step's
+// work for the model objects spend most of a trial in.
+bool StepBackVelocityReset(const MotionModel& model, const Gaussian6& start, const Gaussian6& predicted,
+                           Gaussian6* smoothed) {
+  const Eigen::Matrix<double, 3, 6> cross_top = model.Transition(start.cov).topRows<3>();
+  Eigen::Matrix<double, 3, 6> gain_t;
+  const Eigen::Matrix3d predicted_pos_cov = predicted.cov.topLeftCorner<3, 3>();
+  if (!SolveSpd<3, 6>(predicted_pos_cov, cross_top, &gain_t) || !gain_t.allFinite()) return false;
+  const Eigen::Matrix<double, 6, 3> gain = gain_t.transpose();
+  smoothed->mean = start.mean + gain * (smoothed->mean.head<3>() - predicted.mean.head<3>());
+  const Eigen::Matrix3d delta = smoothed->cov.topLeftCorner<3, 3>() - predicted_pos_cov;
+  const Matrix6d cov = start.cov + gain * delta * gain_t;
+  smoothed->cov = 0.5 * (cov + cov.transpose());
+  return true;
+}
+
+bool StepBackGeneral(const MotionModel& model, const Gaussian6& start, const Gaussian6& predicted,
+                     Gaussian6* smoothed) {
+  const Matrix6d cross = model.Transition(start.cov);
+  Matrix6d gain_t;
+  if (!SolveSpd<6, 6>(predicted.cov, cross, &gain_t) || !gain_t.allFinite()) return false;
+  const Matrix6d gain = gain_t.transpose();
+  smoothed->mean = start.mean + gain * (smoothed->mean - predicted.mean);
+  const Matrix6d delta = smoothed->cov - predicted.cov;
+  const Matrix6d cov = start.cov + gain * delta * gain_t;
+  smoothed->cov = 0.5 * (cov + cov.transpose());
   return true;
 }
 
@@ -52,17 +86,9 @@ void RtsStepBack(const MotionModels& models, const FilterStep& step, const Filte
   const Gaussian6 start = next.start.Unpack();
   Gaussian6 predicted;
   model.Predict(start, &predicted);
-  const Matrix6d cross = model.Transition(start.cov);
-  Matrix6d gain_t;
-  if (!SolveSpd6(predicted.cov, cross, &gain_t) || !gain_t.allFinite()) {
-    *smoothed = step.filtered.Unpack();
-    return;
-  }
-  const Matrix6d gain = gain_t.transpose();
-  smoothed->mean = start.mean + gain * (smoothed->mean - predicted.mean);
-  const Matrix6d delta = smoothed->cov - predicted.cov;
-  smoothed->cov = start.cov + gain * delta * gain_t;
-  smoothed->cov = 0.5 * (smoothed->cov + smoothed->cov.transpose());
+  const bool ok = model.HoldsVelocityAtZero() ? StepBackVelocityReset(model, start, predicted, smoothed)
+                                              : StepBackGeneral(model, start, predicted, smoothed);
+  if (!ok) *smoothed = step.filtered.Unpack();
 }
 
 }  // namespace mvtrack

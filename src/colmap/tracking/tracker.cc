@@ -54,7 +54,7 @@ class Tracker {
   // Per-frame buffers, kept so the frame loop does not allocate once they have grown.
   std::vector<char> used_;
   std::vector<int> members_;
-  std::vector<Gaussian3> predicted_;
+  std::vector<LinearisedTrack> linearised_;
   std::vector<PixelDetection> dets_;
   std::vector<int> match_;
   AssociationScratch association_scratch_;
@@ -90,7 +90,7 @@ void ForEachCameraClassRun(const std::vector<FrameObservation>& obs, F&& f) {
 
 void Tracker::Associate(const std::vector<FrameObservation>& obs, std::vector<char>* used) {
   std::vector<int>& members = members_;
-  std::vector<Gaussian3>& predicted = predicted_;
+  std::vector<LinearisedTrack>& linearised = linearised_;
   std::vector<PixelDetection>& dets = dets_;
   std::vector<Ray>& rays = rays_;
   std::vector<int>& ray_obs = ray_obs_;
@@ -103,13 +103,13 @@ void Tracker::Associate(const std::vector<FrameObservation>& obs, std::vector<ch
       if (alive_[i].class_index == cls) members.push_back(i);
     if (members.empty()) return;
     const Camera& cam = cameras_[camera];
-    const auto update = [&](int track_index, size_t o) {
-      Track& t = alive_[track_index];
-      if (!ImmPixelUpdate(cam, obs[o].pixel, obs[o].sigma_px, &t.state)) return;
-      (*used)[o] = 1;
-      ++t.steps.back().num_cameras;
-    };
     if (options_.paper_mode) {
+      const auto update = [&](int track_index, size_t o) {
+        Track& t = alive_[track_index];
+        if (!ImmPixelUpdate(cam, obs[o].pixel, obs[o].sigma_px, &t.state)) return;
+        (*used)[o] = 1;
+        ++t.steps.back().num_cameras;
+      };
       rays.clear();
       ray_obs.clear();
       for (size_t o = begin; o < end; ++o) {
@@ -125,13 +125,22 @@ void Tracker::Associate(const std::vector<FrameObservation>& obs, std::vector<ch
         if (match[d] >= 0) update(members[match[d]], ray_obs[d]);
       return;
     }
-    predicted.clear();
-    for (int m : members) predicted.push_back(alive_[m].state.CombinedPosition());
+    // One linearisation per track and camera, at the IMM mixture's position, serves the
+    // association and the update of both models.
+    linearised.resize(members.size());
+    for (size_t m = 0; m < members.size(); ++m)
+      linearised[m].visible = LinearisePixel(cam, alive_[members[m]].state.CombinedPosition(), &linearised[m].pixel);
     dets.clear();
     for (size_t o = begin; o < end; ++o) dets.push_back({obs[o].pixel, obs[o].sigma_px});
-    AssociateGlobal(cam, predicted, dets, options_.gate_chi2, &association_scratch_, &match_);
-    for (size_t m = 0; m < members.size(); ++m)
-      if (match_[m] >= 0) update(members[m], begin + match_[m]);
+    AssociateGlobal(linearised, dets, options_.gate_chi2, &association_scratch_, &match_);
+    for (size_t m = 0; m < members.size(); ++m) {
+      if (match_[m] < 0) continue;
+      const size_t o = begin + match_[m];
+      Track& t = alive_[members[m]];
+      ImmPixelUpdate(linearised[m].pixel, obs[o].pixel, obs[o].sigma_px, &t.state);
+      (*used)[o] = 1;
+      ++t.steps.back().num_cameras;
+    }
   });
 }
 
