@@ -67,7 +67,9 @@ TEST(RefineIntrinsics, RecoversPerturbedIntrinsicsWithinTheirUncertainty) {
     EXPECT_LT(std::abs(c.after.k2 - t.k2), 3.0 * s[5]) << c.camera;
     EXPECT_EQ(c.after.cx, c.before.cx);  // principal point held unless asked
     // The start was 22 px off in f: a well-determined camera must get much closer than that.
-    if (s[0] < 2.0) EXPECT_LT(std::abs(c.after.fx - t.fx), 0.3 * std::abs(c.before.fx - t.fx)) << c.camera;
+    if (s[0] < 2.0) {
+      EXPECT_LT(std::abs(c.after.fx - t.fx), 0.3 * std::abs(c.before.fx - t.fx)) << c.camera;
+    }
   }
   // Measured: table-side, table-top, back and front refined (σ_f 1.1–10.8 px); the two cameras
   // looking down on the nearly fronto-parallel table and counter have σ_f ≈ 18 px (2.4 %) and

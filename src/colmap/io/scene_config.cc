@@ -1,5 +1,6 @@
 #include "colmap/io/scene_config.h"
 
+#include <cctype>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -175,6 +176,36 @@ void SceneConfig::Check() const {
     for (const auto& f : m.from)
       MVTRACK_CHECK_OPTION(names.count(f) > 0, "class merge into '{}' names unknown class '{}'", m.to, f);
   }
+}
+
+namespace {
+
+// True when `message` starts with the option name `key` as a whole word ("tracking.gate" is
+// not a prefix of "tracking.gate_chi2 must be > 0").
+bool StartsWithOptionName(const std::string& message, const std::string& key) {
+  if (message.rfind(key, 0) != 0) return false;
+  if (message.size() == key.size()) return true;
+  const unsigned char next = static_cast<unsigned char>(message[key.size()]);
+  return !std::isalnum(next) && next != '_';
+}
+
+}  // namespace
+
+void RigConfig::ThrowSectionOptionError(const std::string& name, const OptionError& e) const {
+  const std::string message = e.what();
+  int line = 0;
+  const auto it = sections.find(name);
+  if (it != sections.end() && it->second && it->second.IsMap()) {
+    line = YamlLine(it->second);
+    // Check() messages start with "<section>.<key>": point at that key when the file sets it.
+    for (const auto& kv : it->second) {
+      if (StartsWithOptionName(message, name + "." + kv.first.as<std::string>())) {
+        line = YamlLine(kv.first);
+        break;
+      }
+    }
+  }
+  throw OptionError(line > 0 ? fmt::format("{}:{}: {}", source, line, message) : fmt::format("{}: {}", source, message));
 }
 
 const std::vector<std::string>& RigConfig::SectionNames() {

@@ -89,14 +89,23 @@ struct RigConfig {
   // Names of the stage sections a config may have.
   static const std::vector<std::string>& SectionNames();
 
-  // Fills `options` from section `name` (defaults where absent), then calls options->Check().
+  // Fills `options` from section `name` (defaults where absent), then calls options->Check();
+  // its OptionError is rethrown naming this file and the line of the offending key (or of the
+  // section, or the file alone when the value is a default).
   template <typename Options>
   void ReadSection(const std::string& name, Options* options) const {
     const auto it = sections.find(name);
-    if (it != sections.end() && it->second && !it->second.IsNull())
-      ReadOptions(it->second, source, name, options);
-    options->Check();
+    const bool present = it != sections.end() && it->second && !it->second.IsNull();
+    if (present) ReadOptions(it->second, source, name, options);
+    try {
+      options->Check();
+    } catch (const OptionError& e) {
+      ThrowSectionOptionError(name, e);
+    }
   }
+
+ private:
+  [[noreturn]] void ThrowSectionOptionError(const std::string& name, const OptionError& e) const;
 };
 
 RigConfig ReadRigConfig(std::istream& in, const std::string& source_name);

@@ -17,7 +17,10 @@ struct DemoOptions {
     v("min_confidence", min_confidence);
     v("frames", frames);
   }
-  void Check() const { MVTRACK_CHECK_OPTION(min_confidence >= 0 && min_confidence <= 1, "min_confidence in [0,1]"); }
+  void Check() const {
+    MVTRACK_CHECK_OPTION(min_confidence >= 0 && min_confidence <= 1, "tracking.min_confidence must be in [0, 1]");
+    MVTRACK_CHECK_OPTION(frames > 0, "tracking.frames must be > 0");
+  }
 };
 
 TEST(BuiltinTsdConfig, MatchesSpec) {
@@ -107,6 +110,29 @@ TEST(RigConfig, SectionErrorsNameTheSection) {
   }
   std::istringstream in2("cameras: [{name: a}]\ntracking: {min_confidence: 3}\n");
   EXPECT_THROW(ReadRigConfig(in2, "rig.yaml").ReadSection("tracking", &opts), OptionError);
+}
+
+TEST(RigConfig, OutOfRangeValuesNameTheFileAndTheKeysLine) {
+  std::istringstream in("cameras: [{name: a}]\ntracking:\n  frames: 10\n  min_confidence: -1\n");
+  const RigConfig config = ReadRigConfig(in, "rig.yaml");
+  DemoOptions opts;
+  try {
+    config.ReadSection("tracking", &opts);
+    FAIL();
+  } catch (const OptionError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("rig.yaml:4: tracking.min_confidence", 0), 0u) << e.what();
+  }
+  // A contradiction among defaults: the file alone (no line to point at).
+  std::istringstream in2("cameras: [{name: a}]\n");
+  const RigConfig defaults = ReadRigConfig(in2, "rig.yaml");
+  opts = DemoOptions();
+  opts.frames = 0;
+  try {
+    defaults.ReadSection("tracking", &opts);
+    FAIL();
+  } catch (const OptionError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("rig.yaml: tracking.frames", 0), 0u) << e.what();
+  }
 }
 
 }  // namespace

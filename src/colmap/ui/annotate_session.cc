@@ -59,8 +59,14 @@ AnnotateSession::AnnotateSession(RigConfig config, TrialFiles trial, const Annot
     session_camera.name = camera.name;
     session_camera.width_px = camera.intrinsics.width_px;
     session_camera.height_px = camera.intrinsics.height_px;
-    for (const LandmarkGroup& group : config_.scene.landmarks)
-      for (const LandmarkPoint& point : group.points) session_camera.points.push_back({group.name, point.name});
+    for (const LandmarkGroup& group : config_.scene.landmarks) {
+      for (const LandmarkPoint& point : group.points) {
+        SessionPoint p;
+        p.group = group.name;
+        p.point = point.name;
+        session_camera.points.push_back(std::move(p));
+      }
+    }
     cameras_.push_back(std::move(session_camera));
   }
   LoadExisting();

@@ -177,9 +177,11 @@ TEST(FrameSourceTest, DecodesTheRenderedVideoAtTheRequestedFrame) {
   for (const int f : {30, 4, 5, 6, 21, 39, 0, 17}) {
     const ImageBgr8 decoded = source.Decode(f);
     const double same = MeanAbsDifference(decoded, renderer.Render(0, f));
-    for (const int other : {f - 1, f + 1})
-      if (other >= 0 && other < 40)
+    for (const int other : {f - 1, f + 1}) {
+      if (other >= 0 && other < 40) {
         EXPECT_LT(same, MeanAbsDifference(decoded, renderer.Render(0, other))) << "asked " << f << " vs " << other;
+      }
+    }
   }
   // Back to 4 and back to 0 seek; 30, 21, 39 and 17 lie within max_forward_skip ahead.
   EXPECT_EQ(source.stats().seeks, 2);
