@@ -2,7 +2,8 @@
 # The Snakemake workflow (workflow/Snakefile) against `mvtrack batch` (issue #8): three
 # simulated 20-second trials, copied into two dataset folders; one processed by
 # `snakemake --cores 2`, the other by `mvtrack batch --jobs 2`. Tracking is deterministic, so
-# the camera poses, trajectories (YAML and CSV) and evaluations must be byte-identical.
+# the camera poses, trajectories (YAML and CSV) and evaluations must be byte-identical. A
+# third copy with one broken trial checks that `--keep-going` still ends with a summary.
 # Exits 77 (ctest: skipped) when snakemake is not installed.
 # Usage: workflow_smoke_test.sh MVTRACK SNAKEFILE WORK_DIR
 set -euo pipefail
@@ -22,6 +23,7 @@ for spec in "901 1 1" "901 2 2" "902 1 3"; do
   "$MVTRACK" --quiet simulate "$dir" --duration 20 --objects 6 --seed "$seed" --session "$session" --trial "$trial" >/dev/null
 done
 cp -r "$W/batch" "$W/workflow"
+cp -r "$W/batch" "$W/broken"
 
 "$MVTRACK" --quiet batch "$W/batch" --jobs 2 >"$W/batch.log" 2>&1 || { cat "$W/batch.log"; fail "mvtrack batch failed"; }
 (cd "$W" && snakemake -s "$SNAKEFILE" --cores 2 --config data_root="$W/workflow" mvtrack="$MVTRACK" \
@@ -56,4 +58,16 @@ cmp "$W/batch_figures.csv" "$W/workflow_figures.csv" || fail "summary figures di
 (cd "$W" && snakemake -s "$SNAKEFILE" --cores 2 --config data_root="$W/workflow" mvtrack="$MVTRACK" -n \
   >"$W/snakemake_again.log" 2>&1) || fail "snakemake dry run failed"
 grep -q "Nothing to be done" "$W/snakemake_again.log" || { cat "$W/snakemake_again.log"; fail "second run is not up to date"; }
-echo "snakemake and mvtrack batch agree on $compared files of 3 trials"
+
+# One trial whose annotations cannot be read: with --keep-going the other two finish, the run
+# fails, and the summary is still written (onerror) with that trial incomplete.
+echo "not: [valid" >"$(ls "$W"/broken/s901/t02/*.imageannotations.yaml)"
+if (cd "$W" && snakemake -s "$SNAKEFILE" --cores 2 --keep-going --config data_root="$W/broken" mvtrack="$MVTRACK" \
+  >"$W/snakemake_broken.log" 2>&1); then fail "snakemake succeeded on a broken trial"; fi
+broken_summary="$W/broken/mvtrack_workflow_summary.csv"
+[[ -s $broken_summary ]] || { tail -30 "$W/snakemake_broken.log"; fail "no summary after a failed trial"; }
+ok=$(grep -c ',ok,' "$broken_summary" || true)
+incomplete=$(grep -c ',incomplete,' "$broken_summary" || true)
+((ok == 2 && incomplete == 1)) || { cat "$broken_summary"; fail "summary after a failed trial: $ok ok, $incomplete incomplete"; }
+grep ',incomplete,' "$broken_summary" | grep -q 's901t02' || { cat "$broken_summary"; fail "the incomplete trial is not s901t02"; }
+echo "snakemake and mvtrack batch agree on $compared files of 3 trials; a failed trial still gets a summary"
