@@ -56,8 +56,15 @@ endif()
 
 include(cmake/mvtrack_helpers.cmake)
 
-# Absolute path of the shared data folder (real TSD annotations) for tests.
-set(MVTRACK_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder holding data/tsd-s028t01")
+# The folder holding data/tsd-s028t01 (the real TSD annotations the tests calibrate): the
+# project's shared folder beside the checkout when there is one, else the copy in tests/ (a
+# clone anywhere else must pass its tests too).
+if(EXISTS "${CMAKE_SOURCE_DIR}/../shared/data/tsd-s028t01/s028t01.mocap.objecttracking.imageannotations.yaml")
+  set(MVTRACK_SHARED_DEFAULT "${CMAKE_SOURCE_DIR}/../shared")
+else()
+  set(MVTRACK_SHARED_DEFAULT "${CMAKE_SOURCE_DIR}/tests")
+endif()
+set(MVTRACK_SHARED_DIR "${MVTRACK_SHARED_DEFAULT}" CACHE PATH "Folder holding data/tsd-s028t01")
 set(MVTRACK_SOURCE_DIR "${CMAKE_SOURCE_DIR}")
 
 add_subdirectory(src/colmap)
