@@ -10,20 +10,13 @@ namespace mvtrack {
 
 std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussian6>& tracks,
                                  const std::vector<PixelDetection>& detections, double gate_chi2) {
-  std::vector<Gaussian3> positions;
-  for (const Gaussian6& t : tracks) positions.push_back({t.mean.head<3>(), t.cov.topLeftCorner<3, 3>()});
+  std::vector<LinearisedTrack> linearised(tracks.size());
+  for (size_t t = 0; t < tracks.size(); ++t)
+    linearised[t].visible = LinearisePixel(camera, tracks[t], &linearised[t].pixel);
   AssociationScratch scratch;
   std::vector<int> match;
-  AssociateGlobal(camera, positions, detections, gate_chi2, &scratch, &match);
+  AssociateGlobal(linearised, detections, gate_chi2, &scratch, &match);
   return match;
-}
-
-void AssociateGlobal(const Camera& camera, const std::vector<Gaussian3>& tracks,
-                     const std::vector<PixelDetection>& detections, double gate_chi2, AssociationScratch* scratch,
-                     std::vector<int>* match) {
-  std::vector<LinearisedTrack> linearised(tracks.size());
-  for (size_t t = 0; t < tracks.size(); ++t) linearised[t].visible = LinearisePixel(camera, tracks[t], &linearised[t].pixel);
-  AssociateGlobal(linearised, detections, gate_chi2, scratch, match);
 }
 
 void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, const std::vector<PixelDetection>& detections,

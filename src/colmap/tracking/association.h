@@ -31,11 +31,6 @@ struct AssociationScratch {
   std::vector<int> candidates_per_detection;
 };
 
-// Same on the tracks' position parts, writing into *match (resized to the number of tracks).
-void AssociateGlobal(const Camera& camera, const std::vector<Gaussian3>& tracks,
-                     const std::vector<PixelDetection>& detections, double gate_chi2, AssociationScratch* scratch,
-                     std::vector<int>* match);
-
 // A track as one camera sees it: its position part linearised in that camera (LinearisePixel),
 // or not visible there. The tracker keeps these for the update of the matched tracks.
 struct LinearisedTrack {
@@ -43,7 +38,8 @@ struct LinearisedTrack {
   PixelInnovation pixel;
 };
 
-// Same on tracks already linearised in the camera.
+// Same on tracks already linearised in the camera, writing into *match (resized to the number
+// of tracks).
 void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, const std::vector<PixelDetection>& detections,
                      double gate_chi2, AssociationScratch* scratch, std::vector<int>* match);
 
