@@ -42,33 +42,21 @@ bool SolveSpd(const Eigen::Matrix<double, N, N>& a, const Eigen::Matrix<double, 
   return true;
 }
 
-// The step through a model that holds velocity at zero (the resting model): F = [a I, b I;
-// 0, 0] with Q block-diagonal makes P_p block-diagonal and the bottom rows of C zero, so the
-// gain has only three non-zero columns, G = [C_topᵀ P_p,11⁻¹, 0], and only the position
-// blocks of the smoothed-minus-predicted differences enter: a third of the general step's
-// work for the model objects spend most of a trial in.
-bool StepBackVelocityReset(const MotionModel& model, const Gaussian6& start, const Gaussian6& predicted,
-                           Gaussian6* smoothed) {
-  const Eigen::Matrix<double, 3, 6> cross_top = model.Transition(start.cov).topRows<3>();
-  Eigen::Matrix<double, 3, 6> gain_t;
-  const Eigen::Matrix3d predicted_pos_cov = predicted.cov.topLeftCorner<3, 3>();
-  if (!SolveSpd<3, 6>(predicted_pos_cov, cross_top, &gain_t) || !gain_t.allFinite()) return false;
-  const Eigen::Matrix<double, 6, 3> gain = gain_t.transpose();
-  smoothed->mean = start.mean + gain * (smoothed->mean.head<3>() - predicted.mean.head<3>());
-  const Eigen::Matrix3d delta = smoothed->cov.topLeftCorner<3, 3>() - predicted_pos_cov;
-  const Matrix6d cov = start.cov + gain * delta * gain_t;
-  smoothed->cov = 0.5 * (cov + cov.transpose());
-  return true;
-}
-
-bool StepBackGeneral(const MotionModel& model, const Gaussian6& start, const Gaussian6& predicted,
-                     Gaussian6* smoothed) {
-  const Matrix6d cross = model.Transition(start.cov);
-  Matrix6d gain_t;
-  if (!SolveSpd<6, 6>(predicted.cov, cross, &gain_t) || !gain_t.allFinite()) return false;
-  const Matrix6d gain = gain_t.transpose();
-  smoothed->mean = start.mean + gain * (smoothed->mean - predicted.mean);
-  const Matrix6d delta = smoothed->cov - predicted.cov;
+// The RTS step given the top N rows of C = F P_0. N = 6 is the general step; N = 3 serves a
+// model that holds velocity at zero (the resting model): F = [a I, b I; 0, 0] with Q
+// block-diagonal makes P_p block-diagonal and the bottom rows of C zero, so the gain has only
+// three non-zero columns, G = [C_topᵀ P_p,11⁻¹, 0], and only the position blocks of the
+// smoothed-minus-predicted differences enter: a third of the work, for the model objects
+// spend most of a trial in.
+template <int N>
+bool StepBack(const Eigen::Matrix<double, N, 6>& cross_top, const Gaussian6& start, const Gaussian6& predicted,
+              Gaussian6* smoothed) {
+  const Eigen::Matrix<double, N, N> predicted_cov = predicted.cov.template topLeftCorner<N, N>();
+  Eigen::Matrix<double, N, 6> gain_t;
+  if (!SolveSpd<N, 6>(predicted_cov, cross_top, &gain_t) || !gain_t.allFinite()) return false;
+  const Eigen::Matrix<double, 6, N> gain = gain_t.transpose();
+  smoothed->mean = start.mean + gain * (smoothed->mean.template head<N>() - predicted.mean.template head<N>());
+  const Eigen::Matrix<double, N, N> delta = smoothed->cov.template topLeftCorner<N, N>() - predicted_cov;
   const Matrix6d cov = start.cov + gain * delta * gain_t;
   smoothed->cov = 0.5 * (cov + cov.transpose());
   return true;
@@ -86,8 +74,10 @@ void RtsStepBack(const MotionModels& models, const FilterStep& step, const Filte
   const Gaussian6 start = next.start.Unpack();
   Gaussian6 predicted;
   model.Predict(start, &predicted);
-  const bool ok = model.HoldsVelocityAtZero() ? StepBackVelocityReset(model, start, predicted, smoothed)
-                                              : StepBackGeneral(model, start, predicted, smoothed);
+  const Matrix6d cross = model.Transition(start.cov);
+  const bool ok = model.HoldsVelocityAtZero()
+                      ? StepBack<3>(cross.topRows<3>(), start, predicted, smoothed)
+                      : StepBack<6>(cross, start, predicted, smoothed);
   if (!ok) *smoothed = step.filtered.Unpack();
 }
 
