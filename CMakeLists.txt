@@ -67,7 +67,7 @@ endif()
 set(MVTRACK_SHARED_DIR "${MVTRACK_SHARED_DEFAULT}" CACHE PATH "Folder holding data/tsd-s028t01")
 set(MVTRACK_SOURCE_DIR "${CMAKE_SOURCE_DIR}")
 
-add_subdirectory(src/colmap)
+add_subdirectory(src/mvtrack)
 if(MVTRACK_BUILD_TESTS)
   add_subdirectory(tests/e2e)  # web apps in headless Chromium (node + playwright-core)
 endif()

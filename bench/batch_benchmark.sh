@@ -6,7 +6,7 @@
 # does not, or a trial is missing from the summary.
 # Usage: bench/batch_benchmark.sh [MVTRACK] [WORK_DIR] [JOBS]
 set -euo pipefail
-MVTRACK=${1:-build/src/colmap/cli/mvtrack}
+MVTRACK=${1:-build/src/mvtrack/cli/mvtrack}
 W=${2:-/tmp/mvtrack_batch_benchmark}
 JOBS=${3:-2}
 TRIALS=10

@@ -5,9 +5,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "colmap/calibration/calibrate.h"
-#include "colmap/io/annotations.h"
-#include "colmap/io/scene_config.h"
+#include "mvtrack/calibration/calibrate.h"
+#include "mvtrack/io/annotations.h"
+#include "mvtrack/io/scene_config.h"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 
-#include "colmap/detection/detector.h"
+#include "mvtrack/detection/detector.h"
 
 namespace {
 

@@ -5,7 +5,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "colmap/evaluation/evaluate.h"
+#include "mvtrack/evaluation/evaluate.h"
 
 namespace {
 

@@ -18,8 +18,8 @@
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
-#include "colmap/io/detections.h"
-#include "colmap/io/trajectories.h"
+#include "mvtrack/io/detections.h"
+#include "mvtrack/io/trajectories.h"
 
 namespace mvtrack {
 namespace {

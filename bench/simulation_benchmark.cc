@@ -3,9 +3,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "colmap/io/scene_config.h"
-#include "colmap/simulation/simulator.h"
-#include "colmap/util/logging.h"
+#include "mvtrack/io/scene_config.h"
+#include "mvtrack/simulation/simulator.h"
+#include "mvtrack/util/logging.h"
 
 namespace mvtrack {
 namespace {

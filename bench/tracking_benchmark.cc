@@ -16,11 +16,11 @@
 
 #include <benchmark/benchmark.h>
 
-#include "colmap/evaluation/evaluate.h"
-#include "colmap/io/scene_config.h"
-#include "colmap/simulation/simulator.h"
-#include "colmap/tracking/tracker.h"
-#include "colmap/util/logging.h"
+#include "mvtrack/evaluation/evaluate.h"
+#include "mvtrack/io/scene_config.h"
+#include "mvtrack/simulation/simulator.h"
+#include "mvtrack/tracking/tracker.h"
+#include "mvtrack/util/logging.h"
 
 namespace mvtrack {
 namespace {

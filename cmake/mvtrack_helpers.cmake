@@ -1,5 +1,5 @@
 # mvtrack_add_library(NAME <name> SRCS ... PUBLIC_LINK ... PRIVATE_LINK ...)
-# One static library per module; include root is src/ so includes read "colmap/<module>/x.h".
+# One static library per module; include root is src/ so includes read "mvtrack/<module>/x.h".
 function(mvtrack_add_library)
   cmake_parse_arguments(ARG "" "NAME" "SRCS;PUBLIC_LINK;PRIVATE_LINK" ${ARGN})
   add_library(${ARG_NAME} STATIC ${ARG_SRCS})

@@ -5,4 +5,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 BUILD_DIR="${MVTRACK_BUILD_DIR:-build}"
-"$BUILD_DIR/src/colmap/cli/mvtrack" demo "$@"
+"$BUILD_DIR/src/mvtrack/cli/mvtrack" demo "$@"

@@ -45,4 +45,4 @@ if [[ -n "${MVTRACK_CXX_FLAGS_RELEASE:-}" ]]; then extra+=("-DCMAKE_CXX_FLAGS_RE
 # shellcheck disable=SC2086
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="${MVTRACK_BUILD_TYPE:-Release}" ${MVTRACK_CMAKE_ARGS:-} "${extra[@]}" >/dev/null
 cmake --build "$BUILD_DIR" -j "$(nproc)"
-echo "setup: built $BUILD_DIR/src/colmap/cli/mvtrack"
+echo "setup: built $BUILD_DIR/src/mvtrack/cli/mvtrack"

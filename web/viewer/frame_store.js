@@ -1,4 +1,4 @@
-// Per-frame data (detections, tracks, truth; see src/colmap/ui/viewer_data.h) fetched from
+// Per-frame data (detections, tracks, truth; see src/mvtrack/ui/viewer_data.h) fetched from
 // /api/frames in chunks and kept in a small LRU, with the next chunk prefetched during play.
 
 const CHUNK = 120;        // frames per request

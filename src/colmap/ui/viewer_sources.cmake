@@ -1,9 +1,0 @@
-# Sources of `mvtrack view` (owned by the viewer app), relative to src/colmap/ui.
-set(MVTRACK_UI_VIEWER_SRCS
-  frame_source.cc
-  viewer_data.cc
-  viewer_inputs.cc
-  viewer_projection.cc
-  viewer_server.cc)
-set(MVTRACK_UI_VIEWER_TESTS
-  viewer_test.cc)

@@ -1,0 +1,54 @@
+#pragma once
+// Options of the detection stage (rig config section `detection:`).
+
+#include <string>
+
+#include "mvtrack/util/error.h"
+
+namespace mvtrack {
+
+struct DetectionOptions {
+  // Letterbox size in pixels (the paper ran YOLOv8 at 1280). A model with a static input
+  // shape uses its own size instead.
+  int imgsz = 1280;
+  // Detections below this confidence are dropped (the paper's 0.2).
+  double confidence_threshold = 0.2;
+  // IoU above which the lower-confidence box of the same class is suppressed
+  // (ultralytics' default 0.7).
+  double nms_iou_threshold = 0.7;
+  // Most detections kept per frame after NMS (ultralytics' default 300).
+  int max_detections = 300;
+  // Suppress across classes too (ultralytics' agnostic_nms).
+  bool class_agnostic_nms = false;
+  // Seconds between flushes of the resumable checkpoint; an interrupted run loses at most
+  // this much work.
+  double checkpoint_interval_s = 2.0;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v("imgsz", imgsz);
+    v("confidence_threshold", confidence_threshold);
+    v("nms_iou_threshold", nms_iou_threshold);
+    v("max_detections", max_detections);
+    v("class_agnostic_nms", class_agnostic_nms);
+    v("checkpoint_interval_s", checkpoint_interval_s);
+  }
+
+  void Check() const {
+    MVTRACK_CHECK_OPTION(imgsz >= 32 && imgsz <= 8192 && imgsz % 32 == 0,
+                         "detection.imgsz: expected a multiple of 32 in [32, 8192], got {}", imgsz);
+    MVTRACK_CHECK_OPTION(confidence_threshold >= 0.0 && confidence_threshold <= 1.0,
+                         "detection.confidence_threshold: expected a value in [0, 1], got {}",
+                         confidence_threshold);
+    MVTRACK_CHECK_OPTION(nms_iou_threshold > 0.0 && nms_iou_threshold <= 1.0,
+                         "detection.nms_iou_threshold: expected a value in (0, 1], got {}",
+                         nms_iou_threshold);
+    MVTRACK_CHECK_OPTION(max_detections >= 1, "detection.max_detections: expected >= 1, got {}",
+                         max_detections);
+    MVTRACK_CHECK_OPTION(checkpoint_interval_s >= 0.0,
+                         "detection.checkpoint_interval_s: expected >= 0, got {}",
+                         checkpoint_interval_s);
+  }
+};
+
+}  // namespace mvtrack

@@ -1,0 +1,83 @@
+#include "mvtrack/detection/detector.h"
+
+#include <algorithm>
+
+#include "mvtrack/detection/onnx_model_info.h"
+#include "mvtrack/util/error.h"
+#include "mvtrack/util/logging.h"
+
+namespace mvtrack {
+
+ModelDescription DescribeOnnxModel(const std::filesystem::path& onnx_path,
+                                   const std::filesystem::path& names_file) {
+  const OnnxModelInfo info = ReadOnnxModelInfo(onnx_path);
+  ModelDescription model;
+  if (info.HasStaticInputSize())
+    model.static_input_size = cv::Size(static_cast<int>(info.input_shape[3]),
+                                       static_cast<int>(info.input_shape[2]));
+  if (!names_file.empty()) {
+    model.class_names = ReadNamesFile(names_file);
+  } else if (const auto it = info.metadata.find("names"); it != info.metadata.end()) {
+    model.class_names = ParseUltralyticsNames(it->second, onnx_path.string() + " (metadata 'names')");
+  }
+  if (const auto it = info.metadata.find("mvtrack_head"); it != info.metadata.end())
+    model.head_hint = it->second;
+  return model;
+}
+
+Detector::Detector(std::unique_ptr<DetectorBackend> backend, ModelDescription model,
+                   DetectionOptions options)
+    : backend_(std::move(backend)), model_(std::move(model)), options_(options) {
+  MVTRACK_CHECK(backend_ != nullptr);
+  options_.Check();
+}
+
+LetterboxTransform Detector::LetterboxFor(cv::Size frame_size) const {
+  if (!model_.static_input_size.empty())
+    return ComputeLetterbox(frame_size, model_.static_input_size, /*minimal_padding=*/false);
+  return ComputeLetterbox(frame_size, cv::Size(options_.imgsz, options_.imgsz), /*minimal_padding=*/true);
+}
+
+std::vector<FrameDetection> Detector::DetectLetterboxed(const cv::Mat& letterboxed,
+                                                        const LetterboxTransform& t) {
+  const cv::Mat output = backend_->Infer(letterboxed);
+  const cv::Size input_size(letterboxed.cols, letterboxed.rows);
+  if (output.dims != 3)
+    throw DataError(fmt::format("model output has {} dimensions; a YOLO detector gives 3", output.dims));
+  const std::vector<int> dims = {output.size[0], output.size[1], output.size[2]};
+  if (!layout_known_) {
+    layout_ = DetectYoloLayout(dims, input_size, static_cast<int>(model_.class_names.size()),
+                               model_.head_hint);
+    layout_known_ = true;
+    MVTRACK_LOG_INFO("model output [1, {}, {}]: layout {}, {} classes", dims[1], dims[2],
+                     YoloLayoutName(layout_), YoloNumClasses(layout_, dims));
+  }
+  const int nc = YoloNumClasses(layout_, dims);
+  if (!model_.class_names.empty() && nc != static_cast<int>(model_.class_names.size()))
+    throw DataError(fmt::format("model outputs {} classes but {} class names are given", nc,
+                                model_.class_names.size()));
+  std::vector<YoloBox> boxes = DecodeYoloOutput(
+      output, layout_, input_size, static_cast<float>(options_.confidence_threshold));
+  boxes = NonMaxSuppression(std::move(boxes), static_cast<float>(options_.nms_iou_threshold),
+                            options_.max_detections, options_.class_agnostic_nms);
+  std::vector<FrameDetection> out;
+  out.reserve(boxes.size());
+  const double w_max = t.original_width_px, h_max = t.original_height_px;
+  for (const YoloBox& b : boxes) {
+    // Clip to the image as ultralytics' scale_boxes does, in original pixels.
+    const double x0 = std::clamp(t.XToOriginal(b.x_centre_px - b.width_px / 2.0), 0.0, w_max);
+    const double x1 = std::clamp(t.XToOriginal(b.x_centre_px + b.width_px / 2.0), 0.0, w_max);
+    const double y0 = std::clamp(t.YToOriginal(b.y_centre_px - b.height_px / 2.0), 0.0, h_max);
+    const double y1 = std::clamp(t.YToOriginal(b.y_centre_px + b.height_px / 2.0), 0.0, h_max);
+    out.push_back({b.class_id, (x0 + x1) / 2.0, (y0 + y1) / 2.0, x1 - x0, y1 - y0,
+                   std::clamp(static_cast<double>(b.confidence), 0.0, 1.0)});
+  }
+  return out;
+}
+
+std::vector<FrameDetection> Detector::Detect(const cv::Mat& frame_bgr) {
+  const LetterboxTransform t = LetterboxFor(frame_bgr.size());
+  return DetectLetterboxed(ApplyLetterbox(frame_bgr, t), t);
+}
+
+}  // namespace mvtrack

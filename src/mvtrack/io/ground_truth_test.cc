@@ -1,0 +1,79 @@
+#include "mvtrack/io/ground_truth.h"
+
+#include <filesystem>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "mvtrack/util/error.h"
+
+namespace mvtrack {
+namespace {
+
+TEST(GroundTruth, RoundTripQuotesClassNames) {
+  std::vector<GroundTruthRow> rows = {
+      {0, 0, "plate", Eigen::Vector3d(0.5, -1.25, 0.73), 4},
+      {0, 1, "utensil, pasta", Eigen::Vector3d(1.0 / 3.0, 1e-7, 0.75), 0},
+      {1, 2, "say \"cheese\"", Eigen::Vector3d(-1.66, 1.385, 0.74), 6},
+  };
+  const auto path = std::filesystem::temp_directory_path() / "mvtrack_ground_truth_test" / kGroundTruthFileName;
+  WriteGroundTruth(path, rows);
+  std::stringstream ss;
+  WriteGroundTruth(ss, rows);
+  EXPECT_EQ(ss.str(),
+            "frame,object_id,class,x_m,y_m,z_m,num_cameras\n"
+            "0,0,plate,0.5,-1.25,0.73,4\n"
+            "0,1,\"utensil, pasta\",0.3333333333333333,1.0e-07,0.75,0\n"
+            "1,2,\"say \"\"cheese\"\"\",-1.66,1.385,0.74,6\n");
+  const auto back = ReadGroundTruth(path);
+  ASSERT_EQ(back.size(), rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(back[i].frame, rows[i].frame);
+    EXPECT_EQ(back[i].object_id, rows[i].object_id);
+    EXPECT_EQ(back[i].class_name, rows[i].class_name);
+    EXPECT_EQ(back[i].position_in_world, rows[i].position_in_world);
+    EXPECT_EQ(back[i].num_cameras, rows[i].num_cameras);
+  }
+  std::filesystem::remove_all(path.parent_path());
+}
+
+TEST(GroundTruth, AcceptsCrLfAndNoTrailingNewline) {
+  std::istringstream in("frame,object_id,class,x_m,y_m,z_m,num_cameras\r\n3,1,cup,1,2,3,2\r\n4,1,cup,1,2,3.5,1");
+  const auto rows = ReadGroundTruth(in, "gt.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].position_in_world.z(), 3.5);
+}
+
+TEST(GroundTruth, BrokenInputsNameFileAndLine) {
+  const std::string header = "frame,object_id,class,x_m,y_m,z_m,num_cameras\n";
+  struct Case {
+    const char* name;
+    std::string text;
+    int line;
+    const char* fragment;
+  };
+  const std::vector<Case> cases = {
+      {"empty file", "", 0, "empty file"},
+      {"wrong header", "frame,id,class,x,y,z,n\n", 1, "header"},
+      {"truncated file", header + "0,0,plate,1,2,3,4\n1,0,pla", 3, "fields"},
+      {"string where a number belongs", header + "0,0,plate,1,abc,3,4\n", 2, "y_m"},
+      {"NaN", header + "0,0,plate,nan,2,3,4\n", 2, "finite"},
+      {"negative frame", header + "-1,0,plate,1,2,3,4\n", 2, "frame"},
+      {"fractional cameras", header + "0,0,plate,1,2,3,1.5\n", 2, "num_cameras"},
+  };
+  for (const auto& c : cases) {
+    std::istringstream in(c.text);
+    try {
+      ReadGroundTruth(in, "bad/groundtruth.csv");
+      ADD_FAILURE() << c.name << ": no error";
+    } catch (const ParseError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.rfind("bad/groundtruth.csv", 0), 0u) << c.name << ": " << msg;
+      EXPECT_EQ(e.line(), c.line) << c.name << ": " << msg;
+      EXPECT_NE(msg.find(c.fragment), std::string::npos) << c.name << ": " << msg;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mvtrack

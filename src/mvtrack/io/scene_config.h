@@ -1,0 +1,122 @@
+#pragma once
+// The rig configuration: one user-facing YAML file that describes a scene (cameras,
+// landmarks, classes, class merges, frame rate) and holds the options of every stage in
+// sections (`calibration:`, `detection:`, `tracking:`, `simulation:`, `evaluation:`, `plotting:`). The TSD
+// setup (SPEC §2) ships as configs/tsd.yaml and is built into the binary as the default.
+//
+// Unknown keys and wrong types are ParseErrors naming the file, line and key. Stage sections
+// are kept as YAML and read by each stage with RigConfig::ReadSection(), which applies the
+// same strict checks and the options' Check().
+
+#include <filesystem>
+#include <iosfwd>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <yaml-cpp/yaml.h>
+
+#include "mvtrack/camera/models.h"
+#include "mvtrack/camera/pose_conversions.h"
+#include "mvtrack/util/options_yaml.h"
+
+namespace mvtrack {
+
+struct CameraConfig {
+  std::string name;
+  Intrinsics intrinsics;
+  std::optional<TsdPose> initial_pose;  // a guess; calibration does not need it
+};
+
+struct LandmarkPoint {
+  std::string name;  // e.g. "ul"
+  Eigen::Vector3d position_in_world = Eigen::Vector3d::Zero();
+};
+
+// A named set of points. A movable group (table, counter) may be displaced in x, y between
+// trials: its offset is an unknown of the calibration with a Gaussian prior.
+struct LandmarkGroup {
+  std::string name;
+  bool movable = false;
+  double offset_prior_sigma_m = 0.05;
+  std::vector<LandmarkPoint> points;
+  std::vector<std::string> outline;  // point names drawn as a closed polygon; may be empty
+  const LandmarkPoint* Find(const std::string& point) const;
+};
+
+struct ClassConfig {
+  std::string name;
+  bool unique = false;  // only one instance exists in a trial
+  Eigen::Vector3d size_m = Eigen::Vector3d(0.1, 0.1, 0.1);  // width, depth, height (simulation, boxes)
+};
+
+// Detected classes that are merged into one tracked class because even people confuse them.
+struct ClassMerge {
+  std::vector<std::string> from;
+  std::string to;
+};
+
+struct SceneConfig {
+  std::string name = "scene";
+  double fps = 30.0;
+  std::vector<CameraConfig> cameras;
+  std::vector<LandmarkGroup> landmarks;
+  std::vector<ClassConfig> classes;  // as detected (before merges)
+  std::vector<ClassMerge> merges;
+
+  const CameraConfig* FindCamera(const std::string& name) const;
+  const LandmarkGroup* FindLandmarkGroup(const std::string& name) const;
+  // The tracked class a detected class becomes (itself when not merged).
+  std::string MergedClassName(const std::string& detected_class) const;
+  // The classes after merges, in config order. A merged class is unique only when it merges
+  // a single class.
+  std::vector<ClassConfig> TrackedClasses() const;
+  // Index in TrackedClasses(), or -1 for a class the config does not know.
+  int TrackedClassIndex(const std::string& detected_or_tracked_class) const;
+
+  // Throws OptionError for duplicates, empty names, no cameras, merges naming unknown classes.
+  void Check() const;
+};
+
+struct RigConfig {
+  std::string source;  // file path or "<built-in tsd>", for error messages
+  SceneConfig scene;
+  // Stage sections as given in the file (possibly absent: defaults apply).
+  std::map<std::string, YAML::Node> sections;
+
+  // Names of the stage sections a config may have.
+  static const std::vector<std::string>& SectionNames();
+
+  // Fills `options` from section `name` (defaults where absent), then calls options->Check();
+  // its OptionError is rethrown naming this file and the line of the offending key (or of the
+  // section, or the file alone when the value is a default).
+  template <typename Options>
+  void ReadSection(const std::string& name, Options* options) const {
+    const auto it = sections.find(name);
+    const bool present = it != sections.end() && it->second && !it->second.IsNull();
+    if (present) ReadOptions(it->second, source, name, options);
+    try {
+      options->Check();
+    } catch (const OptionError& e) {
+      ThrowSectionOptionError(name, e);
+    }
+  }
+
+ private:
+  [[noreturn]] void ThrowSectionOptionError(const std::string& name, const OptionError& e) const;
+};
+
+RigConfig ReadRigConfig(std::istream& in, const std::string& source_name);
+RigConfig ReadRigConfig(const std::filesystem::path& path);
+// The built-in TSD configuration (configs/tsd.yaml compiled into the binary).
+RigConfig BuiltinTsdConfig();
+// `path` when given, else the built-in TSD configuration.
+RigConfig LoadRigConfigOrDefault(const std::optional<std::filesystem::path>& path);
+
+// Writes the scene and the stage sections; ReadRigConfig of the output gives an equal config.
+void WriteRigConfig(std::ostream& out, const RigConfig& config);
+void WriteRigConfig(const std::filesystem::path& path, const RigConfig& config);
+
+}  // namespace mvtrack

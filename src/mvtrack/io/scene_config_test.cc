@@ -1,0 +1,139 @@
+#include "mvtrack/io/scene_config.h"
+
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "mvtrack/util/error.h"
+
+namespace mvtrack {
+namespace {
+
+struct DemoOptions {
+  double min_confidence = 0.5;
+  int frames = 100;
+  template <typename V>
+  void VisitFields(V& v) {
+    v("min_confidence", min_confidence);
+    v("frames", frames);
+  }
+  void Check() const {
+    MVTRACK_CHECK_OPTION(min_confidence >= 0 && min_confidence <= 1, "tracking.min_confidence must be in [0, 1]");
+    MVTRACK_CHECK_OPTION(frames > 0, "tracking.frames must be > 0");
+  }
+};
+
+TEST(BuiltinTsdConfig, MatchesSpec) {
+  const RigConfig config = BuiltinTsdConfig();
+  const SceneConfig& s = config.scene;
+  EXPECT_EQ(s.cameras.size(), 6u);
+  EXPECT_DOUBLE_EQ(s.fps, 30.0);
+  const CameraConfig* ceiling = s.FindCamera("ceiling");
+  ASSERT_NE(ceiling, nullptr);
+  EXPECT_DOUBLE_EQ(ceiling->intrinsics.fx, 750.0);
+  EXPECT_DOUBLE_EQ(ceiling->intrinsics.k1, 0.0903886121);
+  EXPECT_DOUBLE_EQ(ceiling->intrinsics.k2, -0.189294119);
+  ASSERT_TRUE(ceiling->initial_pose.has_value());
+  EXPECT_DOUBLE_EQ(ceiling->initial_pose->z, 5.0);
+  EXPECT_EQ(s.classes.size(), 29u);
+  EXPECT_EQ(s.TrackedClasses().size(), 27u);
+  EXPECT_EQ(s.MergedClassName("salt"), "salt/sugar");
+  EXPECT_EQ(s.MergedClassName("utensil-fork, salad"), "utensil, salad");
+  EXPECT_EQ(s.MergedClassName("milk"), "milk");
+  const auto tracked = s.TrackedClasses();
+  EXPECT_FALSE(tracked[s.TrackedClassIndex("sugar")].unique);
+  EXPECT_TRUE(tracked[s.TrackedClassIndex("milk")].unique);
+  EXPECT_FALSE(tracked[s.TrackedClassIndex("plate")].unique);
+  EXPECT_EQ(s.TrackedClassIndex("spaceship"), -1);
+  const LandmarkGroup* table = s.FindLandmarkGroup("table");
+  ASSERT_NE(table, nullptr);
+  EXPECT_TRUE(table->movable);
+  ASSERT_NE(table->Find("lr"), nullptr);
+  EXPECT_EQ(table->Find("lr")->position_in_world, Eigen::Vector3d(1.18, 0, 0.73));
+  EXPECT_FALSE(s.FindLandmarkGroup("origin")->movable);
+}
+
+TEST(RigConfig, RoundTrip) {
+  RigConfig config = BuiltinTsdConfig();
+  config.sections["tracking"] = YAML::Load("{min_confidence: 0.4}");
+  std::stringstream ss;
+  WriteRigConfig(ss, config);
+  const RigConfig back = ReadRigConfig(ss, "roundtrip");
+  EXPECT_EQ(back.scene.cameras.size(), config.scene.cameras.size());
+  for (size_t i = 0; i < config.scene.cameras.size(); ++i) {
+    EXPECT_EQ(back.scene.cameras[i].name, config.scene.cameras[i].name);
+    EXPECT_EQ(back.scene.cameras[i].intrinsics.Params(), config.scene.cameras[i].intrinsics.Params());
+    EXPECT_DOUBLE_EQ(back.scene.cameras[i].initial_pose->pan, config.scene.cameras[i].initial_pose->pan);
+  }
+  EXPECT_EQ(back.scene.classes.size(), 29u);
+  EXPECT_EQ(back.scene.merges.size(), 2u);
+  DemoOptions opts;
+  back.ReadSection("tracking", &opts);
+  EXPECT_DOUBLE_EQ(opts.min_confidence, 0.4);
+  EXPECT_EQ(opts.frames, 100);
+}
+
+void ExpectParseError(const std::string& yaml, const std::string& fragment) {
+  std::istringstream in(yaml);
+  try {
+    ReadRigConfig(in, "bad.yaml");
+    FAIL() << "no error for: " << yaml;
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RigConfig, BadInputNamesKeyAndFile) {
+  const std::string cams = "cameras: [{name: a}]\n";
+  ExpectParseError("", "empty config");
+  ExpectParseError(cams + "colour: red\n", "unknown key 'colour'");
+  ExpectParseError("cameras: [{name: a, lens: 3}]\n", "unknown key 'lens'");
+  ExpectParseError("fps: fast\n" + cams, "fps: expected a number");
+  ExpectParseError("intrinsics: {fx: .nan}\n" + cams, "finite");
+  ExpectParseError("cameras: [{name: a}, {name: a}]\n", "appears twice");
+  ExpectParseError(cams + "landmarks: [{name: t, points: {ul: [1, 2]}}]\n", "list of 3 numbers");
+  ExpectParseError(cams + "classes: [{name: x}]\nclass_merges: [{from: [y], to: z}]\n", "unknown class 'y'");
+  ExpectParseError("cameras: [{name: a}\n", "invalid YAML");
+}
+
+TEST(RigConfig, SectionErrorsNameTheSection) {
+  std::istringstream in("cameras: [{name: a}]\ntracking:\n  min_conf: 0.3\n");
+  const RigConfig config = ReadRigConfig(in, "rig.yaml");
+  DemoOptions opts;
+  try {
+    config.ReadSection("tracking", &opts);
+    FAIL();
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("rig.yaml:3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("min_conf"), std::string::npos) << e.what();
+  }
+  std::istringstream in2("cameras: [{name: a}]\ntracking: {min_confidence: 3}\n");
+  EXPECT_THROW(ReadRigConfig(in2, "rig.yaml").ReadSection("tracking", &opts), OptionError);
+}
+
+TEST(RigConfig, OutOfRangeValuesNameTheFileAndTheKeysLine) {
+  std::istringstream in("cameras: [{name: a}]\ntracking:\n  frames: 10\n  min_confidence: -1\n");
+  const RigConfig config = ReadRigConfig(in, "rig.yaml");
+  DemoOptions opts;
+  try {
+    config.ReadSection("tracking", &opts);
+    FAIL();
+  } catch (const OptionError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("rig.yaml:4: tracking.min_confidence", 0), 0u) << e.what();
+  }
+  // A contradiction among defaults: the file alone (no line to point at).
+  std::istringstream in2("cameras: [{name: a}]\n");
+  const RigConfig defaults = ReadRigConfig(in2, "rig.yaml");
+  opts = DemoOptions();
+  opts.frames = 0;
+  try {
+    defaults.ReadSection("tracking", &opts);
+    FAIL();
+  } catch (const OptionError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("rig.yaml: tracking.frames", 0), 0u) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mvtrack

@@ -1,0 +1,49 @@
+#pragma once
+// The summary of a batch: one row per trial (cameras used, calibration RMS, frames,
+// tracklets per class, time taken, status, error), as CSV for pandas, as a printed table and
+// as a dataset-level plot.
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mvtrack/pipeline/batch.h"
+
+namespace mvtrack {
+
+struct BatchSummaryRow {
+  std::string prefix;
+  std::filesystem::path dir;
+  std::string status;  // "ok" or "failed"
+  std::string error;
+  double seconds = 0.0;
+  std::optional<int> cameras_used;
+  std::optional<double> calibration_rms_px;
+  std::optional<int> frames;
+  std::optional<int> tracklets;
+  std::map<std::string, int> tracklets_per_class;
+  std::optional<double> mota;
+  std::optional<double> idf1;
+};
+
+// Joins the batch results with each trial's `.mvtrack/run_summary.yaml`.
+std::vector<BatchSummaryRow> SummarizeBatch(const std::vector<BatchTrialResult>& results);
+
+// Rows from the trial folders alone, without running anything (`mvtrack batch --summary-only`,
+// the Snakemake workflow's summary rule): the numbers each stage recorded
+// (`.mvtrack/<stage>.summary.yaml`), MOTA/IDF1 from `*.evaluation.json`, seconds the sum of
+// the recorded stage times. Status "ok" when every output the folder's inputs call for
+// exists, else "incomplete" with the first missing one as the error.
+std::vector<BatchSummaryRow> SummarizeTrialFolders(const std::vector<DatasetTrial>& trials);
+
+// Columns: prefix,status,seconds,cameras_used,calibration_rms_px,frames,tracklets,mota,idf1,
+// error,dir, then one `tracklets:<class>` column per class seen in any trial.
+void WriteBatchSummaryCsv(std::ostream& out, const std::vector<BatchSummaryRow>& rows);
+void WriteBatchSummaryCsv(const std::filesystem::path& path, const std::vector<BatchSummaryRow>& rows);
+std::string FormatBatchSummary(const std::vector<BatchSummaryRow>& rows);
+// Per-trial bars of calibration RMS, tracklets and time, failed trials marked (PNG or SVG).
+void PlotBatchSummary(const std::vector<BatchSummaryRow>& rows, const std::filesystem::path& out_png_or_svg);
+
+}  // namespace mvtrack

@@ -1,0 +1,29 @@
+// Writing a simulated trial (kept apart from the simulation so that code which only
+// simulates in memory does not link the file writers).
+
+#include <filesystem>
+#include <system_error>
+
+#include <fmt/format.h>
+
+#include "mvtrack/simulation/simulator.h"
+#include "mvtrack/util/error.h"
+
+namespace mvtrack {
+
+std::filesystem::path TrueCameraPosesPath(const TrialFiles& layout) {
+  return layout.ObjectTrackingPath(kTrueCameraPosesSuffix);
+}
+
+void WriteSimulatedTrial(const SimulatedTrial& trial, const TrialFiles& layout) {
+  MVTRACK_CHECK(!layout.prefix.empty());
+  std::error_code ec;
+  std::filesystem::create_directories(layout.dir, ec);
+  if (ec) throw FileError(fmt::format("{}: cannot create folder: {}", layout.dir.string(), ec.message()));
+  for (const auto& [camera, dets] : trial.detections) WriteTsdDetections(layout.DetectionsPath(camera), dets);
+  WriteImageAnnotations(layout.AnnotationsPath(), trial.annotations);
+  WriteCameraPoses(TrueCameraPosesPath(layout), trial.true_poses);
+  WriteGroundTruth(layout.GroundTruthPath(), trial.ground_truth);
+}
+
+}  // namespace mvtrack

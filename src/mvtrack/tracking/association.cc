@@ -1,0 +1,86 @@
+#include "mvtrack/tracking/association.h"
+
+#include <limits>
+
+#include "mvtrack/tracking/ekf_update.h"
+#include "mvtrack/tracking/triangulation.h"
+#include "mvtrack/util/assignment.h"
+
+namespace mvtrack {
+
+std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussian6>& tracks,
+                                 const std::vector<PixelDetection>& detections, double gate_chi2) {
+  std::vector<LinearisedTrack> linearised(tracks.size());
+  for (size_t t = 0; t < tracks.size(); ++t)
+    linearised[t].visible = LinearisePixel(camera, tracks[t], &linearised[t].pixel);
+  AssociationScratch scratch;
+  std::vector<int> match;
+  AssociateGlobal(linearised, detections, gate_chi2, &scratch, &match);
+  return match;
+}
+
+void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, const std::vector<PixelDetection>& detections,
+                     double gate_chi2, AssociationScratch* scratch, std::vector<int>* match) {
+  const int nt = static_cast<int>(tracks.size());
+  const int nd = static_cast<int>(detections.size());
+  std::vector<int>& result = *match;
+  result.assign(nt, -1);
+  if (nt == 0 || nd == 0) return;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  Eigen::MatrixXd& cost = scratch->cost;
+  if (cost.rows() != nt || cost.cols() != nd) cost.resize(nt, nd);
+  cost.setConstant(kInf);
+  std::vector<int>& per_detection = scratch->candidates_per_detection;
+  per_detection.assign(nd, 0);
+  // True while every track and every detection has at most one candidate: then the only
+  // assignment with the most pairs is "each track its candidate", which is what
+  // MinCostAssignment returns, without solving.
+  bool disjoint = true;
+  bool any = false;
+  for (int t = 0; t < nt; ++t) {
+    if (!tracks[t].visible) continue;
+    const PixelInnovation& lin = tracks[t].pixel;
+    int candidates = 0;
+    for (int d = 0; d < nd; ++d) {
+      double d2 = 0.0, log_det = 0.0;
+      PixelMahalanobis(lin, detections[d].pixel, detections[d].sigma_px, &d2, &log_det);
+      if (!(d2 <= gate_chi2)) continue;
+      // Negative log-likelihood: pure Mahalanobis distance would favour uncertain tracks.
+      cost(t, d) = d2 + log_det;
+      any = true;
+      if (++candidates > 1 || ++per_detection[d] > 1) disjoint = false;
+      if (disjoint) result[t] = d;
+    }
+  }
+  if (!any) return;
+  if (disjoint) return;
+  if (nt == 1 || nd == 1) {
+    // The common case (one object of a class in view): the best allowed entry; ties go to the
+    // lowest index, as in MinCostAssignment.
+    Eigen::Index rt = 0, rd = 0;
+    cost.minCoeff(&rt, &rd);
+    result.assign(nt, -1);
+    result[rt] = static_cast<int>(rd);
+    return;
+  }
+  result = MinCostAssignment(cost);
+}
+
+std::vector<int> AssociateNearestRay(const std::vector<Ray>& rays, const std::vector<Eigen::Vector3d>& track_positions,
+                                     double max_distance_m) {
+  std::vector<int> result(rays.size(), -1);
+  for (size_t d = 0; d < rays.size(); ++d) {
+    double best = max_distance_m;
+    for (size_t t = 0; t < track_positions.size(); ++t) {
+      if ((track_positions[t] - rays[d].origin_in_world).dot(rays[d].direction_in_world) <= 0.0) continue;
+      const double dist = PointRayDistance(track_positions[t], rays[d]);
+      if (dist < best) {
+        best = dist;
+        result[d] = static_cast<int>(t);
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace mvtrack

@@ -1,0 +1,52 @@
+#pragma once
+// Association of one camera's detections of one class with the predicted tracks of that
+// class (SPEC §5): a global assignment on the negative log-likelihood of the pixel
+// innovation, gated by a chi-square test. At most one detection per track, one track per
+// detection. The paper's greedy nearest-ray rule is here too, for paper_mode.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mvtrack/camera/camera.h"
+#include "mvtrack/tracking/ekf_update.h"
+#include "mvtrack/tracking/imm_filter.h"
+
+namespace mvtrack {
+
+struct PixelDetection {
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  double sigma_px = 1.0;
+};
+
+// For each track (row), the index of its detection or -1. Pairs with a squared Mahalanobis
+// distance above gate_chi2, and tracks the camera cannot see, are never assigned.
+std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussian6>& tracks,
+                                 const std::vector<PixelDetection>& detections, double gate_chi2);
+
+// Buffers AssociateGlobal reuses between calls, so the tracker's per-frame loop does not
+// allocate once they have grown.
+struct AssociationScratch {
+  Eigen::MatrixXd cost;
+  std::vector<int> candidates_per_detection;
+};
+
+// A track as one camera sees it: its position part linearised in that camera (LinearisePixel),
+// or not visible there. The tracker keeps these for the update of the matched tracks.
+struct LinearisedTrack {
+  bool visible = false;
+  PixelInnovation pixel;
+};
+
+// Same on tracks already linearised in the camera, writing into *match (resized to the number
+// of tracks).
+void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, const std::vector<PixelDetection>& detections,
+                     double gate_chi2, AssociationScratch* scratch, std::vector<int>* match);
+
+// The paper's rule: each detection goes to the track whose position is nearest to its ray
+// (in front of the camera), when nearer than max_distance_m. Several detections may go to
+// one track. Returns, for each detection, its track or -1.
+std::vector<int> AssociateNearestRay(const std::vector<Ray>& rays, const std::vector<Eigen::Vector3d>& track_positions,
+                                     double max_distance_m);
+
+}  // namespace mvtrack

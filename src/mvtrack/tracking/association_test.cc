@@ -1,0 +1,55 @@
+#include "mvtrack/tracking/association.h"
+
+#include <gtest/gtest.h>
+
+#include "mvtrack/tracking/synthetic_scene_test_util.h"
+
+namespace mvtrack {
+namespace {
+
+Gaussian6 At(const Eigen::Vector3d& p, double sigma_m) {
+  Gaussian6 g;
+  g.mean.head<3>() = p;
+  g.cov = sigma_m * sigma_m * Matrix6d::Identity();
+  return g;
+}
+
+TEST(AssociateGlobal, NeverAssignsOneDetectionTwice) {
+  const Camera cam = testing::RingCameras(4)[0];
+  const Eigen::Vector3d p(0.8, -0.8, 0.8);
+  // Two tracks 1 cm apart, one detection between them.
+  const std::vector<Gaussian6> tracks = {At(p, 0.02), At(p + Eigen::Vector3d(0.01, 0, 0), 0.02)};
+  const std::vector<PixelDetection> dets = {{*cam.ProjectWorld(p + Eigen::Vector3d(0.004, 0, 0)), 1.0}};
+  const auto match = AssociateGlobal(cam, tracks, dets, 13.8);
+  ASSERT_EQ(match.size(), 2u);
+  EXPECT_EQ((match[0] == 0) + (match[1] == 0), 1);
+}
+
+TEST(AssociateGlobal, GlobalOptimumBeatsGreedyAndGatesOutliers) {
+  const Camera cam = testing::RingCameras(4)[0];
+  const Eigen::Vector3d a(0.8, -0.8, 0.8), b(0.8, -0.8, 0.85);
+  const std::vector<Gaussian6> tracks = {At(a, 0.01), At(b, 0.01), At(Eigen::Vector3d(0.2, -1.5, 0.8), 0.01)};
+  // Detections listed in the opposite order, plus one far from every track.
+  const std::vector<PixelDetection> dets = {{*cam.ProjectWorld(b), 1.0},
+                                            {*cam.ProjectWorld(a), 1.0},
+                                            {*cam.ProjectWorld(Eigen::Vector3d(1.5, 0.3, 0.8)), 1.0}};
+  const auto match = AssociateGlobal(cam, tracks, dets, 13.8);
+  EXPECT_EQ(match, (std::vector<int>{1, 0, -1}));
+}
+
+TEST(AssociateGlobal, TracksBehindTheCameraAreNeverAssigned) {
+  const Camera cam = testing::RingCameras(4)[0];
+  const Eigen::Vector3d behind = cam.centre_in_world() + (cam.centre_in_world() - Eigen::Vector3d(0.8, -0.8, 0.75));
+  const auto match = AssociateGlobal(cam, {At(behind, 1.0)}, {{Eigen::Vector2d(640, 360), 50.0}}, 13.8);
+  EXPECT_EQ(match, (std::vector<int>{-1}));
+}
+
+TEST(AssociateNearestRay, PicksTheNearestTrackInFront) {
+  const Ray ray{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX()};
+  const std::vector<Eigen::Vector3d> tracks = {{1, 0.05, 0}, {2, 0.02, 0}, {-1, 0, 0}, {3, 0.5, 0}};
+  EXPECT_EQ(AssociateNearestRay({ray}, tracks, 0.1), (std::vector<int>{1}));
+  EXPECT_EQ(AssociateNearestRay({ray}, tracks, 0.01), (std::vector<int>{-1}));
+}
+
+}  // namespace
+}  // namespace mvtrack

@@ -1,0 +1,54 @@
+#pragma once
+// The EKF measurement step from one detection's pixel in one camera (paper §4.5): the
+// measurement model is the camera's projection with its distortion (SPEC §5), linearised
+// with the analytic Jacobian of Camera::ProjectWorld. One camera is enough to update a
+// track; the depth along that camera's ray stays uncertain.
+
+#include <Eigen/Core>
+
+#include "mvtrack/camera/camera.h"
+#include "mvtrack/tracking/imm_filter.h"
+
+namespace mvtrack {
+
+// The paper's noise: sigma · (2 − conf)^exponent, in pixels.
+double MeasurementSigmaPx(double sigma_px, double confidence, double exponent);
+
+struct PixelInnovation {
+  Eigen::Vector2d predicted_px = Eigen::Vector2d::Zero();
+  Eigen::Matrix<double, 2, 3> jacobian = Eigen::Matrix<double, 2, 3>::Zero();  // d(pixel)/d(position)
+  Eigen::Matrix2d hph = Eigen::Matrix2d::Zero();  // H P Hᵀ, without the measurement noise
+  Eigen::Vector3d linearised_at = Eigen::Vector3d::Zero();  // the position, in the world
+};
+
+// Linearises the projection at the state's position. False when the camera cannot see it
+// (behind the camera or beyond the distortion fold).
+bool LinearisePixel(const Camera& camera, const Gaussian6& state, PixelInnovation* innovation);
+bool LinearisePixel(const Camera& camera, const Gaussian3& position, PixelInnovation* innovation);
+
+// Squared Mahalanobis distance of `pixel` and log det S for S = H P Hᵀ + sigma² I.
+void PixelMahalanobis(const PixelInnovation& innovation, const Eigen::Vector2d& pixel, double sigma_px,
+                      double* d2, double* log_det_s);
+
+// EKF update of `state` with the pixel (symmetric form P − K S Kᵀ, exactly symmetric and
+// tested to stay positive definite under thousands of tight updates). Returns the
+// measurement log-likelihood, or -infinity (state untouched) when the camera cannot see the
+// state.
+double EkfPixelUpdate(const Camera& camera, const Eigen::Vector2d& pixel, double sigma_px, Gaussian6* state);
+
+// The same update with a linearisation made at a nearby position (the IMM mixture's, shared
+// by association and both models: one projection per track and camera instead of three).
+// The state's predicted pixel is taken to first order, h(x) ≈ predicted_px + J (x −
+// linearised_at): exact at the linearisation point, and for the few millimetres the IMM's
+// models differ by, second-order errors are far below a pixel noise.
+double EkfPixelUpdate(const PixelInnovation& linearised, const Eigen::Vector2d& pixel, double sigma_px,
+                      Gaussian6* state);
+
+// IMM update: every model is updated, model probabilities re-weighted by their likelihoods.
+// Returns false (state untouched) when no model is visible in the camera.
+bool ImmPixelUpdate(const Camera& camera, const Eigen::Vector2d& pixel, double sigma_px, ImmState* state);
+// Same with one linearisation for all models (see EkfPixelUpdate above).
+void ImmPixelUpdate(const PixelInnovation& linearised, const Eigen::Vector2d& pixel, double sigma_px,
+                    ImmState* state);
+
+}  // namespace mvtrack

@@ -1,0 +1,176 @@
+#include "mvtrack/tracking/ekf_update.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "mvtrack/tracking/synthetic_scene_test_util.h"
+
+namespace mvtrack {
+namespace {
+
+TEST(MeasurementSigma, FollowsThePaper) {
+  EXPECT_NEAR(MeasurementSigmaPx(2.0, 1.0, 10.0), 2.0, 1e-12);
+  EXPECT_NEAR(MeasurementSigmaPx(2.0, 0.5, 10.0), 2.0 * 57.6650390625, 1e-9);
+}
+
+TEST(LinearisePixel, JacobianMatchesNumericDifferencesWithDistortion) {
+  const Camera cam = testing::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
+  ASSERT_NE(cam.intrinsics().k1, 0.0);
+  // Points near the centre and near the image corner, where distortion matters most.
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.8, -0.8, 0.75), Eigen::Vector3d(0.9, 0.2, 1.3),
+                                   Eigen::Vector3d(0.1, -1.6, 0.2)}) {
+    Gaussian6 g;
+    g.mean.head<3>() = p;
+    PixelInnovation lin;
+    ASSERT_TRUE(LinearisePixel(cam, g, &lin));
+    for (int k = 0; k < 3; ++k) {
+      const double h = 1e-6;
+      Eigen::Vector3d a = p, b = p;
+      a(k) += h;
+      b(k) -= h;
+      const Eigen::Vector2d numeric = (*cam.ProjectWorld(a) - *cam.ProjectWorld(b)) / (2 * h);
+      EXPECT_NEAR(lin.jacobian(0, k), numeric(0), 1e-4 * std::max(1.0, std::abs(numeric(0))));
+      EXPECT_NEAR(lin.jacobian(1, k), numeric(1), 1e-4 * std::max(1.0, std::abs(numeric(1))));
+    }
+    // H P Hᵀ with P = identity in position.
+    EXPECT_TRUE(lin.hph.isApprox(lin.jacobian * lin.jacobian.transpose(), 1e-12));
+  }
+}
+
+TEST(EkfPixelUpdate, MovesTowardTheMeasurementAndShrinksCovariance) {
+  const Camera cam = testing::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
+  Gaussian6 g;
+  g.mean.head<3>() = Eigen::Vector3d(0.8, -0.8, 0.75);
+  g.cov = 0.01 * Matrix6d::Identity();
+  const Eigen::Vector3d truth(0.82, -0.79, 0.76);
+  const Eigen::Vector2d pixel = *cam.ProjectWorld(truth);
+  const Eigen::Vector2d before = *cam.ProjectWorld(g.mean.head<3>());
+  const double ll = EkfPixelUpdate(cam, pixel, 1.0, &g);
+  EXPECT_TRUE(std::isfinite(ll));
+  const Eigen::Vector2d after = *cam.ProjectWorld(g.mean.head<3>());
+  EXPECT_LT((after - pixel).norm(), 0.1 * (before - pixel).norm());
+  EXPECT_LT((g.cov.topLeftCorner<3, 3>().trace()), 0.03);
+  // Symmetric and positive definite.
+  EXPECT_LT((g.cov - g.cov.transpose()).norm(), 1e-15);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix6d>(g.cov).eigenvalues()(0), 0.0);
+  // The depth along the viewing ray stays uncertain (one camera).
+  const Eigen::Vector3d view = (truth - cam.centre_in_world()).normalized();
+  const Eigen::Matrix3d pos_cov = g.cov.topLeftCorner<3, 3>();
+  EXPECT_GT(view.dot(pos_cov * view), 0.5 * 0.01);
+}
+
+// The textbook Joseph form, (I − KH) P (I − KH)ᵀ + K R Kᵀ, as the reference.
+Gaussian6 JosephUpdate(const Camera& cam, const Eigen::Vector2d& pixel, double sigma_px, const Gaussian6& g) {
+  PixelInnovation lin;
+  EXPECT_TRUE(LinearisePixel(cam, g, &lin));
+  Eigen::Matrix<double, 2, 6> h = Eigen::Matrix<double, 2, 6>::Zero();
+  h.leftCols<3>() = lin.jacobian;
+  const Eigen::Matrix2d s = h * g.cov * h.transpose() + sigma_px * sigma_px * Eigen::Matrix2d::Identity();
+  const Eigen::Matrix<double, 6, 2> k = g.cov * h.transpose() * s.inverse();
+  const Matrix6d ikh = Matrix6d::Identity() - k * h;
+  Gaussian6 out;
+  out.mean = g.mean + k * (pixel - lin.predicted_px);
+  out.cov = ikh * g.cov * ikh.transpose() + sigma_px * sigma_px * k * k.transpose();
+  return out;
+}
+
+TEST(EkfPixelUpdate, RepeatedTightUpdatesStayPositiveDefinite) {
+  // A resting object seen by 5 cameras for 10 minutes at 30 fps with the tightest noise the
+  // tracker uses (0.35 px, confidence 1) and the resting model's tiny process noise: the
+  // covariance shrinks by orders of magnitude and must stay symmetric positive definite and
+  // agree with the Joseph form.
+  const std::vector<Camera> cams = testing::RingCameras(5);
+  const MotionModels models = MakeMotionModels(TrackerOptions(), 1.0 / 30.0);
+  const MotionModel& rest = models.models[kRestModel];
+  const Eigen::Vector3d truth(0.8, -0.8, 0.75);
+  Gaussian6 g;
+  g.mean.head<3>() = truth + Eigen::Vector3d(0.02, -0.01, 0.015);
+  g.cov = Matrix6d::Identity() * 0.03 * 0.03;
+  double worst_relative = 0.0;
+  for (int frame = 0; frame < 18000; ++frame) {
+    g.mean = rest.transition * g.mean;
+    g.cov = rest.transition * g.cov * rest.transition.transpose() + rest.process_noise;
+    for (size_t c = 0; c < cams.size(); ++c) {
+      // Pixel noise of ±0.3 px, deterministic.
+      const Eigen::Vector2d pixel = *cams[c].ProjectWorld(truth) + 0.3 * Eigen::Vector2d(std::sin(frame * 1.7 + c),
+                                                                                           std::cos(frame * 2.3 + c));
+      const Gaussian6 reference = JosephUpdate(cams[c], pixel, 0.35, g);
+      ASSERT_TRUE(std::isfinite(EkfPixelUpdate(cams[c], pixel, 0.35, &g)));
+      ASSERT_EQ(g.cov, g.cov.transpose()) << "frame " << frame;
+      const double scale = reference.cov.norm();
+      worst_relative = std::max(worst_relative, (g.cov - reference.cov).norm() / scale);
+      ASSERT_LT((g.mean - reference.mean).norm(), 1e-9) << "frame " << frame;
+    }
+    if (frame % 600 == 0 || frame == 17999) {
+      const Eigen::LLT<Matrix6d> llt(g.cov);
+      ASSERT_EQ(llt.info(), Eigen::Success) << "frame " << frame;
+      ASSERT_GT(Eigen::SelfAdjointEigenSolver<Matrix6d>(g.cov).eigenvalues()(0), 0.0) << "frame " << frame;
+    }
+  }
+  EXPECT_LT(worst_relative, 1e-6);
+  // Converged: millimetre-level position sigma, close to the truth.
+  EXPECT_LT(std::sqrt(g.cov.topLeftCorner<3, 3>().trace()), 0.002);
+  EXPECT_LT((g.mean.head<3>() - truth).norm(), 0.002);
+}
+
+TEST(EkfPixelUpdate, BehindTheCameraLeavesTheStateUntouched) {
+  const Camera cam = testing::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
+  Gaussian6 g;
+  g.mean.head<3>() = Eigen::Vector3d(5, -1.2, 2.5);
+  const Gaussian6 before = g;
+  EXPECT_FALSE(std::isfinite(EkfPixelUpdate(cam, Eigen::Vector2d(640, 360), 1.0, &g)));
+  EXPECT_EQ(g.mean, before.mean);
+  ImmState s;
+  s.models = {g, g};
+  s.probability << 0.5, 0.5;
+  EXPECT_FALSE(ImmPixelUpdate(cam, Eigen::Vector2d(640, 360), 1.0, &s));
+}
+
+TEST(EkfPixelUpdate, SharedLinearisationEqualsTheCamerasAtItsPointAndNearlyNearby) {
+  const Camera cam = testing::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
+  Gaussian6 g;
+  g.mean.head<3>() = Eigen::Vector3d(0.8, -0.8, 0.75);
+  g.cov = 1e-4 * Matrix6d::Identity();
+  const Eigen::Vector2d pixel = *cam.ProjectWorld(Eigen::Vector3d(0.81, -0.795, 0.752));
+  PixelInnovation lin;
+  ASSERT_TRUE(LinearisePixel(cam, g, &lin));
+  EXPECT_EQ(lin.linearised_at, g.mean.head<3>());
+  Gaussian6 a = g, b = g;
+  EXPECT_DOUBLE_EQ(EkfPixelUpdate(cam, pixel, 0.5, &a), EkfPixelUpdate(lin, pixel, 0.5, &b));
+  EXPECT_LT((a.mean - b.mean).norm(), 1e-15);
+  EXPECT_LT((a.cov - b.cov).norm(), 1e-18);
+  // A model 5 mm away from the linearisation point (the IMM's models differ by about that
+  // while an object starts moving): the first-order pixel is off by far less than the noise.
+  Gaussian6 c = g, d = g;
+  c.mean.head<3>() += Eigen::Vector3d(0.003, -0.004, 0.0);
+  d.mean = c.mean;
+  EkfPixelUpdate(cam, pixel, 0.5, &c);
+  EkfPixelUpdate(lin, pixel, 0.5, &d);
+  EXPECT_LT((c.mean.head<3>() - d.mean.head<3>()).norm(), 2e-5);
+}
+
+TEST(ImmPixelUpdate, SharedLinearisationReweightsModelsLikeTheCameraUpdate) {
+  const Camera cam = testing::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
+  ImmState s;
+  s.models[0].mean.head<3>() = Eigen::Vector3d(0.8, -0.8, 0.75);
+  s.models[1].mean.head<3>() = Eigen::Vector3d(0.8, -0.798, 0.75);
+  s.models[0].cov = 1e-6 * Matrix6d::Identity();
+  s.models[1].cov = 1e-4 * Matrix6d::Identity();
+  s.probability << 0.9, 0.1;
+  // The measurement fits the moving model (1 cm across the view): its probability must rise
+  // either way.
+  const Eigen::Vector2d pixel = *cam.ProjectWorld(Eigen::Vector3d(0.8, -0.79, 0.75));
+  ImmState exact = s, shared = s;
+  ASSERT_TRUE(ImmPixelUpdate(cam, pixel, 0.5, &exact));
+  PixelInnovation lin;
+  ASSERT_TRUE(LinearisePixel(cam, s.CombinedPosition(), &lin));
+  ImmPixelUpdate(lin, pixel, 0.5, &shared);
+  EXPECT_GT(exact.probability(1), 0.5);
+  EXPECT_NEAR(shared.probability(1), exact.probability(1), 1e-3);
+  EXPECT_NEAR(shared.probability.sum(), 1.0, 1e-12);
+  for (int j = 0; j < 2; ++j)
+    EXPECT_LT((shared.models[j].mean.head<3>() - exact.models[j].mean.head<3>()).norm(), 2e-5) << j;
+}
+
+}  // namespace
+}  // namespace mvtrack

@@ -1,0 +1,41 @@
+#pragma once
+// Offline smoothing (SPEC §5): a backward Rauch–Tung–Striebel pass over a finished track.
+// For the IMM each forward step records the model most probable after that frame's
+// measurements and that model's mixed state at the previous frame (imm_filter.h:
+// MostProbableModel, ImmState::last_start); the pass smooths through that model, starting
+// from the combined estimate of the last step. The model's prediction and cross-covariance
+// are recomputed from the start state, so a step stays small (two packed Gaussians).
+
+#include <vector>
+
+#include "mvtrack/tracking/imm_filter.h"
+
+namespace mvtrack {
+
+struct FilterStep {
+  int frame = 0;
+  int num_cameras = 0;  // cameras whose detections updated this step
+  int model = -1;       // model of the prediction into this step; -1: none (the first step)
+  PackedGaussian6 filtered;  // the filter's combined estimate after this frame's updates
+  PackedGaussian6 start;     // `model`'s mixed state at the previous step
+};
+
+// One step of the backward pass: on entry `smoothed` is step k+1's smoothed state
+// (`next`), on return step k's (`step`). When the prediction into k+1 cannot be inverted
+// (not positive definite) step k keeps its filtered estimate.
+void RtsStepBack(const MotionModels& models, const FilterStep& step, const FilterStep& next, Gaussian6* smoothed);
+
+// Calls emit(k, smoothed state of step k) for every step, last to first. `Steps` is any
+// random-access sequence of FilterStep (std::vector, ChunkedVector).
+template <typename Steps, typename Emit>
+void RtsSmooth(const MotionModels& models, const Steps& steps, Emit&& emit) {
+  if (steps.empty()) return;
+  Gaussian6 smoothed = steps.back().filtered.Unpack();
+  emit(steps.size() - 1, smoothed);
+  for (size_t k = steps.size() - 1; k-- > 0;) {
+    RtsStepBack(models, steps[k], steps[k + 1], &smoothed);
+    emit(k, smoothed);
+  }
+}
+
+}  // namespace mvtrack

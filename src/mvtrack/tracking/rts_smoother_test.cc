@@ -1,0 +1,80 @@
+#include "mvtrack/tracking/rts_smoother.h"
+
+#include <random>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+namespace mvtrack {
+namespace {
+
+Matrix6d RandomSpd(std::mt19937* rng, double scale) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Matrix6d a;
+  for (int i = 0; i < 36; ++i) a(i) = n(*rng);
+  return scale * (a * a.transpose() + 0.5 * Matrix6d::Identity());
+}
+
+// The textbook RTS step with the full matrices: G = P_0 Fᵀ P_p⁻¹.
+Gaussian6 ReferenceStep(const MotionModel& model, const Gaussian6& start, const Gaussian6& smoothed_next) {
+  const Matrix6d& f = model.transition;
+  const Vector6d x_p = f * start.mean;
+  const Matrix6d p_p = f * start.cov * f.transpose() + model.process_noise;
+  const Matrix6d gain = start.cov * f.transpose() * p_p.inverse();
+  Gaussian6 out;
+  out.mean = start.mean + gain * (smoothed_next.mean - x_p);
+  out.cov = start.cov + gain * (smoothed_next.cov - p_p) * gain.transpose();
+  return out;
+}
+
+TEST(RtsStepBack, EqualsTheTextbookStepForBothModels) {
+  TrackerOptions options;
+  const MotionModels models = MakeMotionModels(options, 1.0 / 30.0);
+  EXPECT_TRUE(models.models[kRestModel].HoldsVelocityAtZero());
+  EXPECT_FALSE(models.models[kMoveModel].HoldsVelocityAtZero());
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int model = 0; model < 2; ++model) {
+    for (int trial = 0; trial < 20; ++trial) {
+      Gaussian6 start, next_smoothed;
+      for (int i = 0; i < 6; ++i) {
+        start.mean(i) = n(rng);
+        next_smoothed.mean(i) = n(rng);
+      }
+      start.cov = RandomSpd(&rng, 1e-4);
+      next_smoothed.cov = RandomSpd(&rng, 1e-5);
+      FilterStep step, next;
+      step.filtered = PackedGaussian6::Pack(start);
+      next.model = model;
+      next.start = PackedGaussian6::Pack(start);
+      Gaussian6 smoothed = next_smoothed;
+      RtsStepBack(models, step, next, &smoothed);
+      const Gaussian6 expected = ReferenceStep(models.models[model], start, next_smoothed);
+      EXPECT_LT((smoothed.mean - expected.mean).norm(), 1e-9 * (1.0 + expected.mean.norm())) << model;
+      EXPECT_LT((smoothed.cov - expected.cov).norm(), 1e-9 * expected.cov.norm()) << model;
+      EXPECT_EQ(smoothed.cov, smoothed.cov.transpose());
+    }
+  }
+}
+
+TEST(RtsStepBack, KeepsTheFilteredStateWhenThePredictionIsNotPositiveDefinite) {
+  TrackerOptions options;
+  options.paper_mode = true;
+  MotionModels models = MakeMotionModels(options, 1.0 / 30.0);
+  models.models[0].process_noise.setZero();
+  FilterStep step, next;
+  Gaussian6 filtered;
+  filtered.mean << 1, 2, 3, 0, 0, 0;
+  step.filtered = PackedGaussian6::Pack(filtered);
+  Gaussian6 singular;
+  singular.cov.setZero();
+  next.model = 0;
+  next.start = PackedGaussian6::Pack(singular);
+  Gaussian6 smoothed;
+  smoothed.mean.setConstant(9.0);
+  RtsStepBack(models, step, next, &smoothed);
+  EXPECT_EQ(smoothed.mean, filtered.mean);
+}
+
+}  // namespace
+}  // namespace mvtrack

@@ -1,0 +1,61 @@
+#pragma once
+// The 3D tracker (paper §4.4–4.5 with the improvements of SPEC §5): per-camera 2D detections
+// and calibrated cameras in, 3D tracklets with covariance out.
+//
+// Per frame: every track is predicted (IMM, imm_filter.h); then, camera by camera and class
+// by class, the predicted tracks and that camera's detections are matched by a gated global
+// assignment (association.h) and each match updates its track (ekf_update.h); the detections
+// no track took start new objects (initiation.h); young tracks that merge into older ones
+// are deleted; tracks without a measurement for max_missed_frames end. Finished tracks with
+// enough measurements are smoothed (rts_smoother.h) and returned.
+//
+// Deterministic: cameras, classes, tracks and detections are visited in fixed orders, no
+// threads; the same input gives the same output, bit for bit.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "mvtrack/camera/camera.h"
+#include "mvtrack/io/detections.h"
+#include "mvtrack/io/scene_config.h"
+#include "mvtrack/io/trajectories.h"
+#include "mvtrack/tracking/detection_source.h"
+#include "mvtrack/tracking/tracker_options.h"
+#include "mvtrack/util/timer.h"
+
+namespace mvtrack {
+
+struct TrackerReport {
+  int num_frames = 0;
+  int num_cameras = 0;
+  DetectionCounts detections;           // total and rejected
+  int64_t detections_used = 0;          // updated a track or started one
+  std::vector<std::string> unknown_classes;
+  int tracks_started = 0;
+  int tracks_deleted_as_duplicates = 0; // merged into an older track soon after birth
+  int tracks_too_short = 0;             // fewer than min_measurements
+  std::map<std::string, int> tracklets_per_class;
+  double seconds_total = 0.0;
+  double seconds_smoothing = 0.0;
+};
+
+struct TrackerResult {
+  std::vector<Tracklet> tracklets;  // ids 0..n-1 in order of birth
+  TrackerReport report;
+};
+
+// `detections[i]` are the detections of `cameras[i]`; frame f of every camera is the same
+// instant; dt = 1 / scene.fps. Throws DataError for mismatched inputs, OptionError for bad
+// options. `progress`, when given, is told the frames done (its total should be the longest
+// camera's frame count).
+TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector<CameraDetections>& detections,
+                           const SceneConfig& scene, const TrackerOptions& options,
+                           ProgressReporter* progress = nullptr);
+
+// Copies of the cameras without lens distortion: what the paper's code used for rays and the
+// EKF (paper_mode).
+std::vector<Camera> WithoutDistortion(const std::vector<Camera>& cameras);
+
+}  // namespace mvtrack

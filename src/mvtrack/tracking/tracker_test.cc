@@ -1,0 +1,165 @@
+#include "mvtrack/tracking/tracker.h"
+
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "mvtrack/tracking/synthetic_scene_test_util.h"
+
+namespace mvtrack {
+namespace {
+
+constexpr int kFrames = 300;
+
+struct Scene {
+  std::vector<Camera> cameras = testing::RingCameras(5);
+  SceneConfig config = testing::MakeScene({{"cereal", true}, {"plate", false}, {"cup", false}});
+  std::vector<testing::SyntheticObject> objects;
+  Scene() {
+    objects.push_back({"cereal", testing::RestMoveRest({0.5, -1.2, 0.8}, {1.0, -0.2, 0.8}, 100, 140, kFrames)});
+    objects.push_back({"plate", testing::RestMoveRest({0.6, -0.5, 0.75}, {0.6, -0.5, 0.75}, 0, 1, kFrames)});
+    objects.push_back({"plate", testing::RestMoveRest({1.0, -0.5, 0.75}, {1.0, -0.5, 0.75}, 0, 1, kFrames)});
+    objects.push_back({"cup", testing::RestMoveRest({0.9, -1.3, 0.8}, {0.9, -1.3, 0.8}, 0, 1, kFrames)});
+  }
+};
+
+// RMS distance of a tracklet to the nearest object of its class over frames [from, to).
+double RmsToObject(const Tracklet& t, const testing::SyntheticObject& o, int from, int to) {
+  double sum = 0;
+  int n = 0;
+  for (const TrajectoryPoint& p : t.points) {
+    if (p.frame < from || p.frame >= to) continue;
+    sum += (p.position_in_world - o.positions[p.frame]).squaredNorm();
+    ++n;
+  }
+  return n ? std::sqrt(sum / n) : std::numeric_limits<double>::infinity();
+}
+
+const testing::SyntheticObject& Nearest(const Scene& s, const Tracklet& t) {
+  const testing::SyntheticObject* best = &s.objects[0];
+  double best_d = 1e9;
+  for (const auto& o : s.objects) {
+    if (o.class_name != t.class_name) continue;
+    const double d = (o.positions[t.points.front().frame] - t.points.front().position_in_world).norm();
+    if (d < best_d) best_d = d, best = &o;
+  }
+  return *best;
+}
+
+TEST(Tracker, FindsAndFollowsEveryObject) {
+  const Scene s;
+  const auto dets = testing::ProjectObjects(s.cameras, s.objects, kFrames, 1.0, 11);
+  const TrackerResult r = TrackObjects(s.cameras, dets, s.config, TrackerOptions());
+  ASSERT_EQ(r.tracklets.size(), 4u);
+  EXPECT_EQ(r.report.tracklets_per_class.at("plate"), 2);
+  EXPECT_EQ(r.report.num_frames, kFrames);
+  EXPECT_EQ(r.report.detections.invalid, 0);
+  for (const Tracklet& t : r.tracklets) {
+    EXPECT_EQ(t.points.front().frame, 0) << t.class_name;
+    EXPECT_EQ(t.points.back().frame, kFrames - 1) << t.class_name;
+    const auto& o = Nearest(s, t);
+    if (t.class_name == "cereal") {
+      EXPECT_LT(RmsToObject(t, o, 0, 100), 0.005);
+      EXPECT_LT(RmsToObject(t, o, 100, 140), 0.03);
+      EXPECT_LT(RmsToObject(t, o, 150, kFrames), 0.005);
+    } else {
+      EXPECT_LT(RmsToObject(t, o, 0, kFrames), 0.005) << t.class_name;
+    }
+    // The written covariance is the smoothed one: small, symmetric.
+    const Eigen::Matrix3d& cov = t.points[150].covariance_m2;
+    EXPECT_LT(cov.trace(), 1e-4);
+    EXPECT_LT((cov - cov.transpose()).norm(), 1e-12);
+    EXPECT_EQ(t.points[150].num_cameras, 5);
+  }
+  EXPECT_GE(r.report.detections_used, 0.99 * r.report.detections.total);
+}
+
+TEST(Tracker, SameInputGivesIdenticalOutput) {
+  const Scene s;
+  const auto dets = testing::ProjectObjects(s.cameras, s.objects, kFrames, 1.5, 5);
+  const TrackerResult a = TrackObjects(s.cameras, dets, s.config, TrackerOptions());
+  const TrackerResult b = TrackObjects(s.cameras, dets, s.config, TrackerOptions());
+  ASSERT_EQ(a.tracklets.size(), b.tracklets.size());
+  for (size_t i = 0; i < a.tracklets.size(); ++i) {
+    ASSERT_EQ(a.tracklets[i].points.size(), b.tracklets[i].points.size());
+    EXPECT_EQ(a.tracklets[i].class_name, b.tracklets[i].class_name);
+    for (size_t k = 0; k < a.tracklets[i].points.size(); ++k) {
+      EXPECT_EQ(a.tracklets[i].points[k].position_in_world, b.tracklets[i].points[k].position_in_world);
+      EXPECT_EQ(a.tracklets[i].points[k].covariance_m2, b.tracklets[i].points[k].covariance_m2);
+    }
+  }
+}
+
+TEST(Tracker, BadInputIsCountedAndSkipped) {
+  Scene s;
+  auto dets = testing::ProjectObjects(s.cameras, s.objects, kFrames, 1.0, 3);
+  const int frisbee = dets[0].InternClass("frisbee");
+  for (int f = 0; f < kFrames; f += 10) {
+    dets[0].frames[f].push_back({frisbee, 600, 300, 20, 20, 0.9});
+    dets[1].frames[f].push_back({0, std::numeric_limits<double>::quiet_NaN(), 300, 20, 20, 0.9});
+    dets[2].frames[f].push_back({0, 1e6, -1e6, 20, 20, 0.9});
+    dets[3].frames[f].push_back({0, 600, 300, 20, 20, 0.3});
+  }
+  // A camera without detections, and one placed inside the table that sees garbage.
+  s.cameras.push_back(testing::LookAtCamera("empty", {3, 2, 2}, {0.8, -0.8, 0.75}));
+  dets.emplace_back();
+  s.cameras.push_back(testing::LookAtCamera("inside", {0.8, -0.8, 0.5}, {0.8, -0.8, 2.0}));
+  CameraDetections inside;
+  inside.frames.resize(kFrames);
+  for (int f = 0; f < kFrames; ++f)
+    inside.frames[f].push_back({inside.InternClass("plate"), 640.0 + f % 7, 360.0, 40, 40, 0.95});
+  dets.push_back(inside);
+
+  const TrackerResult r = TrackObjects(s.cameras, dets, s.config, TrackerOptions());
+  EXPECT_EQ(r.tracklets.size(), 4u);
+  EXPECT_EQ(r.report.unknown_classes, std::vector<std::string>{"frisbee"});
+  EXPECT_EQ(r.report.detections.unknown_class, kFrames / 10);
+  EXPECT_EQ(r.report.detections.invalid, 2 * kFrames / 10);
+  EXPECT_EQ(r.report.detections.low_confidence, kFrames / 10);
+  EXPECT_EQ(r.report.num_cameras, 7);
+}
+
+TEST(Tracker, EmptyInputGivesNoTracklets) {
+  const Scene s;
+  std::vector<CameraDetections> dets(s.cameras.size());
+  const TrackerResult r = TrackObjects(s.cameras, dets, s.config, TrackerOptions());
+  EXPECT_TRUE(r.tracklets.empty());
+  EXPECT_EQ(r.report.num_frames, 0);
+  EXPECT_THROW(TrackObjects(s.cameras, std::vector<CameraDetections>(2), s.config, TrackerOptions()), DataError);
+}
+
+TEST(Tracker, ShortAndLostTracksFollowTheOptions) {
+  Scene s;
+  s.objects.resize(1);
+  auto dets = testing::ProjectObjects(s.cameras, s.objects, kFrames, 1.0, 9);
+  // The object vanishes for 150 frames: its track ends after max_missed_frames and a new one starts.
+  for (auto& cam : dets)
+    for (int f = 100; f < 250; ++f) cam.frames[f].clear();
+  TrackerOptions o;
+  const TrackerResult r = TrackObjects(s.cameras, dets, s.config, o);
+  ASSERT_EQ(r.tracklets.size(), 2u);
+  EXPECT_EQ(r.tracklets[0].points.back().frame, 99);
+  EXPECT_EQ(r.tracklets[1].points.front().frame, 250);
+  o.min_measurements = 60;  // the second track has only 50 measured frames
+  EXPECT_EQ(TrackObjects(s.cameras, dets, s.config, o).tracklets.size(), 1u);
+}
+
+TEST(Tracker, DefaultBeatsPaperModeOnTheCarriedObject) {
+  const Scene s;
+  const auto dets = testing::ProjectObjects(s.cameras, s.objects, kFrames, 1.0, 13);
+  TrackerOptions paper;
+  paper.paper_mode = true;
+  const TrackerResult p = TrackObjects(s.cameras, dets, s.config, paper);
+  const TrackerResult d = TrackObjects(s.cameras, dets, s.config, TrackerOptions());
+  const auto error = [&](const TrackerResult& r, int from, int to) {
+    for (const Tracklet& t : r.tracklets)
+      if (t.class_name == "cereal") return RmsToObject(t, s.objects[0], from, to);
+    return std::numeric_limits<double>::infinity();
+  };
+  ASSERT_TRUE(std::isfinite(error(p, 0, 100)));
+  EXPECT_LT(error(d, 0, 100), error(p, 0, 100));
+  EXPECT_LT(error(d, 100, 140), error(p, 100, 140));
+}
+
+}  // namespace
+}  // namespace mvtrack

@@ -1,0 +1,13 @@
+# Sources of `mvtrack annotate` and the shared web server core (owned by the annotate app),
+# relative to src/mvtrack/ui.
+set(MVTRACK_UI_ANNOTATE_SRCS
+  annotate_server.cc
+  annotate_session.cc
+  annotate_transfer.cc
+  json_util.cc
+  trial_file_guard.cc
+  trial_images.cc
+  web_server.cc)
+set(MVTRACK_UI_ANNOTATE_TESTS
+  annotate_server_test.cc
+  web_server_test.cc)

@@ -1,0 +1,67 @@
+// Reading what the viewer shows from a trial folder (see viewer_data.h).
+
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "mvtrack/io/rig_cameras.h"
+#include "mvtrack/simulation/simulator.h"
+#include "mvtrack/ui/viewer_data.h"
+#include "mvtrack/util/error.h"
+#include "mvtrack/util/logging.h"
+
+namespace mvtrack {
+namespace {
+
+CameraPoses ReadViewerPoses(const SceneConfig& scene, const TrialFiles& trial, std::string* source) {
+  if (trial.camera_poses) {
+    *source = trial.camera_poses->filename().string();
+    return ReadCameraPoses(*trial.camera_poses);
+  }
+  const std::filesystem::path truth = TrueCameraPosesPath(trial);
+  if (std::filesystem::exists(truth)) {
+    MVTRACK_LOG_WARN("view: no solved camera poses; showing the simulated true poses ({})", truth.filename().string());
+    *source = truth.filename().string();
+    return ReadCameraPoses(truth);
+  }
+  MVTRACK_LOG_WARN("view: no camera poses in {}; using the config's initial poses", trial.dir.string());
+  *source = "config initial_pose";
+  CameraPoses poses;
+  for (const CameraConfig& c : scene.cameras)
+    if (c.initial_pose) poses.cameras.push_back({c.name, *c.initial_pose});
+  return poses;
+}
+
+}  // namespace
+
+ViewerInputs LoadViewerInputs(const RigConfig& config, const TrialFiles& trial) {
+  ViewerInputs in;
+  in.name = trial.prefix;
+  in.fps = config.scene.fps;
+  const CameraPoses poses = ReadViewerPoses(config.scene, trial, &in.poses_source);
+  in.cameras = MakeCameras(config.scene, poses);
+  if (in.cameras.empty())
+    throw DataError(fmt::format("{}: no camera has a pose ({}); calibrate the trial first", trial.dir.string(),
+                                in.poses_source));
+  for (const Camera& camera : in.cameras) {
+    const auto it = trial.detections.find(camera.name());
+    in.detections.push_back(it == trial.detections.end() ? CameraDetections{} : ReadTsdDetections(it->second));
+  }
+  if (std::filesystem::exists(trial.TrajectoriesCsvPath())) {
+    in.tracklets = ReadTrajectoriesCsv(trial.TrajectoriesCsvPath());
+    in.trajectories_source = trial.TrajectoriesCsvPath().filename().string();
+  } else if (trial.trajectories) {
+    in.tracklets = ReadTsdTrajectories(*trial.trajectories);
+    in.trajectories_source = trial.trajectories->filename().string();
+  } else {
+    MVTRACK_LOG_WARN("view: {} has no trajectories yet (mvtrack track); showing detections only", trial.dir.string());
+  }
+  if (trial.ground_truth) in.truth = ReadGroundTruth(*trial.ground_truth);
+  in.landmarks_in_world = config.scene.landmarks;
+  for (LandmarkGroup& group : in.landmarks_in_world)
+    if (const GroupOffset* o = poses.FindOffset(group.name))
+      for (LandmarkPoint& p : group.points) p.position_in_world += Eigen::Vector3d(o->dx_m, o->dy_m, 0.0);
+  return in;
+}
+
+}  // namespace mvtrack

@@ -1,0 +1,54 @@
+#pragma once
+// The `mvtrack view` app: a trial's ViewerData and one FrameSource per camera behind a small
+// JSON API, and the page under web/viewer/.
+//
+//   GET /view/                         the page (web/viewer/index.html and its modules)
+//   GET /api/trial                     ViewerData::summary(), plus per camera "video" (bool)
+//                                      and "image_width"/"image_height" of its pictures
+//   GET /api/frames?from=A&to=B        per-frame JSON of frames A..B (viewer_data.h)
+//   GET /api/image/<camera>/<frame>.jpg  that camera's picture of that frame (JPEG)
+//
+// Only the trial's own videos are opened (TrialFileGuard); cameras are looked up by name,
+// frames and ranges are validated (400 for malformed numbers, 404 for unknown cameras or
+// frames outside the video).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mvtrack/io/scene_config.h"
+#include "mvtrack/io/trial.h"
+#include "mvtrack/ui/frame_source.h"
+#include "mvtrack/ui/viewer_data.h"
+#include "mvtrack/ui/web_server.h"
+
+namespace mvtrack {
+
+class ViewerApp {
+ public:
+  // Reads the trial (LoadViewerInputs), opens every camera's video or draws its canvas, and
+  // computes the per-frame data. Throws as LoadViewerInputs and FrameSource do.
+  ViewerApp(const RigConfig& config, const TrialFiles& trial, const ViewerOptions& options);
+
+  void AddRoutes(WebServer& server);
+
+  const ViewerData& data() const { return *data_; }
+  const Json& summary() const { return data_->summary(); }
+  // JPEG of `camera`'s picture at `frame`; throws NotFoundError for an unknown camera or a
+  // frame outside its video.
+  std::string FrameJpeg(const std::string& camera, int frame);
+  // The /api/frames answer for a request's query ("from", "to": decimal integers).
+  std::string FramesForQuery(const HttpRequest& request) const;
+  FrameSource& frame_source(size_t camera_index) { return *sources_.at(camera_index); }
+
+ private:
+  ViewerOptions options_;
+  std::vector<std::string> camera_names_;
+  std::vector<std::unique_ptr<FrameSource>> sources_;  // aligned with camera_names_
+  std::unique_ptr<ViewerData> data_;
+};
+
+// A decimal integer query parameter; throws InputError when it is missing or malformed.
+int QueryInt(const HttpRequest& request, const std::string& name);
+
+}  // namespace mvtrack

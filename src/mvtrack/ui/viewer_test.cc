@@ -1,0 +1,313 @@
+// Tests of `mvtrack view`'s data layer with real numbers: projection and uncertainty
+// ellipses, per-frame JSON and range requests, frames decoded from a rendered video at the
+// right index, and the HTTP API with its guards.
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "mvtrack/io/scene_config.h"
+#include "mvtrack/simulation/video_renderer.h"
+#include "mvtrack/ui/viewer_projection.h"
+#include "mvtrack/ui/viewer_server.h"
+
+// After Eigen: httplib's system headers define macros Eigen's kernels trip over.
+#include <httplib.h>
+
+namespace mvtrack {
+namespace {
+
+// A pinhole camera (no distortion) at the origin looking along +z (x right, y down).
+Camera PinholeAtOrigin(const std::string& name = "pin") {
+  Intrinsics k;  // fx = fy = 750, cx = 640, cy = 360, 1280 x 720, no distortion
+  return Camera(name, k, Rigid3d());
+}
+
+TEST(ViewerProjectionTest, KnownPointLandsOnTheExpectedPixel) {
+  const auto e = ProjectWithUncertainty(PinholeAtOrigin(), Eigen::Vector3d(0.2, -0.1, 2.0),
+                                        Eigen::Matrix3d::Identity() * 1e-4, 2.0);
+  ASSERT_TRUE(e);
+  EXPECT_NEAR(e->centre_px.x(), 640.0 + 750.0 * 0.1, 1e-9);   // 715
+  EXPECT_NEAR(e->centre_px.y(), 360.0 - 750.0 * 0.05, 1e-9);  // 322.5
+  EXPECT_FALSE(ProjectWithUncertainty(PinholeAtOrigin(), Eigen::Vector3d(0, 0, -1), Eigen::Matrix3d::Identity(), 2));
+}
+
+TEST(ViewerProjectionTest, EllipseAxesFollowTheCovariance) {
+  // On the optical axis at 2 m, d(pixel)/d(x, y) = 750 / 2 = 375 px/m and z does not move the
+  // pixel: σx = 2 cm → 7.5 px, σy = 1 cm → 3.75 px; at 2σ: 15 px along x, 7.5 px along y.
+  const Eigen::Vector3d sigma(0.02, 0.01, 0.5);
+  const auto e = ProjectWithUncertainty(PinholeAtOrigin(), Eigen::Vector3d(0, 0, 2.0),
+                                        sigma.cwiseAbs2().asDiagonal(), 2.0);
+  ASSERT_TRUE(e);
+  EXPECT_NEAR(e->semi_major_px, 15.0, 1e-9);
+  EXPECT_NEAR(e->semi_minor_px, 7.5, 1e-9);
+  EXPECT_NEAR(std::abs(e->angle_rad), 0.0, 1e-9);
+  // [[5, 3], [3, 5]]: eigenvalues 8 and 2, major axis along (1, 1).
+  Eigen::Matrix2d c;
+  c << 5, 3, 3, 5;
+  const PixelEllipse r = EllipseFromCovariance(Eigen::Vector2d(1, 2), c, 1.0);
+  EXPECT_NEAR(r.semi_major_px, std::sqrt(8.0), 1e-12);
+  EXPECT_NEAR(r.semi_minor_px, std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(r.angle_rad, std::numbers::pi / 4, 1e-12);
+  c << 5, -3, -3, 5;
+  EXPECT_NEAR(EllipseFromCovariance(Eigen::Vector2d(1, 2), c, 1.0).angle_rad, -std::numbers::pi / 4, 1e-12);
+}
+
+// Two pinhole cameras, 10 frames of detections, one track on frames 3..7 and its truth.
+ViewerInputs SmallInputs() {
+  ViewerInputs in;
+  in.name = "s001t01";
+  in.cameras = {PinholeAtOrigin("a"), Camera("b", Intrinsics(), Rigid3d(Eigen::Quaterniond::Identity(),
+                                                                       Eigen::Vector3d(100.0, 0.0, 0.0)))};
+  CameraDetections a, b;
+  a.frames.resize(10);
+  b.frames.resize(10);
+  const int cup = a.InternClass("cup-coffee");
+  for (int f = 0; f < 10; ++f) a.frames[static_cast<size_t>(f)].push_back({cup, 715.0, 322.5, 40.0, 40.0, 0.9});
+  in.detections = {a, b};
+  Tracklet t;
+  t.id = 7;
+  t.class_name = "cup-coffee";
+  for (int f = 3; f <= 7; ++f) {
+    TrajectoryPoint p;
+    p.frame = f;
+    p.position_in_world = Eigen::Vector3d(0.2, -0.1, 2.0);
+    p.covariance_m2 = Eigen::Matrix3d::Identity() * 1e-4;
+    p.num_cameras = 1;
+    t.points.push_back(p);
+    in.truth.push_back({f, 1, "cup-coffee", Eigen::Vector3d(0.2, -0.1, 2.0), 1});
+  }
+  in.tracklets = {t};
+  return in;
+}
+
+TEST(ViewerDataTest, FrameRangesCarryDetectionsTracksAndTruth) {
+  ViewerOptions options;
+  options.max_range_frames = 5;
+  const ViewerData data(BuiltinTsdConfig().scene, SmallInputs(), options);
+  EXPECT_EQ(data.num_frames(), 10);
+  const Json frames = Json::parse(data.FramesJson(2, 4));
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(frames[0]["f"], 2);
+  EXPECT_TRUE(frames[0]["trk"].empty());
+  ASSERT_EQ(frames[1]["trk"].size(), 1u);
+  const Json& track = frames[1]["trk"][0];
+  EXPECT_EQ(track[0], 7);
+  EXPECT_NEAR(track[5][0][0].get<double>(), 715.0, 0.05);
+  EXPECT_NEAR(track[5][0][1].get<double>(), 322.5, 0.05);
+  EXPECT_NEAR(track[5][0][2].get<double>(), 2.0 * 3.75, 0.05);  // 2σ of 1 cm at 375 px/m
+  EXPECT_TRUE(track[5][1].is_null());  // camera b is 100 m away, looking elsewhere
+  EXPECT_NEAR(frames[1]["gt"][0][4][0][0].get<double>(), 715.0, 0.05);
+  ASSERT_EQ(frames[1]["det"].size(), 2u);
+  EXPECT_EQ(frames[1]["det"][0].size(), 1u);
+  EXPECT_TRUE(frames[1]["det"][1].empty());
+  // Out-of-trial frames are left out; bad ranges are errors (HTTP 400).
+  EXPECT_EQ(Json::parse(data.FramesJson(8, 12)).size(), 2u);
+  EXPECT_EQ(Json::parse(data.FramesJson(-3, -1)).size(), 0u);
+  EXPECT_THROW(data.FramesJson(5, 4), InputError);
+  EXPECT_THROW(data.FramesJson(0, 5), InputError);  // 6 frames > 5
+  // Summary: the track was inside camera a's cup box on all 5 frames, never seen by b.
+  ASSERT_EQ(data.tracks().size(), 1u);
+  EXPECT_EQ(data.tracks()[0].first_frame, 3);
+  EXPECT_EQ(data.tracks()[0].last_frame, 7);
+  ASSERT_EQ(data.tracks()[0].camera_frames.size(), 1u);
+  EXPECT_EQ(data.tracks()[0].camera_frames[0], (std::pair<std::string, int>{"a", 5}));
+  const Json& summary = data.summary();
+  EXPECT_TRUE(summary["has_truth"].get<bool>());
+  ASSERT_EQ(summary["classes"].size(), 1u);
+  EXPECT_EQ(summary["classes"][0]["colour"].get<std::string>().size(), 7u);
+}
+
+// A plate sliding 2 cm per frame across the view of one camera: every frame differs.
+SimulatedTrial SlidingPlateTrial(int num_frames) {
+  SimulatedTrial t;
+  t.num_frames = num_frames;
+  t.cameras.emplace_back("front", Intrinsics::Tsd(), WorldFromCamFromTsd({0.0, -3.0, 1.5, 0.0, -0.2, 0.0}));
+  t.scene.cameras = t.cameras;
+  t.scene.start_surface = {"counter", Eigen::Vector2d(2.0, 2.0), Eigen::Vector2d(3.0, 2.5), 0.9, Eigen::Vector2d(-1, 0)};
+  t.scene.end_surface = {"table", Eigen::Vector2d(-0.5, -0.4), Eigen::Vector2d(0.5, 0.4), 0.735, Eigen::Vector2d(0, -1)};
+  SimulatedObject plate;
+  plate.class_name = "plate";
+  plate.size_m = Eigen::Vector3d(0.1, 0.1, 0.03);
+  t.scene.objects.push_back(plate);
+  t.motion.num_frames = num_frames;
+  t.motion.num_objects = 1;
+  for (int f = 0; f < num_frames; ++f) {
+    t.motion.object_positions.emplace_back(-0.4 + 0.02 * f, 0.0, 0.75);
+    t.motion.person_xy.emplace_back(5.0, 5.0);
+  }
+  return t;
+}
+
+double MeanAbsDifference(const ImageBgr8& a, const RenderedFrame& b) {
+  EXPECT_EQ(a.bgr.size(), b.bgr.size());
+  double sum = 0.0;
+  for (size_t i = 0; i < a.bgr.size() && i < b.bgr.size(); ++i) sum += std::abs(a.bgr[i] - b.bgr[i]);
+  return sum / static_cast<double>(a.bgr.size());
+}
+
+std::filesystem::path TempDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("mvtrack_viewer_" + name + "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+TEST(FrameSourceTest, DecodesTheRenderedVideoAtTheRequestedFrame) {
+  const SimulatedTrial trial = SlidingPlateTrial(40);
+  TrialFiles layout;
+  layout.dir = TempDir("frames");
+  layout.prefix = "s001t01";
+  VideoRenderOptions render;
+  const RigConfig config = BuiltinTsdConfig();
+  RenderSimulatedVideos(trial, SyntheticClassColours(config.scene), layout, render);
+  const SimulatedVideoRenderer renderer(trial, SyntheticClassColours(config.scene), render);
+
+  FrameSource source(layout.VideoPath("front"), FrameSourceOptions{});
+  EXPECT_TRUE(source.is_video());
+  EXPECT_EQ(source.num_frames(), 40);
+  EXPECT_EQ(source.width(), 640);
+  // Playback order reads on without seeking; jumps back (and far ahead) seek.
+  for (int f = 0; f < 10; ++f) source.Decode(f);
+  EXPECT_EQ(source.stats().seeks, 0);
+  for (const int f : {30, 4, 5, 6, 21, 39, 0, 17}) {
+    const ImageBgr8 decoded = source.Decode(f);
+    const double same = MeanAbsDifference(decoded, renderer.Render(0, f));
+    for (const int other : {f - 1, f + 1}) {
+      if (other >= 0 && other < 40) {
+        EXPECT_LT(same, MeanAbsDifference(decoded, renderer.Render(0, other))) << "asked " << f << " vs " << other;
+      }
+    }
+  }
+  // Back to 4 and back to 0 seek; 30, 21, 39 and 17 lie within max_forward_skip ahead.
+  EXPECT_EQ(source.stats().seeks, 2);
+  EXPECT_THROW(source.Decode(40), NotFoundError);
+  EXPECT_THROW(source.Decode(-1), NotFoundError);
+  // JPEGs are cached.
+  const std::string jpeg = source.Jpeg(12);
+  ASSERT_GT(jpeg.size(), 2u);
+  EXPECT_EQ(static_cast<unsigned char>(jpeg[0]), 0xFF);
+  EXPECT_EQ(static_cast<unsigned char>(jpeg[1]), 0xD8);
+  EXPECT_EQ(source.Jpeg(12), jpeg);
+  EXPECT_EQ(source.stats().cache_hits, 1);
+  std::filesystem::remove_all(layout.dir);
+}
+
+// A 2-second simulated trial with rendered videos and the truth written as its trajectories.
+class ViewerAppTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    config_ = BuiltinTsdConfig();
+    SimulationOptions o = ReadSimulationOptions(config_);
+    o.duration_s = 2.0;
+    o.num_objects = 5;
+    trial_ = SimulateTrial(config_, o);
+    layout_.dir = TempDir("app");
+    layout_.prefix = "s900t01";
+    WriteSimulatedTrial(trial_, layout_);
+    VideoRenderOptions render;
+    render.scale = 0.25;
+    RenderSimulatedVideos(trial_, SyntheticClassColours(config_.scene), layout_, render);
+    std::vector<Tracklet> tracklets;
+    for (const GroundTruthRow& r : trial_.ground_truth) {
+      if (static_cast<int>(tracklets.size()) < r.object_id) tracklets.resize(static_cast<size_t>(r.object_id));
+      Tracklet& t = tracklets[static_cast<size_t>(r.object_id - 1)];
+      t.id = r.object_id;
+      t.class_name = config_.scene.MergedClassName(r.class_name);
+      TrajectoryPoint p;
+      p.frame = r.frame;
+      p.position_in_world = r.position_in_world;
+      p.covariance_m2 = Eigen::Matrix3d::Identity() * 1e-4;
+      t.points.push_back(p);
+    }
+    WriteTrajectoriesCsv(layout_.TrajectoriesCsvPath(), tracklets, 30.0);
+  }
+  void TearDown() override { std::filesystem::remove_all(layout_.dir); }
+
+  RigConfig config_;
+  SimulatedTrial trial_;
+  TrialFiles layout_;
+};
+
+TEST_F(ViewerAppTest, TracksProjectOntoTheTruthAndFramesComeFromTheVideos) {
+  ViewerApp app(config_, DiscoverTrial(layout_.dir), ViewerOptions{});
+  EXPECT_EQ(app.data().num_frames(), 60);
+  const Json& summary = app.summary();
+  ASSERT_EQ(summary["cameras"].size(), 6u);
+  EXPECT_TRUE(summary["cameras"][0]["video"].get<bool>());
+  EXPECT_EQ(summary["cameras"][0]["image_width"], 320);
+  EXPECT_EQ(summary["cameras"][0]["width"], 1280);
+  EXPECT_EQ(summary["poses_source"], "s900t01.mocap.objecttracking.cameraposes.groundtruth.yaml");
+  // Tracks are the truth, so each track's pixel is its object's true pixel.
+  const Json frame = Json::parse(app.data().FramesJson(30, 30))[0];
+  ASSERT_EQ(frame["trk"].size(), 5u);
+  int compared = 0;
+  for (size_t i = 0; i < 5; ++i)
+    for (size_t c = 0; c < 6; ++c) {
+      const Json& t = frame["trk"][i][5][c];
+      const Json& g = frame["gt"][i][4][c];
+      ASSERT_EQ(t.is_null(), g.is_null());
+      if (t.is_null()) continue;
+      const auto px = trial_.cameras[c].ProjectWorld(trial_.ground_truth[30 * 5 + i].position_in_world);
+      EXPECT_NEAR(t[0].get<double>(), px->x(), 0.05);
+      EXPECT_NEAR(t[1].get<double>(), px->y(), 0.05);
+      EXPECT_NEAR(g[0].get<double>(), px->x(), 0.05);
+      ++compared;
+    }
+  EXPECT_GE(compared, 10);
+  // At least one camera sees each resting object near a detection of its class.
+  for (const ViewerTrackSummary& t : app.data().tracks()) EXPECT_FALSE(t.camera_frames.empty()) << t.id;
+  const std::string jpeg = app.FrameJpeg(trial_.cameras[2].name(), 59);
+  EXPECT_EQ(static_cast<unsigned char>(jpeg[0]), 0xFF);
+  EXPECT_THROW(app.FrameJpeg("nope", 0), NotFoundError);
+  EXPECT_THROW(app.FrameJpeg(trial_.cameras[0].name(), 60), NotFoundError);
+}
+
+TEST_F(ViewerAppTest, ServesTheApiAndRefusesWhatItShouldNot) {
+  ViewerApp app(config_, DiscoverTrial(layout_.dir), ViewerOptions{});
+  WebServer server(WebServerOptions{});
+  app.AddRoutes(server);
+  const int port = server.Bind();
+  std::thread thread([&] { server.Run(/*stop_on_signals=*/false); });
+  httplib::Client client("127.0.0.1", port);
+  const auto trial = client.Get("/api/trial");
+  ASSERT_TRUE(trial);
+  EXPECT_EQ(trial->status, 200);
+  EXPECT_EQ(Json::parse(trial->body)["num_frames"], 60);
+  const auto frames = client.Get("/api/frames?from=10&to=19");
+  ASSERT_TRUE(frames);
+  EXPECT_EQ(frames->status, 200);
+  EXPECT_EQ(Json::parse(frames->body).size(), 10u);
+  EXPECT_EQ(client.Get("/api/frames?from=1x&to=19")->status, 400);
+  EXPECT_EQ(client.Get("/api/frames?to=19")->status, 400);
+  EXPECT_EQ(client.Get("/api/frames?from=0&to=5000")->status, 400);
+  const auto image = client.Get("/api/image/" + trial_.cameras[0].name() + "/3.jpg");
+  ASSERT_TRUE(image);
+  EXPECT_EQ(image->status, 200);
+  EXPECT_EQ(image->get_header_value("Content-Type"), "image/jpeg");
+  EXPECT_EQ(client.Get("/api/image/nope/3.jpg")->status, 404);
+  EXPECT_EQ(client.Get("/api/image/" + trial_.cameras[0].name() + "/60.jpg")->status, 404);
+  EXPECT_EQ(client.Get("/api/image/..%2F..%2Fetc/3.jpg")->status, 404);
+  EXPECT_EQ(client.Get("/api/image/" + trial_.cameras[0].name() + "/../../groundtruth.csv")->status, 404);
+  const auto page = client.Get("/view/");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  server.Stop();
+  thread.join();
+}
+
+TEST_F(ViewerAppTest, RefusesAVideoThatLinksOutOfTheTrial) {
+  const auto outside = TempDir("outside");
+  const auto video = layout_.VideoPath(trial_.cameras[0].name());
+  std::filesystem::rename(video, outside / "video.mp4");
+  std::filesystem::create_symlink(outside / "video.mp4", video);
+  EXPECT_THROW(ViewerApp(config_, DiscoverTrial(layout_.dir), ViewerOptions{}), NotFoundError);
+  std::filesystem::remove_all(outside);
+}
+
+}  // namespace
+}  // namespace mvtrack
