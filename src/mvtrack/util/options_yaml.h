@@ -7,12 +7,14 @@
 //     double min_confidence = 0.5;
 //     int max_missed_frames = 100;
 //     template <typename V> void VisitFields(V& v) {
-//       v("min_confidence", min_confidence);
+//       v("min_confidence", min_confidence, "detections below this confidence are ignored");
 //       v("max_missed_frames", max_missed_frames);
 //     }
 //     void Check() const;
 //   };
 //
+// The optional third argument is a one-line description (with the unit) that WriteOptions()
+// emits as a YAML comment after the value, so `mvtrack config show` documents every option.
 // ReadOptions() then fills it from a YAML map: unknown keys and wrong types are ParseErrors
 // naming the file, line and key; missing keys keep their defaults. WriteOptions() emits every
 // field, so a config round-trips. Supported field types: bool, int, double, std::string,
@@ -76,6 +78,10 @@ class FieldReader {
       : map_(map), file_(std::move(file)), section_(std::move(section)) {}
 
   template <typename T>
+  void operator()(const char* name, T& field, const char* /*doc*/) {
+    (*this)(name, field);
+  }
+  template <typename T>
   void operator()(const char* name, T& field) {
     known_.emplace_back(name);
     const YAML::Node child = map_[name];
@@ -130,9 +136,10 @@ class FieldWriter {
  public:
   explicit FieldWriter(YAML::Emitter& out) : out_(out) {}
   template <typename T>
-  void operator()(const char* name, T& field) {
+  void operator()(const char* name, T& field, const char* doc = nullptr) {
     out_ << YAML::Key << name << YAML::Value;
     Write(field);
+    if (doc != nullptr && *doc != '\0') out_ << YAML::Comment(doc);
   }
 
  private:

@@ -9,7 +9,7 @@ struct Inner {
   double sigma_px = 2.0;
   template <typename V>
   void VisitFields(V& v) {
-    v("sigma_px", sigma_px);
+    v("sigma_px", sigma_px, "pixel noise of a detection's centre [px]");
   }
 };
 
@@ -77,6 +77,18 @@ TEST(WriteOptions, RoundTrips) {
   EXPECT_DOUBLE_EQ(back.inner.sigma_px, 0.25);
   ASSERT_EQ(back.values.size(), 1u);
   EXPECT_DOUBLE_EQ(back.values[0], 3.5);
+}
+
+TEST(WriteOptions, DocumentedFieldsBecomeCommentsAndStillRoundTrip) {
+  Outer o;
+  o.inner.sigma_px = 0.75;
+  YAML::Emitter out;
+  WriteOptions(out, o);
+  const std::string text = out.c_str();
+  EXPECT_NE(text.find("sigma_px: 0.75  # pixel noise of a detection's centre [px]"), std::string::npos) << text;
+  Outer back;
+  ReadOptions(YAML::Load(text), "mem", "", &back);
+  EXPECT_DOUBLE_EQ(back.inner.sigma_px, 0.75);
 }
 
 }  // namespace
