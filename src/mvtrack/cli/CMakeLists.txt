@@ -6,6 +6,7 @@ mvtrack_add_library(NAME mvtrack_cli
     calibrate_intrinsics_command.cc
     config_command.cc
     convert_command.cc
+    convert_dataset_command.cc
     detect_command.cc
     evaluate_command.cc
     pipeline_commands.cc

@@ -13,6 +13,8 @@ void SetupConfigCommand(CLI::App& app);
 void SetupCalibrateCommand(CLI::App& app);
 void SetupCalibrateIntrinsicsCommand(CLI::App& app);
 void SetupConvertCommand(CLI::App& app);
+// `convert cmc|wildtrack`: called by SetupConvertCommand (convert_dataset_command.cc).
+void SetupConvertDatasetCommands(CLI::App* convert);
 void SetupDetectCommand(CLI::App& app);
 void SetupEvaluateCommand(CLI::App& app);
 void SetupSimulateCommand(CLI::App& app);

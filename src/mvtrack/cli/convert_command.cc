@@ -1,6 +1,7 @@
 // `mvtrack convert calibration|detections|trajectories <in> <out>`: converts between the
 // TSD files and the formats other tools use (SPEC §4). Formats are guessed from the file
-// names unless --from/--to give them.
+// names unless --from/--to give them. `convert cmc|wildtrack` (convert_dataset_command.cc)
+// turn public datasets into trial folders.
 
 #include <iostream>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "mvtrack/io/trajectories.h"
 #include "mvtrack/io/ultralytics_labels.h"
 #include "mvtrack/util/error.h"
+#include "mvtrack/util/file_util.h"
 #include "mvtrack/util/logging.h"
 
 namespace mvtrack {
@@ -32,6 +34,8 @@ struct ConvertCommandOptions {
   std::string units = "m";
   std::string out_units;
   std::vector<std::string> camera_names;
+  std::string extrinsics_path;
+  std::string intrinsics_folder;
   // detections
   std::string class_name;
   std::string names_path;
@@ -51,6 +55,16 @@ RigConfig LoadRig(const ConvertCommandOptions& o) {
                                                       : std::optional<std::filesystem::path>(o.config_path));
 }
 
+// "1280x720" → (1280, 720).
+std::pair<int, int> ParseImageSize(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0;
+  std::istringstream in(text);
+  if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || w <= 0 || h <= 0 || !(in >> std::ws).eof())
+    throw OptionError(fmt::format("--image-size: expected WIDTHxHEIGHT such as 1280x720, got '{}'", text));
+  return {w, h};
+}
+
 void RunConvertCalibration(const ConvertCommandOptions& o) {
   const RigConfig rig = LoadRig(o);
   const CalibrationFormat from = o.from.empty() ? GuessCalibrationFormat(o.input) : ParseCalibrationFormat(o.from);
@@ -58,7 +72,27 @@ void RunConvertCalibration(const ConvertCommandOptions& o) {
   CalibrationReadOptions read;
   read.metres_per_unit = MetresPerUnit(o.units);
   read.camera_names = o.camera_names;
-  std::vector<ImportedCamera> cameras = ReadCalibration(o.input, from, read, rig);
+  read.intrinsics_folder = o.intrinsics_folder;
+  std::vector<ImportedCamera> cameras;
+  if (!o.extrinsics_path.empty()) {
+    if (from != CalibrationFormat::kOpenCv)
+      throw OptionError("--extrinsics pairs an OpenCV intrinsics file (the input) with an OpenCV extrinsics file");
+    const std::string name = o.camera_names.empty() ? std::filesystem::path(o.input).stem().string() : o.camera_names[0];
+    cameras.push_back(ReadOpenCvCalibrationPair(ReadFileToString(o.input), o.input,
+                                                ReadFileToString(o.extrinsics_path), o.extrinsics_path, name,
+                                                read.metres_per_unit));
+  } else {
+    cameras = ReadCalibration(o.input, from, read, rig);
+  }
+  if (!o.image_size.empty()) {
+    const auto [width_px, height_px] = ParseImageSize(o.image_size);
+    for (ImportedCamera& c : cameras) {
+      if (c.image_size_known) continue;
+      c.intrinsics.width_px = width_px;
+      c.intrinsics.height_px = height_px;
+      c.image_size_known = true;
+    }
+  }
   FillMissingImageSizes(rig, &cameras);
   if (to_config) {
     RigConfig updated = rig;
@@ -98,16 +132,6 @@ DetectionFormat GuessDetectionFormat(const std::filesystem::path& path) {
   throw OptionError(fmt::format("{}: cannot tell the detections format from the name; give it (tsd, mot, "
                                 "ultralytics)",
                                 path.string()));
-}
-
-// "1280x720" → (1280, 720).
-std::pair<int, int> ParseImageSize(const std::string& text) {
-  int w = 0, h = 0;
-  char x = 0;
-  std::istringstream in(text);
-  if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || w <= 0 || h <= 0 || !(in >> std::ws).eof())
-    throw OptionError(fmt::format("--image-size: expected WIDTHxHEIGHT such as 1280x720, got '{}'", text));
-  return {w, h};
 }
 
 std::filesystem::path NamesFileBeside(const std::filesystem::path& path) {
@@ -172,7 +196,17 @@ void RunConvertDetections(const ConvertCommandOptions& o) {
 
 void RunConvertTrajectories(const ConvertCommandOptions& o) {
   const RigConfig rig = LoadRig(o);
-  const std::vector<Tracklet> tracklets = ReadTrajectories(o.input);
+  const std::string from = Lower(o.from.empty() ? std::filesystem::path(o.input).extension().string() : o.from);
+  std::vector<Tracklet> tracklets;
+  if (from == ".txt" || from == "mot3d" || from == "mot") {
+    if (o.class_name.empty())
+      throw OptionError(fmt::format("{}: MOT 3D files have no classes: give --class NAME", o.input));
+    Mot3dReadOptions mot;
+    mot.metres_per_unit = MetresPerUnit(o.units);
+    tracklets = Mot3dRowsToTracklets(ReadMot3dRows(std::filesystem::path(o.input), mot), o.class_name, o.input);
+  } else {
+    tracklets = ReadTrajectories(o.input);
+  }
   const std::string to = Lower(o.to.empty() ? std::filesystem::path(o.output).extension().string() : o.to);
   const std::filesystem::path out(o.output);
   if (to == ".csv" || to == "csv") {
@@ -204,12 +238,19 @@ void SetupConvertCommand(CLI::App& app) {
       "calibration", "Camera calibrations: opencv (XML/YAML), toml (anipose/Pose2Sim), pmatrix (3x4 text), tsd "
                      "(cameraposes.yaml + rig intrinsics), or --to config (a rig config with these cameras)");
   AddInOut(calib, o.get());
-  calib->add_option("--from", o->from, "opencv|toml|pmatrix|tsd (default: from the name)");
+  calib->add_option("--from", o->from,
+                    "opencv|toml|pmatrix|tsd|opencv-pairs (default: from the name; a folder is opencv-pairs, "
+                    "WILDTRACK's intr_<cam>.xml + extr_<cam>.xml)");
   calib->add_option("--to", o->to, "opencv|toml|pmatrix|tsd|config (default: from the name)");
   calib->add_option("--units", o->units, "World unit of the input: m, cm, mm")->capture_default_str();
   calib->add_option("--out-units", o->out_units, "World unit of the output (default: --units; tsd and config outputs are always m)");
   calib->add_option("--names", o->camera_names, "Camera names for files that have none, in file order")
       ->delimiter(',');
+  calib->add_option("--extrinsics", o->extrinsics_path,
+                    "OpenCV input: the extrinsics file (rvec, tvec) paired with the input's camera_matrix");
+  calib->add_option("--intrinsics-folder", o->intrinsics_folder,
+                    "opencv-pairs input: subfolder holding intr_<cam>.* (WILDTRACK: intrinsic_zero)");
+  calib->add_option("--image-size", o->image_size, "Image size WxH for cameras whose file has none (e.g. 1920x1080)");
   calib->callback([o] { RunConvertCalibration(*o); });
 
   CLI::App* det = convert->add_subcommand(
@@ -233,8 +274,13 @@ void SetupConvertCommand(CLI::App& app) {
                                            "3D trajectories: tsd (3dtrajetories.yaml), csv, mot3d (MOTChallenge 3D "
                                            "text, output only)");
   AddInOut(traj, o.get());
+  traj->add_option("--from", o->from, "tsd|csv|mot3d (default: from the name: .yaml, .csv; .txt is mot3d)");
   traj->add_option("--to", o->to, "tsd|csv|mot3d (default: from the name: .yaml, .csv, .txt)");
+  traj->add_option("--class", o->class_name, "mot3d input: the class of every tracklet (MOT 3D has none)");
+  traj->add_option("--units", o->units, "mot3d input: world unit of x, y, z: m, cm, mm")->capture_default_str();
   traj->callback([o] { RunConvertTrajectories(*o); });
+
+  SetupConvertDatasetCommands(convert);
 
 }
 

@@ -31,6 +31,8 @@ struct EvaluateCommandOptions {
   std::string config_path;
   std::optional<double> threshold_m;
   bool per_class = false;
+  bool ground_plane = false;
+  std::vector<std::string> classes;
   std::string json_path;
 };
 
@@ -71,6 +73,8 @@ void RunEvaluateCommand(const EvaluateCommandOptions& options) {
   config.ReadSection("evaluation", &evaluation);
   if (options.threshold_m) evaluation.match_threshold_m = *options.threshold_m;
   if (options.per_class) evaluation.per_class = true;
+  if (options.ground_plane) evaluation.ground_plane = true;
+  if (!options.classes.empty()) evaluation.classes = options.classes;
 
   const std::vector<GroundTruthRow> truth = ReadGroundTruth(inputs.truth);
   const std::vector<Tracklet> tracks = ReadTrajectories(inputs.tracks);
@@ -98,6 +102,10 @@ void SetupEvaluateCommand(CLI::App& app) {
   cmd->add_option("--threshold", options->threshold_m, "Match threshold in metres (default 0.15, or the config's)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--per-class", options->per_class, "Also report every class on its own");
+  cmd->add_flag("--ground-plane", options->ground_plane,
+                "Distances in x, y only (truth on the floor, e.g. WILDTRACK; default: the config's, 3D)");
+  cmd->add_option("--class", options->classes, "Evaluate only these classes, e.g. --class person (repeatable)")
+      ->delimiter(',');
   cmd->add_option("--json", options->json_path, "Also write the report as JSON to this file");
   cmd->callback([options] { RunEvaluateCommand(*options); });
 }

@@ -2,6 +2,8 @@
 
 #include <set>
 
+#include <fmt/ranges.h>
+
 #include "mvtrack/util/error.h"
 #include "mvtrack/util/logging.h"
 
@@ -14,6 +16,7 @@ void EvaluationOptions::Check() const {
                        "evaluation.moving_speed_threshold_mps must be >= 0, got {}", moving_speed_threshold_mps);
   MVTRACK_CHECK_OPTION(final_position_radius_m > 0.0, "evaluation.final_position_radius_m must be > 0, got {}",
                        final_position_radius_m);
+  for (const std::string& c : classes) MVTRACK_CHECK_OPTION(!c.empty(), "evaluation.classes: an empty class name");
 }
 
 MetricSet ComputeMetricSet(const EvalSequence& sequence, const EvaluationOptions& options) {
@@ -38,6 +41,44 @@ MetricSet ComputeMetricSet(const EvalSequence& sequence, const EvaluationOptions
   return set;
 }
 
+namespace {
+
+bool Selected(const std::string& class_name, const ClassMergeFunction& merge, const EvaluationOptions& options) {
+  if (options.classes.empty()) return true;
+  const std::string merged = merge(class_name);
+  for (const std::string& c : options.classes)
+    if (merge(c) == merged) return true;
+  return false;
+}
+
+// The truth rows of the evaluated classes, on the ground plane when asked.
+std::vector<GroundTruthRow> SelectTruth(const std::vector<GroundTruthRow>& truth, const ClassMergeFunction& merge,
+                                        const EvaluationOptions& options) {
+  std::vector<GroundTruthRow> out;
+  out.reserve(truth.size());
+  for (const GroundTruthRow& r : truth) {
+    if (!Selected(r.class_name, merge, options)) continue;
+    out.push_back(r);
+    if (options.ground_plane) out.back().position_in_world.z() = 0.0;
+  }
+  return out;
+}
+
+std::vector<Tracklet> SelectTracklets(const std::vector<Tracklet>& tracklets, const ClassMergeFunction& merge,
+                                      const EvaluationOptions& options) {
+  std::vector<Tracklet> out;
+  out.reserve(tracklets.size());
+  for (const Tracklet& t : tracklets) {
+    if (!Selected(t.class_name, merge, options)) continue;
+    out.push_back(t);
+    if (options.ground_plane)
+      for (TrajectoryPoint& p : out.back().points) p.position_in_world.z() = 0.0;
+  }
+  return out;
+}
+
+}  // namespace
+
 EvaluationReport EvaluateTrajectories(const std::vector<GroundTruthRow>& truth,
                                       const std::vector<Tracklet>& tracklets, const ClassMergeFunction& merge,
                                       double fps, const EvaluationOptions& options) {
@@ -46,7 +87,12 @@ EvaluationReport EvaluateTrajectories(const std::vector<GroundTruthRow>& truth,
   EvaluationReport report;
   report.options = options;
   report.fps = fps;
-  const EvalSequence sequence = BuildEvalSequence(truth, tracklets, merge, fps);
+  const std::vector<GroundTruthRow> selected_truth = SelectTruth(truth, merge, options);
+  if (selected_truth.empty())
+    throw DataError(fmt::format("ground truth has no object of the evaluated classes ({})",
+                                fmt::join(options.classes, ", ")));
+  const EvalSequence sequence =
+      BuildEvalSequence(selected_truth, SelectTracklets(tracklets, merge, options), merge, fps);
   report.first_frame = sequence.frames.front().frame;
   report.last_frame = sequence.frames.back().frame;
   MVTRACK_LOG_DEBUG("evaluating frames {}..{}, {} classes, threshold {} m", report.first_frame, report.last_frame,

@@ -5,7 +5,10 @@
 // objects and the share of objects that end within a radius of their true final position.
 //
 // Class names of truth and tracks pass through the rig's class merges, so truth "salt"
-// matches a track "salt/sugar"; pairs of different classes never match. Only frames in the
+// matches a track "salt/sugar"; pairs of different classes never match. With
+// `classes` set, truth objects and tracklets of other classes are left out before anything
+// is counted; with `ground_plane`, every distance (matching, MOTP, position errors, speeds)
+// is taken in x, y alone. Only frames in the
 // truth's range count; a truth object counts in the frames it is present, a track in the
 // frames it has points.
 
@@ -27,6 +30,11 @@ struct EvaluationOptions {
   double moving_speed_threshold_mps = 0.05;  // true speed above which an object counts as moving
   double final_position_radius_m = 0.05;     // "ends within" radius
   bool per_class = false;                    // also report every class on its own
+  // Distances on the ground plane (x, y only): for truth that is a floor position, such as
+  // WILDTRACK's, compared with tracks of a body's centre.
+  bool ground_plane = false;
+  // Only these (merged) classes count, on both sides; empty: every class.
+  std::vector<std::string> classes;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -34,6 +42,8 @@ struct EvaluationOptions {
     v("moving_speed_threshold_mps", moving_speed_threshold_mps);
     v("final_position_radius_m", final_position_radius_m);
     v("per_class", per_class);
+    v("ground_plane", ground_plane);
+    v("classes", classes);
   }
   void Check() const;
 };

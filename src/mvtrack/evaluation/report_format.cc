@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "mvtrack/evaluation/evaluate.h"
 
@@ -122,6 +123,7 @@ std::string EvaluationReport::ToJson() const {
   o.Num("match_threshold_m", options.match_threshold_m)
       .Num("moving_speed_threshold_mps", options.moving_speed_threshold_mps)
       .Num("final_position_radius_m", options.final_position_radius_m)
+      .Raw("distance", options.ground_plane ? "\"ground_plane_xy\"" : "\"3d\"")
       .Num("fps", fps).Int("first_frame", first_frame).Int("last_frame", last_frame)
       .Raw("overall", MetricSetJson(overall, "  "))
       .Raw("per_class", per_class_json);
@@ -144,10 +146,13 @@ std::string EvaluationReport::ToText() const {
 
   std::string out = fmt::format(
       "Evaluation against ground truth, frames {}..{} ({} frames at {} fps)\n"
-      "Match threshold {} m (CLEAR-MOT, IDF1; HOTA similarity max(0, 1 - d / {} m) averaged over alpha "
-      "0.05..0.95)\nMoving: true speed > {} m/s. final-ok: objects ending within {} cm of their track.\n\n",
+      "Match threshold {} m on {} (CLEAR-MOT, IDF1; HOTA similarity max(0, 1 - d / {} m) averaged over "
+      "alpha 0.05..0.95){}\nMoving: true speed > {} m/s. final-ok: objects ending within {} cm of their "
+      "track.\n\n",
       first_frame, last_frame, last_frame - first_frame + 1, fps, options.match_threshold_m,
-      options.match_threshold_m, options.moving_speed_threshold_mps, 100.0 * options.final_position_radius_m);
+      options.ground_plane ? "the ground plane (x, y)" : "3D distance", options.match_threshold_m,
+      options.classes.empty() ? "" : fmt::format("\nClasses: {}", fmt::join(options.classes, ", ")),
+      options.moving_speed_threshold_mps, 100.0 * options.final_position_radius_m);
   out += fmt::format("{:<{}}", "class", name_width);
   for (size_t c = 0; c < Columns().size(); ++c) out += fmt::format("  {:>{}}", Columns()[c].header, widths[c]);
   out += "\n";

@@ -1,7 +1,10 @@
-# The TSD config is compiled in so `mvtrack demo` works from any folder.
+# The built-in presets are compiled in so `mvtrack demo` and `--config people.yaml` work from
+# any folder.
 file(READ ${PROJECT_SOURCE_DIR}/configs/tsd.yaml MVTRACK_TSD_CONFIG_YAML)
+file(READ ${PROJECT_SOURCE_DIR}/configs/people.yaml MVTRACK_PEOPLE_CONFIG_YAML)
 configure_file(builtin_config.cc.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_config.cc @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/tsd.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/tsd.yaml
+  ${PROJECT_SOURCE_DIR}/configs/people.yaml)
 
 mvtrack_add_library(NAME mvtrack_io
   SRCS
@@ -14,10 +17,12 @@ mvtrack_add_library(NAME mvtrack_io
     calibration_toml.cc
     calibration_util.cc
     camera_poses.cc
+    cmc_import.cc
     csv_reader.cc
     detections.cc
     format_util.cc
     ground_truth.cc
+    imported_trial.cc
     mot.cc
     rig_cameras.cc
     scene_config.cc
@@ -27,6 +32,7 @@ mvtrack_add_library(NAME mvtrack_io
     yaml_event_reader.cc
     text_fields.cc
     ultralytics_labels.cc
+    wildtrack_import.cc
     yaml_util.cc
   PUBLIC_LINK mvtrack_camera mvtrack_util yaml-cpp
   PRIVATE_LINK PkgConfig::LIBYAML opencv_core PkgConfig::TOMLPLUSPLUS)
@@ -38,5 +44,6 @@ mvtrack_add_test(NAME io_test
   LINK mvtrack_io)
 
 mvtrack_add_test(NAME io_interop_test
-  SRCS calibration_import_test.cc calibration_errors_test.cc mot_test.cc ultralytics_labels_test.cc
+  SRCS calibration_import_test.cc calibration_errors_test.cc dataset_import_test.cc mot_test.cc
+    ultralytics_labels_test.cc
   LINK mvtrack_io opencv_calib3d)

@@ -29,7 +29,9 @@ CalibrationFormat ParseCalibrationFormat(const std::string& name) {
   if (n == "toml" || n == "anipose") return CalibrationFormat::kToml;
   if (n == "pmatrix" || n == "p") return CalibrationFormat::kProjectionMatrix;
   if (n == "tsd" || n == "cameraposes") return CalibrationFormat::kTsd;
-  throw OptionError(fmt::format("unknown calibration format '{}' (known: opencv, toml, pmatrix, tsd)", name));
+  if (n == "opencv-pairs" || n == "wildtrack") return CalibrationFormat::kOpenCvPairs;
+  throw OptionError(
+      fmt::format("unknown calibration format '{}' (known: opencv, toml, pmatrix, tsd, opencv-pairs)", name));
 }
 
 const char* CalibrationFormatName(CalibrationFormat format) {
@@ -38,12 +40,14 @@ const char* CalibrationFormatName(CalibrationFormat format) {
     case CalibrationFormat::kToml: return "toml";
     case CalibrationFormat::kProjectionMatrix: return "pmatrix";
     case CalibrationFormat::kTsd: return "tsd";
+    case CalibrationFormat::kOpenCvPairs: return "opencv-pairs";
   }
   MVTRACK_CHECK(false);
   return "";
 }
 
 CalibrationFormat GuessCalibrationFormat(const std::filesystem::path& path) {
+  if (std::filesystem::is_directory(path)) return CalibrationFormat::kOpenCvPairs;
   const std::string name = Lower(path.filename().string());
   const std::string ext = Lower(path.extension().string());
   if (EndsWith(name, "cameraposes.yaml") || EndsWith(name, "cameraposes.yml")) return CalibrationFormat::kTsd;

@@ -16,6 +16,11 @@
 //   by row, any whitespace), '#' comments; decomposed by DecomposeProjectionMatrix. No
 //   distortion, no image size.
 //
+// - OpenCV pairs (WILDTRACK's layout): per camera an intrinsics file `intr_<name>.xml`
+//   (`camera_matrix`, `distortion_coefficients`) and an extrinsics file `extr_<name>.xml`
+//   (`rvec`, `tvec`; WILDTRACK writes them as plain number lists, tvec in centimetres), found
+//   anywhere under a folder; the camera is named by <name>. Cameras come sorted by name.
+//
 // Units: the world unit of a file is a setting (`m`, `cm`, `mm`): translations are scaled to
 // metres on reading and from metres on writing; rotations and intrinsics are unit-free.
 
@@ -38,12 +43,13 @@ struct ImportedCamera {
   Rigid3d world_from_cam;        // metres after reading
 };
 
-enum class CalibrationFormat { kOpenCv, kToml, kProjectionMatrix, kTsd };
+enum class CalibrationFormat { kOpenCv, kToml, kProjectionMatrix, kTsd, kOpenCvPairs };
 
-// "opencv", "toml", "pmatrix", "tsd" (also "anipose", "p", "cameraposes"); OptionError otherwise.
+// "opencv", "toml", "pmatrix", "tsd", "opencv-pairs" (also "anipose", "p", "cameraposes",
+// "wildtrack"); OptionError otherwise.
 CalibrationFormat ParseCalibrationFormat(const std::string& name);
 const char* CalibrationFormatName(CalibrationFormat format);
-// From the file name: *.cameraposes.yaml → tsd, .toml → toml, .xml/.yml/.yaml/.json →
+// From the file name: a folder → opencv-pairs, *.cameraposes.yaml → tsd, .toml → toml, .xml/.yml/.yaml/.json →
 // opencv, .txt/.p → pmatrix; OptionError when it cannot tell.
 CalibrationFormat GuessCalibrationFormat(const std::filesystem::path& path);
 
@@ -55,6 +61,9 @@ struct CalibrationReadOptions {
   // Names for cameras the file does not name, in file order (OpenCV single camera,
   // projection matrices without name lines). Missing: "cam_<i>" / the file stem.
   std::vector<std::string> camera_names;
+  // OpenCV pairs: the subfolder (relative to the input folder) holding the intrinsics files,
+  // e.g. WILDTRACK's "intrinsic_zero"; empty: anywhere, and an error when a name has two.
+  std::string intrinsics_folder;
 };
 
 // Each reader throws ParseError naming the file and the key (TOML: also line and column;
@@ -64,6 +73,15 @@ std::vector<ImportedCamera> ReadOpenCvCalibration(const std::string& text, const
                                                   const CalibrationReadOptions& options);
 std::vector<ImportedCamera> ReadTomlCalibration(const std::string& text, const std::string& source_name,
                                                 const CalibrationReadOptions& options);
+// One camera from an intrinsics and an extrinsics FileStorage text (the OpenCV-pairs format).
+ImportedCamera ReadOpenCvCalibrationPair(const std::string& intrinsics_text, const std::string& intrinsics_source,
+                                         const std::string& extrinsics_text, const std::string& extrinsics_source,
+                                         const std::string& name, double metres_per_unit);
+// Every `extr_<name>.*` under `folder` with its `intr_<name>.*`. FileError for a folder
+// without pairs or an extrinsics file without its intrinsics (naming both paths), ParseError
+// as ReadOpenCvCalibration for the files' content.
+std::vector<ImportedCamera> ReadOpenCvCalibrationPairs(const std::filesystem::path& folder,
+                                                       const CalibrationReadOptions& options);
 std::vector<ImportedCamera> ReadProjectionMatrices(std::istream& in, const std::string& source_name,
                                                    const CalibrationReadOptions& options);
 

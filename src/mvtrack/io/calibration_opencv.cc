@@ -124,6 +124,18 @@ ImportedCamera ReadCamera(const cv::FileNode& node, const std::string& context, 
   return camera;
 }
 
+// Runs `read` on the root of an OpenCV FileStorage text; OpenCV's own errors become ParseErrors.
+template <typename Read>
+auto WithFileStorageRoot(const std::string& text, const std::string& source, const Read& read) {
+  try {
+    cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    if (!fs.isOpened()) throw ParseError(source, 0, "not an OpenCV FileStorage file (XML, YAML or JSON)");
+    return read(fs.root());
+  } catch (const cv::Exception& e) {
+    throw ParseError(source, 0, fmt::format("not a valid OpenCV FileStorage file: {}", e.msg));
+  }
+}
+
 cv::Mat ColumnMat(const std::vector<double>& values) {
   cv::Mat m(static_cast<int>(values.size()), 1, CV_64F);
   for (size_t i = 0; i < values.size(); ++i) m.at<double>(static_cast<int>(i), 0) = values[i];
@@ -174,6 +186,39 @@ std::vector<ImportedCamera> ReadOpenCvCalibration(const std::string& text, const
   }
   CheckCameraNames(cameras, source_name);
   return cameras;
+}
+
+ImportedCamera ReadOpenCvCalibrationPair(const std::string& intrinsics_text, const std::string& intrinsics_source,
+                                         const std::string& extrinsics_text, const std::string& extrinsics_source,
+                                         const std::string& name, double metres_per_unit) {
+  ImportedCamera camera = WithFileStorageRoot(intrinsics_text, intrinsics_source, [&](const cv::FileNode& root) {
+    const cv::FileNode k_node = root["camera_matrix"];
+    if (k_node.empty()) throw ParseError(intrinsics_source, 0, "camera_matrix: missing key");
+    int rows = 0, cols = 0;
+    const std::vector<double> k_values = ReadNumbers(k_node, intrinsics_source, "camera_matrix", &rows, &cols);
+    if (rows != 3 || cols != 3)
+      throw ParseError(intrinsics_source, 0, fmt::format("camera_matrix: expected a 3x3 matrix, got {}x{}", rows, cols));
+    const Eigen::Matrix3d k = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(k_values.data());
+    const std::vector<double> dist =
+        ReadVectorKey(root, "distortion_coefficients", "", intrinsics_source, {4, 5, 8, 12, 14});
+    bool has_width = false, has_height = false;
+    const int width = ReadOptionalInt(root, "image_width", "", intrinsics_source, &has_width);
+    const int height = ReadOptionalInt(root, "image_height", "", intrinsics_source, &has_height);
+    if (has_width != has_height)
+      throw ParseError(intrinsics_source, 0, "image_width and image_height: expected both or neither");
+    ImportedCamera c;
+    c.name = name;
+    c.image_size_known = has_width;
+    c.intrinsics = IntrinsicsFromMatrix(k, dist, width, height, has_width, intrinsics_source, 0, name);
+    return c;
+  });
+  camera.world_from_cam = WithFileStorageRoot(extrinsics_text, extrinsics_source, [&](const cv::FileNode& root) {
+    const std::vector<double> rvec = ReadVectorKey(root, "rvec", "", extrinsics_source, {3});
+    const std::vector<double> tvec = ReadVectorKey(root, "tvec", "", extrinsics_source, {3});
+    return WorldFromCamFromRvecTvec(Eigen::Vector3d(rvec[0], rvec[1], rvec[2]),
+                                    Eigen::Vector3d(tvec[0], tvec[1], tvec[2]), metres_per_unit);
+  });
+  return camera;
 }
 
 std::string FormatOpenCvCalibration(const std::vector<ImportedCamera>& cameras, double metres_per_unit,

@@ -69,14 +69,11 @@ std::vector<ImportedCamera> ReadProjectionMatrices(std::istream& in, const std::
                                                    const CalibrationReadOptions& options) {
   std::vector<ImportedCamera> cameras;
   PendingCamera pending;
-  std::string line;
-  int line_number = 0;
   const auto name_for = [&](size_t index) { return CameraNameOrDefault(options, index, fmt::format("cam_{}", index)); };
-  while (std::getline(in, line)) {
-    ++line_number;
-    const std::string_view content = StripComment(line);
-    if (content.empty()) continue;
-    const std::vector<std::string_view> fields = SplitFields(content, /*comma_separated=*/false);
+  const int last_line = ForEachDataLine(in, source_name, FieldSeparator::kWhitespace, [&](const DataLine& line) {
+    const int line_number = line.number;
+    const std::string_view content = line.content;
+    const std::vector<std::string_view>& fields = line.fields;
     if (!LooksNumeric(fields[0])) {
       if (!pending.values.empty())
         throw ParseError(source_name, line_number,
@@ -89,7 +86,7 @@ std::vector<ImportedCamera> ReadProjectionMatrices(std::istream& in, const std::
                                      pending.name_line));
       pending.name = std::string(content);
       pending.name_line = line_number;
-      continue;
+      return;
     }
     for (size_t i = 0; i < fields.size(); ++i) {
       if (pending.values.empty()) {
@@ -107,14 +104,13 @@ std::vector<ImportedCamera> ReadProjectionMatrices(std::istream& in, const std::
         pending = PendingCamera();
       }
     }
-  }
-  if (in.bad()) throw FileError(source_name + ": read error");
+  });
   if (!pending.values.empty())
-    throw ParseError(source_name, line_number,
+    throw ParseError(source_name, last_line,
                      fmt::format("camera '{}': expected 12 numbers (a 3x4 matrix), the file ends after {}",
                                  pending.name, pending.values.size()));
   if (!pending.name.empty())
-    throw ParseError(source_name, line_number, fmt::format("camera '{}': no matrix after the name", pending.name));
+    throw ParseError(source_name, last_line, fmt::format("camera '{}': no matrix after the name", pending.name));
   if (cameras.empty()) throw ParseError(source_name, 0, "expected at least one 3x4 projection matrix");
   CheckCameraNames(cameras, source_name);
   return cameras;

@@ -1,5 +1,6 @@
 #include "mvtrack/io/detections.h"
 
+#include <cmath>
 #include <fstream>
 
 #include "mvtrack/io/format_util.h"
@@ -134,7 +135,22 @@ CameraDetections ReadTsdDetections(const std::filesystem::path& path) {
   return ReadTsdDetections(in, path.string());
 }
 
+void CheckFiniteDetections(const CameraDetections& detections) {
+  for (size_t f = 0; f < detections.frames.size(); ++f) {
+    for (size_t i = 0; i < detections.frames[f].size(); ++i) {
+      const Detection& d = detections.frames[f][i];
+      if (std::isfinite(d.x_centre_px) && std::isfinite(d.y_centre_px) && std::isfinite(d.width_px) &&
+          std::isfinite(d.height_px) && std::isfinite(d.confidence))
+        continue;
+      throw DataError(fmt::format("frame {}, detection {}: non-finite box or confidence ({}, {}, {}, {}, {}); "
+                                  "refusing to write detections with it",
+                                  f, i, d.x_centre_px, d.y_centre_px, d.width_px, d.height_px, d.confidence));
+    }
+  }
+}
+
 void WriteTsdDetections(std::ostream& out, const CameraDetections& detections) {
+  CheckFiniteDetections(detections);
   std::vector<std::string> class_scalars;
   class_scalars.reserve(detections.class_names.size());
   for (const auto& name : detections.class_names) class_scalars.push_back(YamlScalar(name));

@@ -44,6 +44,10 @@ CameraDetections ReadTsdDetections(const std::filesystem::path& path);
 // Writes every frame (also empty ones, as `[]`) so frame counts survive a round trip, one
 // flow list per detection: `- [plate, [612.5, 300.25, 80, 40], 0.91]`.
 // Numbers keep enough digits to read back the same double for pixels (1e-6 px).
+// Throws DataError naming the frame and the detection's place in it when a box or confidence
+// is NaN or infinite; the detection writers (TSD YAML, MOT) call it before writing anything.
+void CheckFiniteDetections(const CameraDetections& detections);
+
 void WriteTsdDetections(std::ostream& out, const CameraDetections& detections);
 void WriteTsdDetections(const std::filesystem::path& path, const CameraDetections& detections);
 

@@ -34,10 +34,16 @@ bool IsYamlReservedWord(std::string_view text) {
   return text == "null" || text == "Null" || text == "NULL";
 }
 
+// Writers check their records first and name the record (CheckFiniteTracklets, ...); this is
+// the backstop for a value no such check covers: still the user's data, so a typed error.
+[[noreturn]] void ThrowNonFinite(double value) {
+  throw DataError(fmt::format("cannot write the non-finite number {}; nothing was written", value));
+}
+
 }  // namespace
 
 void AppendDouble(fmt::memory_buffer& out, double value) {
-  MVTRACK_CHECK_MSG(std::isfinite(value), "cannot write non-finite number {}", value);
+  if (!std::isfinite(value)) ThrowNonFinite(value);
   const size_t start = out.size();
   fmt::format_to(std::back_inserter(out), "{}", value);
   FixExponentForm(out, start);
@@ -50,7 +56,7 @@ std::string FormatDouble(double value) {
 }
 
 void AppendDouble17(fmt::memory_buffer& out, double value) {
-  MVTRACK_CHECK_MSG(std::isfinite(value), "cannot write non-finite number {}", value);
+  if (!std::isfinite(value)) ThrowNonFinite(value);
   const size_t start = out.size();
   fmt::format_to(std::back_inserter(out), "{:.17g}", value);
   FixExponentForm(out, start);

@@ -12,7 +12,8 @@
 namespace mvtrack {
 
 // Appends the shortest decimal form that reads back as the same double. Exponent forms get a
-// '.' ("1.0e-05"), because PyYAML (YAML 1.1) reads "1e-05" as a string. `value` must be finite.
+// '.' ("1.0e-05"), because PyYAML (YAML 1.1) reads "1e-05" as a string. A non-finite
+// `value` throws DataError (writers check their records first to name the culprit).
 void AppendDouble(fmt::memory_buffer& out, double value);
 std::string FormatDouble(double value);
 // 17 significant digits, also PyYAML-safe: for files people diff across tools.

@@ -48,6 +48,12 @@ std::vector<GroundTruthRow> ReadGroundTruth(const std::filesystem::path& path) {
 }
 
 void WriteGroundTruth(std::ostream& out, const std::vector<GroundTruthRow>& rows) {
+  for (const GroundTruthRow& r : rows)
+    if (!r.position_in_world.allFinite())
+      throw DataError(fmt::format("ground truth object {} ({}), frame {}: non-finite position ({}, {}, {}); "
+                                  "refusing to write it",
+                                  r.object_id, r.class_name, r.frame, r.position_in_world.x(),
+                                  r.position_in_world.y(), r.position_in_world.z()));
   fmt::memory_buffer buf;
   auto it = std::back_inserter(buf);
   buf.append(std::string_view("frame,object_id,class,x_m,y_m,z_m,num_cameras\n"));

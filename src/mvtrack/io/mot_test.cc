@@ -1,5 +1,7 @@
 #include "mvtrack/io/mot.h"
 
+#include <cmath>
+#include <limits>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -126,6 +128,125 @@ TEST(Mot3dTrajectories, OneBasedFramesAndIdsSortedByFrame) {
             "1,8,-1,-1,-1,-1,1,-1.66,1.385,0.74\n"
             "5,1,-1,-1,-1,-1,1,0.38,-1.6,0.73\n"
             "6,1,-1,-1,-1,-1,0.5,0.5,-1.5,0.75\n");
+}
+
+TEST(MotDetections, WhitespaceSeparatedWithMinusOneConfidenceAsMotWritesThem) {
+  // MOT's own gt.txt/det.txt convention: -1 for "not given"; some files are space-separated.
+  MotReadOptions options;
+  options.class_name = "person";
+  const CameraDetections d = ReadMotText(
+      "1 -1 100 200 50 80 -1 -1 -1 -1\n"
+      "2\t-1\t10\t20\t4\t6\t0.75\n"
+      "2,-1,0,0,2,2,-1\n",
+      options);
+  ASSERT_EQ(d.frames.size(), 2u);
+  ASSERT_EQ(d.frames[0].size(), 1u);
+  EXPECT_DOUBLE_EQ(d.frames[0][0].x_centre_px, 125.0);
+  EXPECT_DOUBLE_EQ(d.frames[0][0].confidence, 1.0);
+  ASSERT_EQ(d.frames[1].size(), 2u);
+  EXPECT_DOUBLE_EQ(d.frames[1][0].y_centre_px, 23.0);
+  EXPECT_DOUBLE_EQ(d.frames[1][0].confidence, 0.75);
+  EXPECT_DOUBLE_EQ(d.frames[1][1].confidence, 1.0);
+  // Whitespace lines are checked like comma lines.
+  try {
+    ReadMotText("1 -1 100 200 50 80 -1\n1 -1 100 abc 50 80 -1\n", options);
+    ADD_FAILURE() << "no error";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_NE(std::string(e.what()).find("column 4 (bb_top): expected a number, got 'abc'"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Mot3dRows, ReadsCmcCentroidFilesWithExtraColumns) {
+  // The layout of CMC's GT_J_*_WORLD_CENTROID.txt: 13 whitespace-separated fields.
+  std::istringstream in(
+      "1 1 -1 -1 -1 -1 -1 2.17256 0.55355 0.82115 0.53290 0.53290 0.82115\n"
+      "2 1 -1 -1 -1 -1 -1 2.28427 0.55215 0.82115 0.53290 0.53290 0.82115\n"
+      "1 2 -1 -1 -1 -1 0.5 4 1 0.9 0.5 0.5 0.9\n");
+  const std::vector<Mot3dRow> rows = ReadMot3dRows(in, "GT.txt", Mot3dReadOptions());
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].frame, 0);
+  EXPECT_EQ(rows[1].frame, 1);
+  EXPECT_EQ(rows[2].id, 2);
+  EXPECT_DOUBLE_EQ(rows[0].confidence, 1.0);
+  EXPECT_DOUBLE_EQ(rows[1].position.x(), 2.28427);
+  const std::vector<Tracklet> tracklets = Mot3dRowsToTracklets(rows, "person", "GT.txt");
+  ASSERT_EQ(tracklets.size(), 2u);
+  EXPECT_EQ(tracklets[0].id, 0);
+  EXPECT_EQ(tracklets[0].class_name, "person");
+  ASSERT_EQ(tracklets[0].points.size(), 2u);
+  EXPECT_EQ(tracklets[0].points[1].frame, 1);
+  EXPECT_EQ(tracklets[0].points[0].num_cameras, 1);
+  EXPECT_EQ(tracklets[1].points[0].num_cameras, 0);  // confidence 0.5: predicted only
+}
+
+TEST(Mot3dRows, WriterOutputReadsBackInCentimetres) {
+  std::vector<Tracklet> tracklets(1);
+  tracklets[0].id = 3;
+  tracklets[0].class_name = "plate";
+  tracklets[0].points = {{2, Eigen::Vector3d(0.38, -1.6, 0.73), Eigen::Matrix3d::Identity(), 2}};
+  std::stringstream ss;
+  WriteMot3dTrajectories(ss, tracklets);
+  Mot3dReadOptions cm;
+  cm.metres_per_unit = 0.01;
+  const std::vector<Tracklet> back = Mot3dRowsToTracklets(ReadMot3dRows(ss, "t.txt", cm), "plate", "t.txt");
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].id, 3);
+  EXPECT_EQ(back[0].points[0].frame, 2);
+  EXPECT_NEAR(back[0].points[0].position_in_world.y(), -0.016, 1e-15);
+}
+
+TEST(Mot3dRows, BrokenInputsNameFileLineAndColumn) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"1 1 -1 -1 -1 -1 -1 2 0.5\n", "expected at least 10"},
+      {"0 1 -1 -1 -1 -1 -1 2 0.5 0.8\n", "expected a 1-based frame number, got 0"},
+      {"1 -2 -1 -1 -1 -1 -1 2 0.5 0.8\n", "column 2 (id): expected an object id >= 0"},
+      {"1 1 -1 -1 -1 -1 -1 2 inf 0.8\n", "column 9 (y): expected a finite number"},
+      {"1 1 -1 -1 -1 -1 2 2 0.5 0.8\n", "column 7 (conf)"},
+  };
+  for (const auto& [text, fragment] : cases) {
+    std::istringstream in(std::string("# header\n") + text);
+    try {
+      ReadMot3dRows(in, "GT.txt", Mot3dReadOptions());
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const ParseError& e) {
+      EXPECT_EQ(e.line(), 2) << e.what();
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  }
+  std::istringstream twice("1 1 -1 -1 -1 -1 -1 2 0.5 0.8\n1 1 -1 -1 -1 -1 -1 2 0.5 0.8\n");
+  EXPECT_THROW(Mot3dRowsToTracklets(ReadMot3dRows(twice, "GT.txt", Mot3dReadOptions()), "person", "GT.txt"),
+               DataError);
+}
+
+TEST(MotWriters, RefuseNonFiniteValuesNamingTrackletAndFrame) {
+  std::vector<Tracklet> tracklets(1);
+  tracklets[0].id = 4;
+  tracklets[0].class_name = "person";
+  tracklets[0].points = {{7, Eigen::Vector3d(1, 2, 3), Eigen::Matrix3d::Identity(), 2},
+                         {9, Eigen::Vector3d(1, std::nan(""), 3), Eigen::Matrix3d::Identity(), 2}};
+  std::ostringstream out;
+  try {
+    WriteMot3dTrajectories(out, tracklets);
+    ADD_FAILURE() << "no error";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("tracklet 4 (person), frame 9: non-finite position"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(out.str().empty());
+  CameraDetections detections;
+  detections.class_names = {"person"};
+  detections.frames.resize(3);
+  detections.frames[2].push_back({0, 10, std::numeric_limits<double>::infinity(), 5, 5, 0.9});
+  std::ostringstream det_out;
+  try {
+    WriteMotDetections(det_out, detections);
+    ADD_FAILURE() << "no error";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 2, detection 0: non-finite"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(det_out.str().empty());
 }
 
 }  // namespace

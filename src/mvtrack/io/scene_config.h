@@ -2,7 +2,15 @@
 // The rig configuration: one user-facing YAML file that describes a scene (cameras,
 // landmarks, classes, class merges, frame rate) and holds the options of every stage in
 // sections (`calibration:`, `detection:`, `tracking:`, `simulation:`, `evaluation:`, `plotting:`). The TSD
-// setup (SPEC §2) ships as configs/tsd.yaml and is built into the binary as the default.
+// setup (SPEC §2) ships as configs/tsd.yaml and is built into the binary as the default;
+// configs/people.yaml (people walking in a room: body-sized classes, walking speeds) is the
+// second built-in preset.
+//
+// Presets: a config with `preset: <name>` (a built-in: tsd, people) starts from that preset.
+// Scene keys it gives (name, fps, intrinsics + cameras, landmarks, classes, class_merges)
+// replace the preset's; in a stage section each key it gives replaces the preset's key, the
+// others keep the preset's value. So a rig config of one's own cameras with `preset: people`
+// gets every people option without copying them.
 //
 // Unknown keys and wrong types are ParseErrors naming the file, line and key. Stage sections
 // are kept as YAML and read by each stage with RigConfig::ReadSection(), which applies the
@@ -82,6 +90,7 @@ struct SceneConfig {
 
 struct RigConfig {
   std::string source;  // file path or "<built-in tsd>", for error messages
+  std::string preset;  // the built-in preset this config starts from ("" for none)
   SceneConfig scene;
   // Stage sections as given in the file (possibly absent: defaults apply).
   std::map<std::string, YAML::Node> sections;
@@ -112,7 +121,14 @@ RigConfig ReadRigConfig(std::istream& in, const std::string& source_name);
 RigConfig ReadRigConfig(const std::filesystem::path& path);
 // The built-in TSD configuration (configs/tsd.yaml compiled into the binary).
 RigConfig BuiltinTsdConfig();
-// `path` when given, else the built-in TSD configuration.
+// Names of the built-in presets ("tsd", "people").
+const std::vector<std::string>& BuiltinConfigNames();
+// A built-in preset by name, with or without ".yaml" ("people", "people.yaml");
+// OptionError naming the known ones otherwise.
+RigConfig BuiltinConfig(const std::string& name);
+// `path` when given, else the built-in TSD configuration. A path that is no file but the
+// bare name of a built-in preset (`--config people.yaml`) gives that preset; an existing
+// file of that name wins.
 RigConfig LoadRigConfigOrDefault(const std::optional<std::filesystem::path>& path);
 
 // Writes the scene and the stage sections; ReadRigConfig of the output gives an equal config.

@@ -135,5 +135,55 @@ TEST(RigConfig, OutOfRangeValuesNameTheFileAndTheKeysLine) {
   }
 }
 
+TEST(BuiltinConfigs, PeoplePresetByNameAndAsPresetKey) {
+  const RigConfig people = BuiltinConfig("people.yaml");
+  EXPECT_EQ(people.scene.name, "people");
+  ASSERT_EQ(people.scene.classes.size(), 1u);
+  EXPECT_EQ(people.scene.classes[0].name, "person");
+  EXPECT_FALSE(people.scene.classes[0].unique);
+  EXPECT_EQ(BuiltinConfig("people").scene.cameras.size(), people.scene.cameras.size());
+  EXPECT_THROW(BuiltinConfig("robots"), OptionError);
+  // `--config people.yaml` with no such file in the working folder is the built-in preset.
+  EXPECT_EQ(LoadRigConfigOrDefault(std::filesystem::path("people.yaml")).scene.name, "people");
+  EXPECT_EQ(LoadRigConfigOrDefault(std::filesystem::path("tsd")).scene.name, "tsd");
+  EXPECT_THROW(LoadRigConfigOrDefault(std::filesystem::path("/nonexistent/people.yaml")), FileError);
+
+  // A rig of one's own cameras on the preset: scene keys replace, section keys merge.
+  std::istringstream in(
+      "preset: people\nname: lab\nfps: 4\ncameras: [{name: a}, {name: b}]\n"
+      "tracking: {frames: 7}\n");
+  const RigConfig rig = ReadRigConfig(in, "lab.yaml");
+  EXPECT_EQ(rig.preset, "people");
+  EXPECT_EQ(rig.scene.name, "lab");
+  EXPECT_DOUBLE_EQ(rig.scene.fps, 4.0);
+  ASSERT_EQ(rig.scene.cameras.size(), 2u);
+  EXPECT_EQ(rig.scene.classes[0].name, "person");  // not given: the preset's
+  const YAML::Node tracking = rig.sections.at("tracking");
+  EXPECT_EQ(tracking["frames"].as<int>(), 7);
+  EXPECT_DOUBLE_EQ(tracking["min_confidence"].as<double>(),
+                   people.sections.at("tracking")["min_confidence"].as<double>());
+  EXPECT_DOUBLE_EQ(rig.sections.at("evaluation")["match_threshold_m"].as<double>(), 0.5);
+  // Written and read back: the same config.
+  std::stringstream written;
+  WriteRigConfig(written, rig);
+  const RigConfig back = ReadRigConfig(written, "back.yaml");
+  EXPECT_EQ(back.preset, "people");
+  EXPECT_EQ(back.sections.at("tracking")["frames"].as<int>(), 7);
+  EXPECT_EQ(back.scene.cameras.size(), 2u);
+
+  std::istringstream bad("preset: robots\ncameras: [{name: a}]\n");
+  try {
+    ReadRigConfig(bad, "bad.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:1: preset: unknown built-in preset 'robots' (known: tsd, people)"),
+              std::string::npos)
+        << e.what();
+  }
+  // Without a preset the cameras stay required.
+  std::istringstream no_cameras("name: x\n");
+  EXPECT_THROW(ReadRigConfig(no_cameras, "x.yaml"), ParseError);
+}
+
 }  // namespace
 }  // namespace mvtrack

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <istream>
 
 #include <fmt/format.h>
 
@@ -71,6 +72,24 @@ std::string_view StripComment(std::string_view line) {
   const size_t hash = line.find('#');
   if (hash != std::string_view::npos) line = line.substr(0, hash);
   return Trim(line);
+}
+
+int ForEachDataLine(std::istream& in, const std::string& source_name, FieldSeparator separator,
+                    const std::function<void(const DataLine&)>& handle) {
+  std::string line;
+  DataLine data;
+  while (std::getline(in, line)) {
+    ++data.number;
+    data.content = StripComment(line);
+    if (data.content.empty()) continue;
+    const bool commas = separator == FieldSeparator::kComma ||
+                        (separator == FieldSeparator::kCommaOrWhitespace &&
+                         data.content.find(',') != std::string_view::npos);
+    data.fields = SplitFields(data.content, commas);
+    handle(data);
+  }
+  if (in.bad()) throw FileError(source_name + ": read error");
+  return data.number;
 }
 
 }  // namespace mvtrack

@@ -3,6 +3,8 @@
 // ultralytics labels, projection-matrix text). Every failure is a ParseError that names the
 // file, the line, the column (1-based field number) and what was expected.
 
+#include <functional>
+#include <iosfwd>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,5 +32,25 @@ long ParseIntegerField(std::string_view field, const FieldLocation& where);
 
 // Removes a '#' comment and surrounding whitespace.
 std::string_view StripComment(std::string_view line);
+
+// How the fields of a data line are separated.
+enum class FieldSeparator {
+  kComma,              // "1,,2" has three fields
+  kWhitespace,         // runs of blanks/tabs are one separator
+  kCommaOrWhitespace,  // per line: commas when the line has one, else whitespace (MOT files)
+};
+
+// One non-empty line of a line-based text file, after its comment was removed.
+struct DataLine {
+  int number = 0;                        // 1-based line number in the file
+  std::string_view content;              // without comment and surrounding whitespace
+  std::vector<std::string_view> fields;  // `content` split at the separator
+};
+
+// The one reading loop of the line-based formats: calls `handle` for every line that is not
+// empty after StripComment (CR of CRLF files removed), in file order, then throws FileError
+// when the stream failed. Returns the number of the last line read (0 for an empty file).
+int ForEachDataLine(std::istream& in, const std::string& source_name, FieldSeparator separator,
+                    const std::function<void(const DataLine&)>& handle);
 
 }  // namespace mvtrack

@@ -104,7 +104,27 @@ std::vector<Tracklet> ReadTsdTrajectories(const std::filesystem::path& path) {
   return ReadTsdTrajectories(in, path.string());
 }
 
+void CheckFiniteTracklets(const std::vector<Tracklet>& tracklets) {
+  for (const Tracklet& t : tracklets) {
+    for (const TrajectoryPoint& p : t.points) {
+      const bool position_ok = p.position_in_world.allFinite();
+      if (position_ok && p.covariance_m2.allFinite()) continue;
+      std::string values;
+      const auto append = [&values](double v) { values += fmt::format("{}{}", values.empty() ? "" : ", ", v); };
+      if (!position_ok) {
+        for (int k = 0; k < 3; ++k) append(p.position_in_world[k]);
+      } else {
+        for (int k = 0; k < 9; ++k) append(p.covariance_m2(k / 3, k % 3));
+      }
+      throw DataError(fmt::format("tracklet {} ({}), frame {}: non-finite {} ({}); refusing to write trajectories "
+                                  "with it",
+                                  t.id, t.class_name, p.frame, position_ok ? "covariance" : "position", values));
+    }
+  }
+}
+
 void WriteTsdTrajectories(std::ostream& out, const std::vector<Tracklet>& tracklets) {
+  CheckFiniteTracklets(tracklets);
   fmt::memory_buffer buf;
   const auto flush = [&] {
     out.write(buf.data(), static_cast<std::streamsize>(buf.size()));

@@ -26,6 +26,11 @@ struct Tracklet {
   std::vector<TrajectoryPoint> points;  // increasing frame
 };
 
+// Throws DataError naming the first tracklet (id, class) and frame whose position or
+// covariance holds a NaN or an infinity. Every trajectory writer (YAML, CSV, MOT 3D) calls it
+// before writing anything, so a file is never half-written and the error says where.
+void CheckFiniteTracklets(const std::vector<Tracklet>& tracklets);
+
 std::vector<Tracklet> ReadTsdTrajectories(std::istream& in, const std::string& source_name);
 std::vector<Tracklet> ReadTsdTrajectories(const std::filesystem::path& path);
 void WriteTsdTrajectories(std::ostream& out, const std::vector<Tracklet>& tracklets);

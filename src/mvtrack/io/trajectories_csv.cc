@@ -29,6 +29,7 @@ void AppendField(fmt::memory_buffer& buf, double v) {
 
 void WriteTrajectoriesCsv(std::ostream& out, const std::vector<Tracklet>& tracklets, double fps) {
   MVTRACK_CHECK_MSG(fps > 0, "fps {} must be positive", fps);
+  CheckFiniteTracklets(tracklets);
   fmt::memory_buffer buf;
   auto it = std::back_inserter(buf);
   for (size_t i = 0; i < CsvColumns().size(); ++i) fmt::format_to(it, "{}{}", i ? "," : "", CsvColumns()[i]);

@@ -6,6 +6,9 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <limits>
+
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -212,6 +215,41 @@ TEST(TrajectoriesCsv, BrokenInputsNameFileAndLine) {
                    {"negative cameras", header + "0,plate,3,0.1,1,2,3,1,0,0,1,0,1,-2\n", 2, "num_cameras"},
                },
                /*csv=*/true);
+}
+
+TEST(TrajectoryWriters, RefuseNonFiniteValuesNamingTrackletAndFrameAndWriteNothing) {
+  std::vector<Tracklet> tracklets = RandomTracklets(5);
+  tracklets[2].points[3].covariance_m2(1, 2) = std::numeric_limits<double>::quiet_NaN();
+  const int frame = tracklets[2].points[3].frame;
+  const std::string expected = fmt::format("tracklet 2 (salt/sugar), frame {}: non-finite covariance", frame);
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("mvtrack_nonfinite_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  for (const char* name : {"t.3dtrajetories.yaml", "t.3dtrajetories.csv"}) {
+    const std::filesystem::path path = dir / name;
+    try {
+      if (path.extension() == ".csv") WriteTrajectoriesCsv(path, tracklets, 30.0);
+      else WriteTsdTrajectories(path, tracklets);
+      ADD_FAILURE() << "no error for " << name;
+    } catch (const DataError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(path)) << name;
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir));  // no temporary file left behind either
+  tracklets[2].points[3].covariance_m2(1, 2) = 0.0;
+  tracklets[1].points[0].position_in_world.x() = -std::numeric_limits<double>::infinity();
+  try {
+    CheckFiniteTracklets(tracklets);
+    ADD_FAILURE() << "no error";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find(fmt::format("tracklet 1 (utensil, pasta), frame {}: non-finite position "
+                                                     "(-inf, ",
+                                                     tracklets[1].points[0].frame)),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

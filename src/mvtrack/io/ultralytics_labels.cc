@@ -95,13 +95,9 @@ void ReadLabelFile(const LabelFile& file, size_t frame, const UltralyticsImportO
                    CameraDetections* out) {
   const std::string source = file.path.string();
   std::ifstream in = OpenForReading(file.path);
-  std::string line;
-  int line_number = 0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    const std::string_view content = StripComment(line);
-    if (content.empty()) continue;
-    const std::vector<std::string_view> fields = SplitFields(content, /*comma_separated=*/false);
+  ForEachDataLine(in, source, FieldSeparator::kWhitespace, [&](const DataLine& line) {
+    const int line_number = line.number;
+    const std::vector<std::string_view>& fields = line.fields;
     if (fields.size() != kNumFields)
       throw ParseError(source, line_number,
                        fmt::format("expected 6 fields 'cls cx cy w h conf' (ultralytics --save-txt "
@@ -135,8 +131,7 @@ void ReadLabelFile(const LabelFile& file, size_t frame, const UltralyticsImportO
     d.height_px = v[4] * options.image_height_px;
     d.confidence = v[5];
     out->frames[frame].push_back(d);
-  }
-  if (in.bad()) throw FileError(source + ": read error");
+  });
 }
 
 }  // namespace

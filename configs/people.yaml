@@ -1,0 +1,56 @@
+# mvtrack rig configuration preset: people walking in a room.
+# Select it with `--config people.yaml` (built in: no file needed), or start a rig config of
+# your own cameras with `preset: people` (every key you give replaces the preset's).
+# The example rig: four 1920x1080 cameras at 2.2 m in the corners of an 8 x 4 m room, looking
+# at its centre; replace `cameras:` with yours (`mvtrack convert calibration ... --to config`).
+# Units: metres, radians, pixels, seconds.
+name: people
+fps: 10
+
+intrinsics: {fx: 1400, fy: 1400, cx: 960, cy: 540, k1: 0, k2: 0, p1: 0, p2: 0, k3: 0,
+             width_px: 1920, height_px: 1080}
+
+cameras:
+  - {name: cam1, initial_pose: {x: 0.2, y: 0.2, z: 2.2, pan: 1.1284221038,  tilt: -0.278000651, roll: 0.0}}
+  - {name: cam2, initial_pose: {x: 7.8, y: 0.2, z: 2.2, pan: -1.1284221038, tilt: -0.278000651, roll: 0.0}}
+  - {name: cam3, initial_pose: {x: 7.8, y: 3.8, z: 2.2, pan: -2.0131705498, tilt: -0.278000651, roll: 0.0}}
+  - {name: cam4, initial_pose: {x: 0.2, y: 3.8, z: 2.2, pan: 2.0131705498,  tilt: -0.278000651, roll: 0.0}}
+
+# The floor of the example room (z = 0), drawn in the plots.
+landmarks:
+  - name: floor
+    movable: false
+    points: {ul: [0.0, 0.0, 0.0], ur: [8.0, 0.0, 0.0], lr: [8.0, 4.0, 0.0], ll: [0.0, 4.0, 0.0]}
+    outline: [ul, ur, lr, ll]
+
+# COCO's person; several people at once (not unique). size_m: shoulder width, depth, height.
+classes:
+  - {name: person, unique: false, size_m: [0.5, 0.4, 1.7]}
+
+# Stage options. Absent keys keep their defaults; `mvtrack config show` prints them all.
+calibration: {}
+detection: {}
+# People: walking at up to ~2 m/s, rarely at rest; box centres noisy by several pixels; two
+# people stand no closer than a body width. (The tracker's own people values go here.)
+tracking:
+  min_confidence: 0.3
+  sigma_px: 4.0
+  move_acceleration_noise_m_per_s2: 2.0
+  rest_to_move_probability: 0.05
+  move_to_rest_probability: 0.02
+  initial_position_sigma_m: 0.2
+  initial_velocity_sigma_m_per_s: 1.0
+  initial_move_probability: 0.5
+  init_ray_distance_m: 0.3
+  new_track_min_distance_m: 0.5
+  new_track_relaxed_distance_m: 0.5
+  merge_distance_m: 0.3
+simulation: {}
+# Multi-view people tracking is scored at 0.5 m (CMC's CLEAR-MOT); WILDTRACK uses 1 m on the
+# ground plane (`mvtrack evaluate --ground-plane --threshold 1`).
+evaluation:
+  match_threshold_m: 0.5
+  classes: [person]
+plotting: {}
+viewer: {}
+annotate: {}

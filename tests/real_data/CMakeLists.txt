@@ -1,0 +1,30 @@
+# Real data from elsewhere (../shared/data/real, README there): the CLI on CMC and WILDTRACK,
+# and our evaluator on the CMC authors' published tracker output. Each test unpacks its
+# tarball into the build folder and is skipped (with a message) when the data is absent.
+#
+# Floors: the issue's bars (issue 14) are CMC1 MOTA >= 0.90, CMC2 MOTA >= 0.85, IDF1 >= 0.85
+# on both (0.5 m, 3D), WILDTRACK MOTA >= 0.85 / IDF1 >= 0.80 (1 m, ground plane). The tracker
+# tests assert what the tracker reaches today (never below 0) and are raised as it improves.
+set(MVTRACK_EXTERNAL_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder holding real/cmc and real/wildtrack (the shared data)")
+
+# mvtrack_real_data_test(<case> <min MOTA> <min IDF1> [<max MOTA> <max IDF1>])
+function(mvtrack_real_data_test case min_mota min_idf1)
+  set(max_mota 1)
+  set(max_idf1 1)
+  if(ARGC GREATER 3)
+    set(max_mota ${ARGV3})
+    set(max_idf1 ${ARGV4})
+  endif()
+  add_test(NAME real_data.${case} COMMAND ${CMAKE_COMMAND}
+    -DMVTRACK=$<TARGET_FILE:mvtrack> -DDATA_DIR=${MVTRACK_EXTERNAL_DATA_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR} -DCASE=${case} -DMIN_MOTA=${min_mota} -DMIN_IDF1=${min_idf1}
+    -DMAX_MOTA=${max_mota} -DMAX_IDF1=${max_idf1}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/real_data_test.cmake)
+  set_tests_properties(real_data.${case} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: " TIMEOUT 600)
+endfunction()
+
+# The CMC authors' GLMB output scored by our CLEAR-MOT/IDF1: their published figures are
+# CMC1 1.000 / 1.000 and CMC2 MOTA 0.938 / IDF1 0.967 at 0.5 m; we reproduce them to 0.005.
+mvtrack_real_data_test(cmc1-baseline 0.995 0.995 1 1)
+mvtrack_real_data_test(cmc2-baseline 0.933 0.962 0.943 0.972)
