@@ -30,21 +30,22 @@ classes:
 # Stage options. Absent keys keep their defaults; `mvtrack config show` prints them all.
 calibration: {}
 detection: {}
-# People: walking at up to ~2 m/s, rarely at rest; box centres noisy by several pixels; two
-# people stand no closer than a body width. (The tracker's own people values go here.)
+# People: walking at up to ~2 m/s; a detector's box centre wanders by a good part of the box
+# (tens of pixels at 1080p), not by a fraction of a pixel; two people stand no closer than a
+# body width. Chosen on CMC and WILDTRACK (README "Data from elsewhere"); the tracker's own
+# people values (durations in seconds, tracking volume) go here too.
 tracking:
   min_confidence: 0.3
-  sigma_px: 4.0
-  move_acceleration_noise_m_per_s2: 2.0
-  rest_to_move_probability: 0.05
-  move_to_rest_probability: 0.02
+  sigma_px: 16.0
+  gate_chi2: 20.0
+  move_acceleration_noise_m_per_s2: 1.0
   initial_position_sigma_m: 0.2
   initial_velocity_sigma_m_per_s: 1.0
   initial_move_probability: 0.5
   init_ray_distance_m: 0.3
   new_track_min_distance_m: 0.5
   new_track_relaxed_distance_m: 0.5
-  merge_distance_m: 0.3
+  merge_distance_m: 0.5
 simulation: {}
 # Multi-view people tracking is scored at 0.5 m (CMC's CLEAR-MOT); WILDTRACK uses 1 m on the
 # ground plane (`mvtrack evaluate --ground-plane --threshold 1`).

@@ -28,3 +28,12 @@ endfunction()
 # CMC1 1.000 / 1.000 and CMC2 MOTA 0.938 / IDF1 0.967 at 0.5 m; we reproduce them to 0.005.
 mvtrack_real_data_test(cmc1-baseline 0.995 0.995 1 1)
 mvtrack_real_data_test(cmc2-baseline 0.933 0.962 0.943 0.972)
+
+# mvtrack with the people preset (`mvtrack convert cmc|wildtrack` -> track -> evaluate).
+# Measured with the tracker of this branch: CMC1 MOTA 0.495 / IDF1 0.797, CMC2 0.237 / 0.251
+# (0.5 m, 3D); WILDTRACK 0.014 / 0.262 (1 m, ground plane). Floors a little below, MOTA never
+# below 0; the issue's bars (CMC1 0.90, CMC2 0.85, IDF1 0.85; WILDTRACK 0.85 / 0.80) are not
+# met yet: raise these as the tracker improves.
+mvtrack_real_data_test(cmc1 0.45 0.75)
+mvtrack_real_data_test(cmc2 0.20 0.22)
+mvtrack_real_data_test(wildtrack 0 0.23)

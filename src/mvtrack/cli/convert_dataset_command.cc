@@ -2,9 +2,9 @@
 // as a trial folder mvtrack tracks and evaluates unchanged (detections per camera, camera
 // poses, ground truth, a rig config with the `people` preset):
 //
-//   mvtrack convert cmc --detections .../CMC1 --cameras camera_matrices_P_3x4.txt \
+//   mvtrack convert cmc --detections .../CMC1 --cameras camera_matrices_P_3x4.txt
 //       --truth .../GT_J_1_1_WORLD_CENTROID.txt cmc1/
-//   mvtrack convert wildtrack --annotations .../annotations_positions \
+//   mvtrack convert wildtrack --annotations .../annotations_positions
 //       --calibrations .../calibrations wildtrack/
 //   mvtrack track cmc1 --config cmc1/rig.yaml && mvtrack evaluate cmc1 --config cmc1/rig.yaml
 

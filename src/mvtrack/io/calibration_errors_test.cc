@@ -23,7 +23,8 @@ void ReadText(const BrokenCase& c, const std::string& source) {
     case CalibrationFormat::kOpenCv: ReadOpenCvCalibration(c.text, source, {}); return;
     case CalibrationFormat::kToml: ReadTomlCalibration(c.text, source, {}); return;
     case CalibrationFormat::kProjectionMatrix: ReadProjectionMatrices(in, source, {}); return;
-    case CalibrationFormat::kTsd: break;
+    case CalibrationFormat::kTsd:
+    case CalibrationFormat::kOpenCvPairs: break;  // file-level formats, tested elsewhere
   }
   FAIL() << "no text reader for this format";
 }

@@ -153,7 +153,7 @@ CmcFixture WriteCmcLikeDataset(const std::string& name) {
   WriteText(f.dir / "GT.txt",
             "1 1 -1 -1 -1 -1 -1 4.0 2.0 0.9 0.5 0.5 0.9\n"
             "2 1 -1 -1 -1 -1 -1 4.1 2.0 0.9 0.5 0.5 0.9\n"
-            "4 2 -1 -1 -1 -1 -1 -3.0 2.0 0.9 0.5 0.5 0.9\n");
+            "4 2 -1 -1 -1 -1 -1 4.0 -5.0 0.9 0.5 0.5 0.9\n");
   f.options.detections_dir = f.dir / "CMC1";
   f.options.projection_matrices = f.dir / "P.txt";
   f.options.truth = f.dir / "GT.txt";
@@ -189,7 +189,7 @@ TEST(CmcImport, DetectionsInPixelsPosesTruthAndRig) {
   EXPECT_EQ(trial.truth[0].frame, 0);
   EXPECT_EQ(trial.truth[0].class_name, "person");
   EXPECT_EQ(trial.truth[0].num_cameras, 2);  // the room centre: both see it
-  EXPECT_EQ(trial.truth[2].num_cameras, 0);  // behind cam1, outside cam2's view
+  EXPECT_EQ(trial.truth[2].num_cameras, 0);  // behind both cameras, outside their views
   EXPECT_EQ(trial.rig.preset, "people");
   EXPECT_DOUBLE_EQ(trial.rig.scene.fps, 4.0);
   ASSERT_NE(trial.rig.scene.FindLandmarkGroup("measurement-area"), nullptr);
