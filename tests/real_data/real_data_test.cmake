@@ -58,6 +58,14 @@ if(CASE MATCHES "^cmc")
   # CMC's CLEAR-MOT: 3D centroid distance, 0.5 m (the people preset's threshold).
   list(APPEND evaluate_args --threshold 0.5)
 else()
+  # The calibration pair alone (intr_/extr_ XML, tvec in cm) into a rig config in metres:
+  # CVLab1 hangs 2.89 m above the ground.
+  run_checked(${MVTRACK} convert calibration ${unpacked}/calibrations ${WORK_DIR}/${CASE}_cameras.yaml --to config
+              --units cm --intrinsics-folder intrinsic_zero --image-size 1920x1080 --config people.yaml)
+  file(READ ${WORK_DIR}/${CASE}_cameras.yaml cameras_yaml)
+  if(NOT cameras_yaml MATCHES "name: CVLab1\n[^\n]*width_px: 1920, height_px: 1080}\n[^\n]*z: 2\\.88")
+    message(FATAL_ERROR "convert calibration: unexpected rig config:\n${cameras_yaml}")
+  endif()
   run_checked(${MVTRACK} convert wildtrack --annotations ${unpacked}/annotations_positions
               --calibrations ${unpacked}/calibrations ${trial})
   run_checked(${MVTRACK} track ${trial} --config ${trial}/rig.yaml)
