@@ -19,6 +19,8 @@ mvtrack_add_library(NAME mvtrack_io
     format_util.cc
     ground_truth.cc
     mot.cc
+    motive_csv.cc
+    reference_trajectories.cc
     rig_cameras.cc
     scene_config.cc
     trajectories.cc
@@ -33,7 +35,7 @@ mvtrack_add_library(NAME mvtrack_io
 
 mvtrack_add_test(NAME io_test
   SRCS scene_config_test.cc trial_test.cc
-    annotations_test.cc camera_poses_test.cc detections_test.cc
+    annotations_test.cc camera_poses_test.cc detections_test.cc reference_trajectories_test.cc
     ground_truth_test.cc trajectories_test.cc
   LINK mvtrack_io)
 

@@ -210,7 +210,7 @@ void RigConfig::ThrowSectionOptionError(const std::string& name, const OptionErr
 
 const std::vector<std::string>& RigConfig::SectionNames() {
   static const std::vector<std::string> kNames = {"calibration", "detection", "tracking", "simulation",
-                                                  "evaluation", "plotting", "viewer", "annotate"};
+                                                  "evaluation", "plotting", "viewer", "annotate", "compare"};
   return kNames;
 }
 
