@@ -4,6 +4,7 @@ mvtrack_add_library(NAME mvtrack_simulation
     detection_model.cc
     motion.cc
     scene.cc
+    mocap_reference.cc
     simulation_options.cc
     simulator.cc
     trial_writer.cc

@@ -113,6 +113,7 @@ void SimulationOptions::Check() const {
   MVTRACK_CHECK_OPTION(annotation_click_noise_px >= 0.0, "simulation.annotation_click_noise_px must be >= 0");
   detection.Check();
   video.Check();
+  reference.Check();
 }
 
 SimulationOptions ReadSimulationOptions(const RigConfig& config, const std::string& preset_override) {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "mvtrack/simulation/mocap_reference.h"
 #include "mvtrack/simulation/video_render_options.h"
 
 namespace mvtrack {
@@ -138,6 +139,8 @@ struct SimulationOptions {
   DetectionModelOptions detection;
   // The synthetic videos of `mvtrack simulate --render-videos` (off by default).
   VideoRenderOptions video;
+  // The optional Motive-layout mocap reference of `mvtrack simulate --reference` (off by default).
+  MocapReferenceOptions reference;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -174,6 +177,7 @@ struct SimulationOptions {
     v("annotation_click_noise_px", annotation_click_noise_px);
     v("detection", detection);
     v("video", video);
+    v("reference", reference, "simulated Motive reference file (mvtrack compare)");
   }
   void Check() const;
 };
