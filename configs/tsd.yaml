@@ -83,3 +83,4 @@ evaluation: {}
 plotting: {}
 viewer: {}
 annotate: {}
+compare: {}

@@ -4,6 +4,7 @@ mvtrack_add_library(NAME mvtrack_cli
     annotate_command.cc
     calibrate_command.cc
     calibrate_intrinsics_command.cc
+    compare_command.cc
     config_command.cc
     convert_command.cc
     detect_command.cc

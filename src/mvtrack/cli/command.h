@@ -14,6 +14,7 @@ void SetupCalibrateCommand(CLI::App& app);
 void SetupCalibrateIntrinsicsCommand(CLI::App& app);
 void SetupConvertCommand(CLI::App& app);
 void SetupDetectCommand(CLI::App& app);
+void SetupCompareCommand(CLI::App& app);
 void SetupEvaluateCommand(CLI::App& app);
 void SetupSimulateCommand(CLI::App& app);
 void SetupPlotCommand(CLI::App& app);

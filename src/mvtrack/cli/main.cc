@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   mvtrack::SetupCalibrateIntrinsicsCommand(app);
   mvtrack::SetupConvertCommand(app);
   mvtrack::SetupDetectCommand(app);
+  mvtrack::SetupCompareCommand(app);
   mvtrack::SetupEvaluateCommand(app);
   mvtrack::SetupSimulateCommand(app);
   mvtrack::SetupPlotCommand(app);

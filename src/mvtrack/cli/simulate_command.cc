@@ -12,6 +12,7 @@
 #include "mvtrack/io/scene_config.h"
 #include "mvtrack/io/trial.h"
 #include "mvtrack/plotting/palette.h"
+#include "mvtrack/simulation/mocap_reference.h"
 #include "mvtrack/simulation/simulator.h"
 #include "mvtrack/simulation/video_renderer.h"
 #include "mvtrack/util/logging.h"
@@ -29,6 +30,7 @@ struct SimulateCommandOptions {
   int session = 900;
   int trial = 1;
   bool render_videos = false;
+  std::vector<std::string> reference_objects;
 };
 
 // Share of white mixed into the plots' class colours for the video's objects, so the
@@ -52,6 +54,7 @@ void RunSimulateCommand(const SimulateCommandOptions& cli) {
   if (cli.duration_s) options.duration_s = *cli.duration_s;
   if (cli.num_objects) options.num_objects = *cli.num_objects;
   if (cli.seed) options.seed = *cli.seed;
+  if (!cli.reference_objects.empty()) options.reference.objects = cli.reference_objects;
   options.Check();
   const SimulatedTrial trial = SimulateTrial(config, options);
   TrialFiles layout;
@@ -60,7 +63,7 @@ void RunSimulateCommand(const SimulateCommandOptions& cli) {
   WriteSimulatedTrial(trial, layout);
   std::cout << FormatSimulationSummary(trial) << "wrote " << layout.dir.string() << " (prefix " << layout.prefix
             << "; true poses: " << TrueCameraPosesPath(layout).filename().string() << ", truth: "
-            << layout.GroundTruthPath().filename().string() << ")\n";
+            << layout.GroundTruthPath().filename().string() << ")\n" << WriteMocapReference(trial, layout);
   if (cli.render_videos) {
     const VideoRenderReport r = RenderSimulatedVideos(trial, LightPaletteColours(config.scene), layout, options.video);
     std::cout << fmt::format("rendered {} videos of {} frames ({}x{}, {}) in {:.1f} s\n", r.videos.size(),
@@ -84,6 +87,9 @@ void SetupSimulateCommand(CLI::App& app) {
   cmd->add_option("--trial", options->trial, "Trial number for the file prefix")->check(CLI::Range(0, 99));
   cmd->add_flag("--render-videos", options->render_videos,
                 "Also write a synthetic video.<camera>.data.mp4 per camera (config simulation.video)");
+  cmd->add_option("--reference", options->reference_objects,
+                  "Also write a Motive-layout mocap reference for these classes (config simulation.reference)")
+      ->delimiter(',');
   cmd->callback([options] { RunSimulateCommand(*options); });
 }
 

@@ -3,6 +3,7 @@ mvtrack_add_library(NAME mvtrack_pipeline
   SRCS
     batch.cc
     batch_summary.cc
+    compare_trial.cc
     demo.cc
     run_trial.cc
     stage_stamp.cc

@@ -9,8 +9,9 @@ mvtrack_add_library(NAME mvtrack_plotting
     palette.cc
     plot_elements.cc
     plot_layout.cc
+    reference_compare_plot.cc
     trajectory_plot.cc
-  PUBLIC_LINK mvtrack_io mvtrack_camera
+  PUBLIC_LINK mvtrack_io mvtrack_camera mvtrack_evaluation
   PRIVATE_LINK PkgConfig::CAIRO)
 
 mvtrack_add_test(NAME plotting_test
