@@ -44,6 +44,8 @@ export class MapView {
     const selected = this.app.selected;
     if (options.truth)
       for (const t of this.summary.truth) this.path(t.path, 'rgba(255, 255, 255, 0.35)', 1, [3, 3]);
+    // Motion-capture reference bodies (sSSStTT.mocap.motive.csv), dashed orange.
+    for (const r of this.summary.reference || []) this.path(r.path, 'rgba(255, 170, 60, 0.8)', 1.2, [5, 3]);
     for (const t of this.summary.tracks)
       if (t.id !== selected) this.path(t.path, this.app.classColour(t.class) + (selected === null ? '80' : '30'), 1.2);
     const chosen = this.app.track(selected);

@@ -271,6 +271,20 @@ void ViewerData::BuildSummary() {
   for (auto& [id, path] : truth_paths)
     truth.push_back({{"id", id}, {"class", ClassIndex(truth_class[id])}, {"path", std::move(path)}});
   summary_["truth"] = std::move(truth);
+  // Reference bodies (motion capture): top-down paths at about the tracks' time step.
+  Json reference = Json::array();
+  for (const ReferenceBody& b : inputs_.reference) {
+    const double span_s = b.t_s.size() > 1 ? b.t_s.back() - b.t_s.front() : 0.0;
+    const double rate_hz = span_s > 0.0 ? (b.t_s.size() - 1) / span_s : inputs_.fps;
+    const auto every = static_cast<size_t>(std::max(1.0, std::round(step * rate_hz / inputs_.fps)));
+    Json path = Json::array();
+    for (size_t i = 0; i < b.t_s.size(); i += every)
+      if (b.position_in_world[i].allFinite())
+        path.push_back({rounded(b.t_s[i]), rounded(b.position_in_world[i].x()), rounded(b.position_in_world[i].y())});
+    reference.push_back({{"name", b.name}, {"path", std::move(path)}});
+  }
+  summary_["reference"] = std::move(reference);
+  summary_["reference_source"] = inputs_.reference_source;
   Json landmarks = Json::array();
   for (const LandmarkGroup& g : inputs_.landmarks_in_world) {
     Json outline = Json::array();

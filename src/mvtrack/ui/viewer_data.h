@@ -22,6 +22,7 @@
 #include "mvtrack/camera/camera.h"
 #include "mvtrack/io/detections.h"
 #include "mvtrack/io/ground_truth.h"
+#include "mvtrack/io/reference_trajectories.h"
 #include "mvtrack/io/scene_config.h"
 #include "mvtrack/io/trajectories.h"
 #include "mvtrack/io/trial.h"
@@ -67,6 +68,8 @@ struct ViewerInputs {
   std::vector<Tracklet> tracklets;
   std::string trajectories_source;         // file name, or "" when the trial has none
   std::vector<GroundTruthRow> truth;       // empty when the trial has none
+  std::vector<ReferenceBody> reference;    // `sSSStTT.mocap.motive.csv` (mvtrack compare), else empty
+  std::string reference_source;
   std::vector<LandmarkGroup> landmarks_in_world;  // with the poses' group offsets applied
   int num_video_frames = 0;  // longest video (0: none); the timeline covers it too
 };

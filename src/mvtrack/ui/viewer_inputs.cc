@@ -4,7 +4,9 @@
 
 #include <fmt/format.h>
 
+#include "mvtrack/evaluation/reference_compare.h"
 #include "mvtrack/io/rig_cameras.h"
+#include "mvtrack/simulation/mocap_reference.h"
 #include "mvtrack/simulation/simulator.h"
 #include "mvtrack/ui/viewer_data.h"
 #include "mvtrack/util/error.h"
@@ -57,6 +59,12 @@ ViewerInputs LoadViewerInputs(const RigConfig& config, const TrialFiles& trial) 
     MVTRACK_LOG_WARN("view: {} has no trajectories yet (mvtrack track); showing detections only", trial.dir.string());
   }
   if (trial.ground_truth) in.truth = ReadGroundTruth(*trial.ground_truth);
+  if (std::filesystem::exists(MocapReferencePath(trial))) {
+    CompareOptions compare;
+    config.ReadSection(CompareOptions::kSection, &compare);
+    in.reference = ReadReferenceTrajectories(MocapReferencePath(trial), compare.reference, config.scene.fps).bodies;
+    in.reference_source = MocapReferencePath(trial).filename().string();
+  }
   in.landmarks_in_world = config.scene.landmarks;
   for (LandmarkGroup& group : in.landmarks_in_world)
     if (const GroupOffset* o = poses.FindOffset(group.name))
