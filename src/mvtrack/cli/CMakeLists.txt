@@ -47,6 +47,10 @@ if(MVTRACK_BUILD_TESTS)
   add_test(NAME cli.evaluate COMMAND ${CMAKE_COMMAND}
     -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/evaluate_test.cmake)
+  add_test(NAME cli.compare COMMAND ${CMAKE_COMMAND}
+    -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.cmake)
+  set_tests_properties(cli.compare PROPERTIES TIMEOUT 600)
   add_test(NAME cli.track_bad_input COMMAND ${CMAKE_COMMAND}
     -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/track_bad_input_test.cmake)

@@ -237,8 +237,11 @@ CompareReport CompareWithReference(const ReferenceTrajectories& reference, const
       if (!m.series->At(t, &p)) continue;
       r.push_back(p - m.tracker[static_cast<size_t>(f)]);
       frames.push_back(f);
-      v.push_back(m.series->At(t - h, &pa) && m.series->At(t + h, &pb) ? Eigen::Vector3d((pb - pa) / (2.0 * h))
-                                                                       : Eigen::Vector3d::Zero());
+      // Only motion informs the offset: below the carried speed the difference is mostly the
+      // reference's noise, which would fake information.
+      Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+      if (m.series->At(t - h, &pa) && m.series->At(t + h, &pb)) velocity = (pb - pa) / (2.0 * h);
+      v.push_back(velocity.norm() > options.carried_speed_m_s ? velocity : Eigen::Vector3d::Zero());
     }
     if (r.empty()) continue;
     Eigen::Vector3d r_mean = Eigen::Vector3d::Zero(), v_mean = Eigen::Vector3d::Zero();

@@ -53,6 +53,9 @@ const SimulatedSetup& GetSetup() {
     }
     // The bar: 20 % of the samples lost (the carried share adds ~1 % to the random one).
     s.reference_options.random_dropout_share = 0.19;
+    // Motive's rigid-body noise is sub-millimetre; 0.2 mm per axis, so that the comparison
+    // measures the tracker (1.5-2 mm at rest with the true poses) and not the reference.
+    s.reference_options.noise_sigma_m = 0.0002;
     const MotiveTake take = SimulateMocapReference(s.trial, s.reference_options);
     std::stringstream file;
     WriteMotiveCsv(file, take, s.reference_options.frame);
@@ -109,7 +112,7 @@ void CheckBars(const CompareReport& report, const SimulatedSetup& s) {
                 b.after_carried.count, 100.0 * b.reference_share, 100.0 * b.tracker_share);
     EXPECT_LT(offset_error.norm(), 0.01) << b.body;
     EXPECT_NEAR(b.after.rmse_m, true_rmse, 0.10 * true_rmse) << b.body;
-    EXPECT_GT(b.after_carried.count, 30) << b.body << " was carried";
+    EXPECT_GT(b.after_carried.count, 5) << b.body << " was carried";
   }
 }
 

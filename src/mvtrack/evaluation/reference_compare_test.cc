@@ -141,6 +141,8 @@ TEST(CompareWithReference, NameMapRestrictsBodiesAndClasses) {
   CompareReport r = CompareWithReference(s.reference, s.tracklets, request, CompareOptions());
   ASSERT_EQ(r.bodies.size(), 1u);
   EXPECT_EQ(r.bodies[0].class_name, "plate");
+  EXPECT_FALSE(std::isfinite(r.time_offset_sigma_s)) << "a resting body says nothing about the clocks";
+  EXPECT_THAT(r.ToText(), ::testing::HasSubstr("undetermined, no compared body moved"));
   EXPECT_NEAR(r.bodies[0].offset_m.x(), -0.2, 0.003);  // the plate sits 20 cm further along x
   request.body_class = {{"bowl-body", "fork"}};
   EXPECT_THROW(CompareWithReference(s.reference, s.tracklets, request, CompareOptions()), DataError);

@@ -43,10 +43,10 @@ MotiveTake SimulateMocapReference(const SimulatedTrial& trial, const MocapRefere
   take.rate_hz = options.rate_hz;
   take.length_units = options.length_units;
   const Eigen::Vector3d marker(options.marker_offset_m[0], options.marker_offset_m[1], options.marker_offset_m[2]);
-  // The take starts at t_ref = 0 (before the video when the offset is positive: objects rest
-  // there, at their first-frame positions) or at the video's start, and ends with the video.
+  // The take's clock starts at t_ref = 0, which is before the video when the offset is
+  // positive (objects rest there at their first-frame positions); it ends with the video.
   const double t_last = (motion.num_frames - 1) / motion.fps;
-  const int first = std::max(0, static_cast<int>(std::ceil(options.time_offset_s * options.rate_hz)));
+  const int first = 0;
   const int last = static_cast<int>(std::floor((t_last + options.time_offset_s) * options.rate_hz));
   // Dropout runs: a two-state chain whose long-run lost share is the configured one.
   const double p_leave = std::min(1.0, 1.0 / (options.mean_dropout_s * options.rate_hz));
