@@ -1,6 +1,7 @@
 #include "mvtrack/pipeline/compare_trial.h"
 
 #include <functional>
+#include <future>
 
 #include <fmt/format.h>
 
@@ -38,8 +39,11 @@ CompareTrialResult CompareTrial(const RigConfig& config, const CompareTrialReque
   }
   CompareRequest compare = request.compare;
   compare.fps = config.scene.fps;
-  const ReferenceTrajectories ref = ReadReferenceTrajectories(reference, options.reference, compare.fps);
+  // The two files are read on two threads (they are the larger part of the time).
+  auto ref_future = std::async(std::launch::async,
+                               [&] { return ReadReferenceTrajectories(reference, options.reference, compare.fps); });
   const std::vector<Tracklet> tracklets = ReadTrajectories(tracks);
+  const ReferenceTrajectories ref = ref_future.get();
   MVTRACK_LOG_INFO("compare: {} bodies of {} against {} tracklets of {}", ref.bodies.size(), reference.string(),
                    tracklets.size(), tracks.string());
   CompareTrialResult result;
