@@ -37,6 +37,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d dnn)
 find_package(yaml-cpp REQUIRED)
+# ONNX's protobuf classes (libonnx-dev, target onnx_proto): the in-memory rewrite of
+# ultralytics exports before OpenCV imports them (detection/onnx_graph_rewrite.h).
+find_package(Protobuf REQUIRED)
+find_package(ONNX 1.12 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBYAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)

@@ -26,6 +26,7 @@ struct DetectCommandOptions {
   std::string model_path;
   std::string names_path;
   std::string config_path;
+  std::string layout;  // empty: the config's detection.layout
   int imgsz = 0;  // 0: the config's detection.imgsz
   int threads = 0;
   int stride = 1;
@@ -57,6 +58,7 @@ void RunDetectCommand(const DetectCommandOptions& o) {
   DetectionOptions options;
   config.ReadSection("detection", &options);
   if (o.imgsz > 0) options.imgsz = o.imgsz;
+  if (!o.layout.empty()) options.layout = o.layout;
   options.Check();
   MVTRACK_CHECK_OPTION(o.threads >= 0, "--threads: expected >= 0, got {}", o.threads);
   if (o.threads > 0) cv::setNumThreads(o.threads);
@@ -126,6 +128,9 @@ void SetupDetectCommand(CLI::App& app) {
   cmd->add_option("--model,-m", o->model_path, "YOLO detector exported to ONNX")->required();
   cmd->add_option("--names", o->names_path, "Class names file (default: the model's metadata)");
   cmd->add_option("--config,-c", o->config_path, "Rig config YAML (default: built-in TSD)");
+  cmd->add_option("--layout", o->layout,
+                  "Output layout when the shape fits two: v8, v8-dfl, v5, end2end (default: config "
+                  "detection.layout, auto)");
   cmd->add_option("--imgsz", o->imgsz, "Letterbox size (default: config detection.imgsz, 1280)");
   cmd->add_option("--threads", o->threads, "Inference threads (default: all cores)");
   cmd->add_option("--stride", o->stride, "Detect every K-th frame")->check(CLI::PositiveNumber);

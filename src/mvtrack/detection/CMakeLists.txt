@@ -5,11 +5,12 @@ mvtrack_add_library(NAME mvtrack_detection
     detector.cc
     detector_backend.cc
     letterbox.cc
+    onnx_graph_rewrite.cc
     onnx_model_info.cc
     video_detection.cc
     yolo_decode.cc
   PUBLIC_LINK mvtrack_io mvtrack_util opencv_core
-  PRIVATE_LINK opencv_dnn opencv_videoio opencv_imgproc Threads::Threads)
+  PRIVATE_LINK onnx_proto opencv_dnn opencv_videoio opencv_imgproc Threads::Threads)
 
 mvtrack_add_test(NAME detection_test
   SRCS detection_test.cc
@@ -17,3 +18,6 @@ mvtrack_add_test(NAME detection_test
 mvtrack_add_test(NAME video_detection_test
   SRCS video_detection_test.cc
   LINK mvtrack_detection opencv_videoio opencv_imgproc)
+mvtrack_add_test(NAME ultralytics_export_test
+  SRCS ultralytics_export_test.cc
+  LINK mvtrack_detection opencv_imgcodecs)

@@ -23,6 +23,10 @@ struct DetectionOptions {
   // Seconds between flushes of the resumable checkpoint; an interrupted run loses at most
   // this much work.
   double checkpoint_interval_s = 2.0;
+  // Layout of the model's output: "auto" (from the graph, its metadata and the class count),
+  // or "v8" [1, 4+nc, N], "v8-dfl" [1, 64+nc, N], "v5" [1, N, 5+nc], "end2end" [1, K, 6]
+  // for a graph whose shape fits two of them.
+  std::string layout = "auto";
 
   template <typename V>
   void VisitFields(V& v) {
@@ -32,6 +36,7 @@ struct DetectionOptions {
     v("max_detections", max_detections);
     v("class_agnostic_nms", class_agnostic_nms);
     v("checkpoint_interval_s", checkpoint_interval_s);
+    v("layout", layout);
   }
 
   void Check() const {
@@ -48,6 +53,9 @@ struct DetectionOptions {
     MVTRACK_CHECK_OPTION(checkpoint_interval_s >= 0.0,
                          "detection.checkpoint_interval_s: expected >= 0, got {}",
                          checkpoint_interval_s);
+    MVTRACK_CHECK_OPTION(layout == "auto" || layout == "v8" || layout == "v8-dfl" || layout == "v5" ||
+                             layout == "end2end",
+                         "detection.layout: expected auto, v8, v8-dfl, v5 or end2end, got '{}'", layout);
   }
 };
 

@@ -2,16 +2,20 @@
 
 #include <algorithm>
 
+#include "mvtrack/detection/onnx_graph_rewrite.h"
 #include "mvtrack/detection/onnx_model_info.h"
 #include "mvtrack/util/error.h"
+#include "mvtrack/util/file_util.h"
 #include "mvtrack/util/logging.h"
 
 namespace mvtrack {
 
 ModelDescription DescribeOnnxModel(const std::filesystem::path& onnx_path,
                                    const std::filesystem::path& names_file) {
-  const OnnxModelInfo info = ReadOnnxModelInfo(onnx_path);
+  const std::string bytes = ReadFileToString(onnx_path);
+  const OnnxModelInfo info = ParseOnnxModelInfo(bytes, onnx_path.string());
   ModelDescription model;
+  model.source = onnx_path.string();
   if (info.HasStaticInputSize())
     model.static_input_size = cv::Size(static_cast<int>(info.input_shape[3]),
                                        static_cast<int>(info.input_shape[2]));
@@ -22,6 +26,8 @@ ModelDescription DescribeOnnxModel(const std::filesystem::path& onnx_path,
   }
   if (const auto it = info.metadata.find("mvtrack_head"); it != info.metadata.end())
     model.head_hint = it->second;
+  const OnnxRewriteReport rewrite = RewriteOnnxForOpenCv(bytes, onnx_path.string(), nullptr);
+  if (rewrite.cut_before_decode) model.head_hint = rewrite.HeadHint();
   return model;
 }
 
@@ -30,6 +36,28 @@ Detector::Detector(std::unique_ptr<DetectorBackend> backend, ModelDescription mo
     : backend_(std::move(backend)), model_(std::move(model)), options_(options) {
   MVTRACK_CHECK(backend_ != nullptr);
   options_.Check();
+  const cv::Size probe_size = model_.static_input_size.empty() ? cv::Size(options_.imgsz, options_.imgsz)
+                                                              : model_.static_input_size;
+  const cv::Mat output = backend_->Infer(cv::Mat(probe_size, CV_8UC3, cv::Scalar::all(114)));
+  const std::string hint = options_.layout == "auto" ? model_.head_hint : options_.layout;
+  const int names = static_cast<int>(model_.class_names.size());
+  const std::string where = model_.source.empty() ? std::string("model") : model_.source;
+  try {
+    if (output.dims != 3)
+      throw DataError(fmt::format("model output has {} dimensions; a YOLO detector gives 3", output.dims));
+    const std::vector<int> dims = {output.size[0], output.size[1], output.size[2]};
+    layout_ = DetectYoloLayout(dims, probe_size, names, hint);
+    const int nc = YoloNumClasses(layout_, dims);
+    if (names > 0 && nc > 0 && nc != names)
+      throw DataError(fmt::format("model outputs {} classes ({}) but {} class names are in use; pass "
+                                  "the model's own names (--names FILE)", nc, YoloLayoutName(layout_), names));
+    MVTRACK_LOG_INFO("{}: output [1, {}, {}], layout {}, {} classes", where, dims[1], dims[2],
+                     YoloLayoutName(layout_), nc > 0 ? nc : names);
+  } catch (const AmbiguousLayoutError& e) {
+    throw AmbiguousLayoutError(fmt::format("{}: {}", where, e.what()));
+  } catch (const DataError& e) {
+    throw DataError(fmt::format("{}: {}", where, e.what()));
+  }
 }
 
 LetterboxTransform Detector::LetterboxFor(cv::Size frame_size) const {
@@ -42,24 +70,15 @@ std::vector<FrameDetection> Detector::DetectLetterboxed(const cv::Mat& letterbox
                                                         const LetterboxTransform& t) {
   const cv::Mat output = backend_->Infer(letterboxed);
   const cv::Size input_size(letterboxed.cols, letterboxed.rows);
-  if (output.dims != 3)
-    throw DataError(fmt::format("model output has {} dimensions; a YOLO detector gives 3", output.dims));
-  const std::vector<int> dims = {output.size[0], output.size[1], output.size[2]};
-  if (!layout_known_) {
-    layout_ = DetectYoloLayout(dims, input_size, static_cast<int>(model_.class_names.size()),
-                               model_.head_hint);
-    layout_known_ = true;
-    MVTRACK_LOG_INFO("model output [1, {}, {}]: layout {}, {} classes", dims[1], dims[2],
-                     YoloLayoutName(layout_), YoloNumClasses(layout_, dims));
+  std::vector<YoloBox> boxes = DecodeYoloOutput(output, layout_, input_size,
+                                                static_cast<float>(options_.confidence_threshold),
+                                                options_.max_detections);
+  if (YoloLayoutNeedsNms(layout_)) {
+    boxes = NonMaxSuppression(std::move(boxes), static_cast<float>(options_.nms_iou_threshold),
+                              options_.max_detections, options_.class_agnostic_nms);
+  } else if (static_cast<int>(boxes.size()) > options_.max_detections) {
+    boxes.resize(options_.max_detections);
   }
-  const int nc = YoloNumClasses(layout_, dims);
-  if (!model_.class_names.empty() && nc != static_cast<int>(model_.class_names.size()))
-    throw DataError(fmt::format("model outputs {} classes but {} class names are given", nc,
-                                model_.class_names.size()));
-  std::vector<YoloBox> boxes = DecodeYoloOutput(
-      output, layout_, input_size, static_cast<float>(options_.confidence_threshold));
-  boxes = NonMaxSuppression(std::move(boxes), static_cast<float>(options_.nms_iou_threshold),
-                            options_.max_detections, options_.class_agnostic_nms);
   std::vector<FrameDetection> out;
   out.reserve(boxes.size());
   const double w_max = t.original_width_px, h_max = t.original_height_px;

@@ -30,16 +30,23 @@ struct ModelDescription {
   // Fixed input (width, height), or empty for a dynamic-shape model.
   cv::Size static_input_size;
   std::vector<std::string> class_names;  // may be empty: names become "0", "1", …
-  std::string head_hint;                 // ONNX metadata `mvtrack_head`
+  // The head layout the graph rewrite cut to (onnx_graph_rewrite.h), else the ONNX
+  // metadata `mvtrack_head`; empty when the output shape decides.
+  std::string head_hint;
+  std::string source;                    // the model file, for messages
 };
 
-// Reads the input shape, `names` and `mvtrack_head` from an ONNX file's metadata;
-// `names_file` (when non-empty) overrides the names.
+// Reads the input shape, `names` and `mvtrack_head` from an ONNX file's metadata, and which
+// head the load-time rewrite cuts it to; `names_file` (when non-empty) overrides the names.
 ModelDescription DescribeOnnxModel(const std::filesystem::path& onnx_path,
                                    const std::filesystem::path& names_file = {});
 
 class Detector {
  public:
+  // Runs the model once on a grey image to settle the output layout and the class count
+  // before any frame: throws DataError naming the model file when the output fits no layout,
+  // contradicts options.layout or the class names (AmbiguousLayoutError when it fits two
+  // and nothing tells which).
   Detector(std::unique_ptr<DetectorBackend> backend, ModelDescription model, DetectionOptions options);
 
   // The letterbox a frame of `frame_size` gets.
@@ -52,7 +59,7 @@ class Detector {
   std::vector<FrameDetection> Detect(const cv::Mat& frame_bgr);
 
   const std::vector<std::string>& class_names() const { return model_.class_names; }
-  // The layout of the last output (valid after the first frame).
+  // The layout of the model's output.
   YoloLayout layout() const { return layout_; }
 
  private:
@@ -60,7 +67,6 @@ class Detector {
   ModelDescription model_;
   DetectionOptions options_;
   YoloLayout layout_ = YoloLayout::kV8;
-  bool layout_known_ = false;
 };
 
 }  // namespace mvtrack

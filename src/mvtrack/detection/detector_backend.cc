@@ -2,7 +2,10 @@
 
 #include <opencv2/dnn.hpp>
 
+#include "mvtrack/detection/onnx_graph_rewrite.h"
 #include "mvtrack/util/error.h"
+#include "mvtrack/util/file_util.h"
+#include "mvtrack/util/logging.h"
 
 namespace mvtrack {
 namespace {
@@ -31,12 +34,16 @@ class OpenCvDnnBackend : public DetectorBackend {
 std::unique_ptr<DetectorBackend> CreateOpenCvDnnBackend(const std::filesystem::path& onnx_path) {
   if (!std::filesystem::is_regular_file(onnx_path))
     throw FileError(fmt::format("{}: model file not found", onnx_path.string()));
+  std::string bytes;
+  const OnnxRewriteReport report = RewriteOnnxForOpenCv(ReadFileToString(onnx_path), onnx_path.string(), &bytes);
+  MVTRACK_LOG_INFO("{}: {}", onnx_path.string(), report.Summary());
   try {
-    return std::make_unique<OpenCvDnnBackend>(cv::dnn::readNetFromONNX(onnx_path.string()));
+    return std::make_unique<OpenCvDnnBackend>(cv::dnn::readNetFromONNX(bytes.data(), bytes.size()));
   } catch (const cv::Exception& e) {
     throw DataError(fmt::format(
-        "{}: OpenCV {} cannot load this ONNX graph ({}). A YOLOv8/v11 export loads when the "
-        "graph ends before the DFL decode: see docs/detection_runtime.md",
+        "{}: OpenCV {} cannot load this ONNX graph ({}). Unmodified ultralytics 8.3/8.4 exports "
+        "of YOLOv8, YOLO11 and YOLO26 load; for another exporter's graph see "
+        "docs/detection_runtime.md (end it before the box decode)",
         onnx_path.string(), CV_VERSION, e.what()));
   }
 }

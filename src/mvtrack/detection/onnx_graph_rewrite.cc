@@ -1,0 +1,370 @@
+#include "mvtrack/detection/onnx_graph_rewrite.h"
+
+#include <cstring>
+#include <map>
+#include <set>
+#include <vector>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <onnx/onnx_pb.h>
+
+#include "mvtrack/util/error.h"
+
+namespace mvtrack {
+namespace {
+
+using onnx::GraphProto;
+using onnx::NodeProto;
+using onnx::TensorProto;
+
+// Who produces and who consumes each tensor, and which tensors are constants.
+class GraphIndex {
+ public:
+  explicit GraphIndex(const GraphProto& graph) : graph_(graph) {
+    for (int i = 0; i < graph.node_size(); ++i) {
+      const NodeProto& n = graph.node(i);
+      for (const auto& out : n.output()) producer_[out] = i;
+      for (const auto& in : n.input()) consumers_[in].push_back(i);
+    }
+    for (const auto& t : graph.initializer()) initializers_[t.name()] = &t;
+  }
+  // The node that writes `tensor` when it has `op_type` (any when empty), else null.
+  const NodeProto* Producer(const std::string& tensor, const std::string& op_type = "") const {
+    const auto it = producer_.find(tensor);
+    if (it == producer_.end()) return nullptr;
+    const NodeProto& n = graph_.node(it->second);
+    return op_type.empty() || n.op_type() == op_type ? &n : nullptr;
+  }
+  int ProducerIndex(const std::string& tensor) const {
+    const auto it = producer_.find(tensor);
+    return it == producer_.end() ? -1 : it->second;
+  }
+  int NumConsumers(const std::string& tensor) const {
+    const auto it = consumers_.find(tensor);
+    return it == consumers_.end() ? 0 : static_cast<int>(it->second.size());
+  }
+  const TensorProto* Initializer(const std::string& name) const {
+    const auto it = initializers_.find(name);
+    return it == initializers_.end() ? nullptr : it->second;
+  }
+  // An initializer or the value of a Constant node.
+  const TensorProto* Constant(const std::string& name) const {
+    if (const TensorProto* t = Initializer(name)) return t;
+    if (const NodeProto* n = Producer(name, "Constant"))
+      for (const auto& a : n->attribute())
+        if (a.name() == "value" && a.has_t()) return &a.t();
+    return nullptr;
+  }
+
+ private:
+  const GraphProto& graph_;
+  std::map<std::string, int> producer_;
+  std::map<std::string, std::vector<int>> consumers_;
+  std::map<std::string, const TensorProto*> initializers_;
+};
+
+[[noreturn]] void Malformed(const std::string& what) {
+  throw DataError("ONNX rewrite: " + what);
+}
+
+std::vector<int64_t> Int64Values(const TensorProto& t) {
+  if (t.data_type() != TensorProto::INT64) Malformed("constant " + t.name() + " is not int64");
+  if (t.int64_data_size() > 0) return {t.int64_data().begin(), t.int64_data().end()};
+  std::vector<int64_t> v(t.raw_data().size() / sizeof(int64_t));
+  std::memcpy(v.data(), t.raw_data().data(), v.size() * sizeof(int64_t));
+  return v;
+}
+
+std::vector<float> FloatValues(const TensorProto& t) {
+  if (t.data_type() != TensorProto::FLOAT) Malformed("constant " + t.name() + " is not float");
+  if (t.float_data_size() > 0) return {t.float_data().begin(), t.float_data().end()};
+  std::vector<float> v(t.raw_data().size() / sizeof(float));
+  std::memcpy(v.data(), t.raw_data().data(), v.size() * sizeof(float));
+  return v;
+}
+
+void SetFloatValues(const std::vector<float>& v, TensorProto* t) {
+  t->clear_float_data();
+  t->set_raw_data(std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(float)));
+}
+
+int64_t IntAttribute(const NodeProto& n, const std::string& name, int64_t fallback) {
+  for (const auto& a : n.attribute())
+    if (a.name() == name) return a.i();
+  return fallback;
+}
+
+std::vector<int64_t> IntsAttribute(const NodeProto& n, const std::string& name) {
+  for (const auto& a : n.attribute())
+    if (a.name() == name) return {a.ints().begin(), a.ints().end()};
+  return {};
+}
+
+// Keeps the nodes whose flag is false.
+void EraseNodes(const std::vector<bool>& erase, GraphProto* graph) {
+  google::protobuf::RepeatedPtrField<NodeProto> kept;
+  for (int i = 0; i < graph->node_size(); ++i)
+    if (!erase[i]) *kept.Add() = std::move(*graph->mutable_node(i));
+  graph->mutable_node()->Swap(&kept);
+}
+
+// Drops nodes and initializers that no graph output depends on.
+void EraseDeadCode(GraphProto* graph) {
+  const GraphIndex index(*graph);
+  std::vector<bool> live(graph->node_size(), false);
+  std::set<std::string> needed;
+  std::vector<std::string> stack;
+  for (const auto& o : graph->output()) stack.push_back(o.name());
+  while (!stack.empty()) {
+    const std::string t = stack.back();
+    stack.pop_back();
+    if (!needed.insert(t).second) continue;
+    const int p = index.ProducerIndex(t);
+    if (p < 0 || live[p]) continue;
+    live[p] = true;
+    for (const auto& in : graph->node(p).input()) stack.push_back(in);
+  }
+  std::vector<bool> erase(live.size());
+  for (size_t i = 0; i < live.size(); ++i) erase[i] = !live[i];
+  EraseNodes(erase, graph);
+  google::protobuf::RepeatedPtrField<TensorProto> inits;
+  for (auto& t : *graph->mutable_initializer())
+    if (needed.count(t.name())) *inits.Add() = std::move(t);
+  graph->mutable_initializer()->Swap(&inits);
+}
+
+// The first Concat over the anchor axis (2 or -1 of a rank-3 tensor) of per-level Reshapes
+// found walking up from `tensor`: the head's logits before any decode arithmetic.
+std::string FindLevelConcat(const GraphIndex& index, const std::string& tensor) {
+  std::vector<std::string> stack = {tensor};
+  std::set<std::string> seen;
+  while (!stack.empty()) {
+    const std::string t = stack.back();
+    stack.pop_back();
+    if (!seen.insert(t).second || index.Constant(t)) continue;
+    const NodeProto* n = index.Producer(t);
+    if (!n) continue;
+    const int64_t axis = IntAttribute(*n, "axis", 0);
+    if (n->op_type() == "Concat" && (axis == 2 || axis == -1) && n->input_size() >= 2) {
+      bool all_reshapes = true;
+      for (const auto& in : n->input()) all_reshapes &= index.Producer(in, "Reshape") != nullptr;
+      if (all_reshapes) return t;
+    }
+    for (const auto& in : n->input()) stack.push_back(in);
+  }
+  return "";
+}
+
+// Channels (dimension 1) of a level Concat, read from its first Reshape's target shape.
+int64_t LevelChannels(const GraphIndex& index, const std::string& level_concat) {
+  const NodeProto* reshape = index.Producer(index.Producer(level_concat)->input(0), "Reshape");
+  const TensorProto* shape = index.Constant(reshape->input(1));
+  if (!shape) return 0;
+  const std::vector<int64_t> dims = Int64Values(*shape);
+  return dims.size() == 3 ? dims[1] : 0;
+}
+
+// Cuts an ultralytics head before its decode: Concat(box branch, Sigmoid(class logits)).
+void CutBeforeDecode(GraphProto* graph, OnnxRewriteReport* report) {
+  const GraphIndex index(*graph);
+  const NodeProto* decode = nullptr;
+  for (const NodeProto& n : graph->node()) {
+    if (n.op_type() != "Concat" || n.input_size() != 2 || IntAttribute(n, "axis", 0) != 1) continue;
+    if (!index.Producer(n.input(1), "Sigmoid")) continue;
+    if (decode) return;  // two candidates: not the graph we know, leave it
+    decode = &n;
+  }
+  if (!decode) return;
+  const std::string class_logits = index.Producer(decode->input(1))->input(0);
+  std::string cut;
+  const NodeProto* split = index.Producer(class_logits, "Split");
+  if (split && split->output_size() == 2 && split->output(1) == class_logits) {
+    // 8.3: Split([1, 4*reg_max + nc, N]) into box and class logits.
+    const TensorProto* sizes = split->input_size() > 1 ? index.Constant(split->input(1)) : nullptr;
+    std::vector<int64_t> parts = sizes ? Int64Values(*sizes) : IntsAttribute(*split, "split");
+    if (parts.size() != 2 || FindLevelConcat(index, split->input(0)) != split->input(0)) return;
+    cut = split->input(0);
+    report->reg_max = static_cast<int>(parts[0] / 4);
+  } else {
+    // 8.4: class logits [1, nc, N] and box logits [1, 4*reg_max, N] concatenated apart.
+    if (FindLevelConcat(index, class_logits) != class_logits) return;
+    const std::string box_logits = FindLevelConcat(index, decode->input(0));
+    if (box_logits.empty()) return;
+    report->reg_max = static_cast<int>(LevelChannels(index, box_logits) / 4);
+    cut = "mvtrack_head_output";
+    NodeProto join;
+    join.set_op_type("Concat");
+    join.set_name("/mvtrack/head/Concat");
+    join.add_input(box_logits);
+    join.add_input(class_logits);
+    join.add_output(cut);
+    auto* axis = join.add_attribute();
+    axis->set_name("axis");
+    axis->set_type(onnx::AttributeProto::INT);
+    axis->set_i(1);
+    *graph->add_node() = std::move(join);
+    report->box_logits_joined = true;
+  }
+  if (report->reg_max < 1) return;
+  for (const NodeProto& n : graph->node()) report->end_to_end |= n.op_type() == "TopK";
+  graph->clear_output();
+  auto* out = graph->add_output();
+  out->set_name(cut);
+  auto* tensor_type = out->mutable_type()->mutable_tensor_type();
+  tensor_type->set_elem_type(TensorProto::FLOAT);
+  // OpenCV's importer wants a shape; [batch, 4*reg_max + nc, anchors] with symbolic sizes.
+  for (const char* dim : {"batch", "channels", "anchors"})
+    tensor_type->mutable_shape()->add_dim()->set_dim_param(dim);
+  EraseDeadCode(graph);
+  for (const NodeProto& n : graph->node()) report->end_to_end &= n.op_type() != "TopK";  // cut away
+  report->cut_before_decode = true;
+  report->cut_tensor = cut;
+}
+
+void InlineConstantIdentities(GraphProto* graph, OnnxRewriteReport* report) {
+  const GraphIndex index(*graph);
+  std::vector<bool> erase(graph->node_size(), false);
+  std::vector<TensorProto> copies;
+  for (int i = 0; i < graph->node_size(); ++i) {
+    const NodeProto& n = graph->node(i);
+    if (n.op_type() != "Identity" || n.input_size() != 1) continue;
+    const TensorProto* t = index.Initializer(n.input(0));
+    if (!t) continue;
+    copies.push_back(*t);
+    copies.back().set_name(n.output(0));
+    erase[i] = true;
+    ++report->identities_inlined;
+  }
+  for (auto& c : copies) *graph->add_initializer() = std::move(c);
+  EraseNodes(erase, graph);
+}
+
+void RewriteConstantSplits(GraphProto* graph, OnnxRewriteReport* report) {
+  const GraphIndex index(*graph);
+  for (NodeProto& n : *graph->mutable_node()) {
+    if (n.op_type() != "Split" || n.input_size() != 2) continue;
+    const TensorProto* sizes = index.Constant(n.input(1));
+    if (!sizes) continue;
+    auto* split = n.add_attribute();
+    split->set_name("split");
+    split->set_type(onnx::AttributeProto::INTS);
+    for (const int64_t s : Int64Values(*sizes)) split->add_ints(s);
+    n.mutable_input()->RemoveLast();
+    ++report->splits_rewritten;
+  }
+}
+
+// The initializer `node` reads as input `slot`, copied first when another node reads it too.
+TensorProto* OwnInitializer(const GraphIndex& index, NodeProto* node, int slot, GraphProto* graph) {
+  const std::string name = node->input(slot);
+  if (index.NumConsumers(name) == 1)
+    for (auto& t : *graph->mutable_initializer())
+      if (t.name() == name) return &t;
+  TensorProto* copy = graph->add_initializer();
+  *copy = *index.Initializer(name);
+  copy->set_name(name + "/mvtrack_scaled_" + node->name());
+  node->set_input(slot, copy->name());
+  return copy;
+}
+
+// Mul(MatMul(Transpose(Split(Reshape(Conv qkv))[0]), k), scale) -> the scale in the q rows.
+void FoldAttentionScales(GraphProto* graph, OnnxRewriteReport* report) {
+  std::vector<bool> erase(graph->node_size(), false);
+  std::map<std::string, std::string> renamed;  // Mul output -> MatMul output
+  const GraphIndex index(*graph);  // stays valid: nodes do not move, initializers are only added
+  for (int i = 0; i < graph->node_size(); ++i) {
+    const NodeProto& mul = graph->node(i);
+    if (mul.op_type() != "Mul" || mul.input_size() != 2) continue;
+    const int c = index.Constant(mul.input(1)) ? 1 : index.Constant(mul.input(0)) ? 0 : -1;
+    if (c < 0) continue;
+    const std::vector<float> scale = FloatValues(*index.Constant(mul.input(c)));
+    const NodeProto* matmul = index.Producer(mul.input(1 - c), "MatMul");
+    const NodeProto* transpose = matmul ? index.Producer(matmul->input(0), "Transpose") : nullptr;
+    const NodeProto* split = transpose ? index.Producer(transpose->input(0), "Split") : nullptr;
+    if (scale.size() != 1 || !split || split->output(0) != transpose->input(0)) continue;
+    const NodeProto* reshape = index.Producer(split->input(0), "Reshape");
+    const NodeProto* conv = reshape ? index.Producer(reshape->input(0), "Conv") : nullptr;
+    const std::vector<int64_t> parts = IntsAttribute(*split, "split");
+    const TensorProto* shape = reshape ? index.Constant(reshape->input(1)) : nullptr;
+    if (!conv || !shape || parts.size() != 3 || IntAttribute(*split, "axis", 0) != 2 ||
+        !index.Initializer(conv->input(1)) || (conv->input_size() > 2 && !index.Initializer(conv->input(2))))
+      continue;
+    const std::vector<int64_t> dims = Int64Values(*shape);
+    const int64_t out_channels = index.Initializer(conv->input(1))->dims(0);
+    if (dims.size() != 4 || dims[1] * dims[2] != out_channels || parts[0] + parts[1] + parts[2] != dims[2])
+      continue;
+    NodeProto* conv_mut = graph->mutable_node(index.ProducerIndex(reshape->input(0)));
+    TensorProto* weight = OwnInitializer(index, conv_mut, 1, graph);
+    std::vector<float> w = FloatValues(*weight);
+    const size_t per_row = w.size() / static_cast<size_t>(out_channels);
+    std::vector<float> b;
+    TensorProto* bias = nullptr;
+    if (conv_mut->input_size() > 2) {
+      bias = OwnInitializer(index, conv_mut, 2, graph);
+      b = FloatValues(*bias);
+    }
+    for (int64_t h = 0; h < dims[1]; ++h) {
+      for (int64_t r = h * dims[2]; r < h * dims[2] + parts[0]; ++r) {
+        for (size_t k = 0; k < per_row; ++k) w[r * per_row + k] *= scale[0];
+        if (bias) b[r] *= scale[0];
+      }
+    }
+    SetFloatValues(w, weight);
+    if (bias) SetFloatValues(b, bias);
+    renamed[mul.output(0)] = mul.input(1 - c);
+    erase[i] = true;
+    ++report->attention_scales_folded;
+  }
+  for (NodeProto& n : *graph->mutable_node())
+    for (int k = 0; k < n.input_size(); ++k)
+      if (const auto it = renamed.find(n.input(k)); it != renamed.end()) n.set_input(k, it->second);
+  EraseNodes(erase, graph);
+}
+
+}  // namespace
+
+bool OnnxRewriteReport::Changed() const {
+  return cut_before_decode || splits_rewritten > 0 || attention_scales_folded > 0 || identities_inlined > 0;
+}
+
+std::string OnnxRewriteReport::HeadHint() const {
+  if (!cut_before_decode) return "";
+  if (reg_max > 1) return end_to_end ? "dfl-e2e" : "dfl";
+  return end_to_end ? "dist-e2e" : "dist";
+}
+
+std::string OnnxRewriteReport::Summary() const {
+  if (!Changed()) return "ONNX graph loaded unchanged";
+  std::vector<std::string> parts;
+  if (cut_before_decode)
+    parts.push_back(fmt::format("cut before the box decode at '{}' ({}reg_max {}{})", cut_tensor,
+                                box_logits_joined ? "box and class logits joined, " : "", reg_max,
+                                end_to_end ? ", its top-k done by mvtrack" : ""));
+  if (splits_rewritten) parts.push_back(fmt::format("{} constant-input Split -> attribute", splits_rewritten));
+  if (attention_scales_folded)
+    parts.push_back(fmt::format("{} attention scale(s) folded into the qkv weights", attention_scales_folded));
+  if (identities_inlined) parts.push_back(fmt::format("{} Identity(initializer) inlined", identities_inlined));
+  return "ONNX graph rewritten for OpenCV DNN: " + fmt::format("{}", fmt::join(parts, "; "));
+}
+
+OnnxRewriteReport RewriteOnnxForOpenCv(const std::string& bytes, const std::string& source_name,
+                                       std::string* rewritten) {
+  onnx::ModelProto model;
+  if (!model.ParseFromString(bytes) || !model.has_graph())
+    throw ParseError(source_name, 0, "not a valid ONNX model (no graph)");
+  OnnxRewriteReport report;
+  GraphProto* graph = model.mutable_graph();
+  try {
+    CutBeforeDecode(graph, &report);
+    InlineConstantIdentities(graph, &report);
+    RewriteConstantSplits(graph, &report);
+    FoldAttentionScales(graph, &report);
+  } catch (const DataError& e) {
+    throw DataError(fmt::format("{}: {}", source_name, e.what()));
+  }
+  if (rewritten) *rewritten = report.Changed() ? model.SerializeAsString() : bytes;
+  return report;
+}
+
+}  // namespace mvtrack

@@ -1,0 +1,163 @@
+// Unmodified ultralytics exports (tests/data/ultralytics{83,84}_*.onnx, made by
+// scripts/ultralytics_graphs.py with ultralytics' module tree, forward code and export
+// settings per release) load through the in-memory rewrite, and mvtrack's boxes equal the
+// reference decode computed there in torch (ultralytics' NMS or end-to-end selection) on
+// tests/data/ultralytics_input.ppm. Also: the layout refusals.
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "mvtrack/detection/detector.h"
+#include "mvtrack/detection/onnx_graph_rewrite.h"
+#include "mvtrack/util/error.h"
+#include "mvtrack/util/file_util.h"
+
+namespace mvtrack {
+namespace {
+
+const std::filesystem::path kData = std::filesystem::path(MVTRACK_SOURCE_DIR) / "tests/data";
+const std::vector<std::string> kNames = {"sugar", "cup-coffee", "plate-dinner"};
+
+struct RefBox {
+  int class_id;
+  double conf, x1, y1, x2, y2;
+};
+
+std::vector<RefBox> ReadReference(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  std::vector<RefBox> boxes;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    RefBox b{};
+    s >> b.class_id >> b.conf >> b.x1 >> b.y1 >> b.x2 >> b.y2;
+    boxes.push_back(b);
+  }
+  return boxes;
+}
+
+double MaxCornerError(const RefBox& r, const FrameDetection& d) {
+  const double x1 = d.x_centre_px - d.width_px / 2, x2 = d.x_centre_px + d.width_px / 2;
+  const double y1 = d.y_centre_px - d.height_px / 2, y2 = d.y_centre_px + d.height_px / 2;
+  return std::max({std::abs(x1 - r.x1), std::abs(y1 - r.y1), std::abs(x2 - r.x2), std::abs(y2 - r.y2)});
+}
+
+struct ExportCase {
+  std::string name;
+  std::string head_hint;
+  bool joined;           // 8.4: box and class logits concatenated apart
+  int attention_scales;  // C2PSA (and YOLO26's attention C3k2) blocks
+};
+
+void PrintTo(const ExportCase& c, std::ostream* os) { *os << c.name; }
+
+class UltralyticsExport : public ::testing::TestWithParam<ExportCase> {};
+
+TEST_P(UltralyticsExport, LoadsAndMatchesTheReferenceDecode) {
+  const ExportCase& c = GetParam();
+  const std::filesystem::path model_path = kData / (c.name + ".onnx");
+  std::string rewritten;
+  const OnnxRewriteReport report =
+      RewriteOnnxForOpenCv(ReadFileToString(model_path), model_path.string(), &rewritten);
+  EXPECT_TRUE(report.cut_before_decode) << report.Summary();
+  EXPECT_EQ(report.HeadHint(), c.head_hint);
+  EXPECT_EQ(report.box_logits_joined, c.joined);
+  EXPECT_EQ(report.attention_scales_folded, c.attention_scales);
+  EXPECT_GT(report.identities_inlined, 10);  // untrained BN: all-zero biases, deduplicated
+  EXPECT_GT(report.splits_rewritten, 0);
+  EXPECT_NE(rewritten.find("Ultralytics"), std::string::npos);  // the metadata stays
+
+  const ModelDescription model = DescribeOnnxModel(model_path);
+  EXPECT_EQ(model.class_names, kNames);
+  EXPECT_EQ(model.static_input_size, cv::Size(128, 128));
+  DetectionOptions options;  // conf 0.2, IoU 0.7, 300 detections: the reference's settings
+  Detector detector(CreateOpenCvDnnBackend(model_path), model, options);
+  const cv::Mat image = cv::imread((kData / "ultralytics_input.ppm").string(), cv::IMREAD_COLOR);
+  ASSERT_EQ(image.size(), cv::Size(128, 128));
+  const std::vector<FrameDetection> dets = detector.Detect(image);
+  const std::vector<RefBox> ref = ReadReference(kData / (c.name + ".ref.txt"));
+  ASSERT_GE(ref.size(), 20u);
+  EXPECT_EQ(dets.size(), ref.size());  // none extra, none missing
+  std::vector<bool> used(dets.size(), false);
+  double worst_px = 0.0, worst_conf = 0.0;
+  for (const RefBox& r : ref) {
+    int best = -1;
+    for (size_t i = 0; i < dets.size(); ++i) {
+      if (used[i] || dets[i].class_id != r.class_id) continue;
+      if (best < 0 || MaxCornerError(r, dets[i]) < MaxCornerError(r, dets[best])) best = static_cast<int>(i);
+    }
+    ASSERT_GE(best, 0) << "no mvtrack box of class " << r.class_id << " for reference conf " << r.conf;
+    used[best] = true;
+    worst_px = std::max(worst_px, MaxCornerError(r, dets[best]));
+    worst_conf = std::max(worst_conf, std::abs(dets[best].confidence - r.conf));
+  }
+  EXPECT_LT(worst_px, 0.1);
+  EXPECT_LT(worst_conf, 1e-3);
+  std::cout << c.name << ": " << ref.size() << " boxes, max corner difference " << worst_px
+            << " px, max conf difference " << worst_conf << "\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Versions, UltralyticsExport,
+    ::testing::Values(ExportCase{"ultralytics83_yolov8", "dfl", false, 0},
+                      ExportCase{"ultralytics83_yolo11", "dfl", false, 1},
+                      ExportCase{"ultralytics84_yolov8", "dfl", true, 0},
+                      ExportCase{"ultralytics84_yolo11", "dfl", true, 1},
+                      ExportCase{"ultralytics84_yolo26", "dist-e2e", true, 2}),
+    [](const auto& test) { return test.param.name; });
+
+TEST(UltralyticsExport, ClassCountDifferentFromTheNamesIsRefused) {
+  const std::filesystem::path path = kData / "ultralytics84_yolo11.onnx";
+  ModelDescription model = DescribeOnnxModel(path);
+  model.class_names.push_back("fork");
+  try {
+    Detector detector(CreateOpenCvDnnBackend(path), model, DetectionOptions{});
+    FAIL() << "expected a DataError";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("3 classes"), std::string::npos) << e.what();
+  }
+}
+
+TEST(AmbiguousLayout, IsRefusedNamingTheFileAndWhatToPass) {
+  // [1, 67, 336] and no metadata: v8 with 63 classes or a raw DFL head with 3.
+  const std::filesystem::path path = kData / "ambiguous_layout.onnx";
+  const ModelDescription model = DescribeOnnxModel(path);
+  EXPECT_TRUE(model.class_names.empty());
+  try {
+    Detector detector(CreateOpenCvDnnBackend(path), model, DetectionOptions{});
+    FAIL() << "expected an AmbiguousLayoutError";
+  } catch (const AmbiguousLayoutError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path.string()), std::string::npos) << what;
+    EXPECT_NE(what.find("--names"), std::string::npos) << what;
+    EXPECT_NE(what.find("--layout"), std::string::npos) << what;
+  }
+  // Either answer settles it.
+  DetectionOptions dfl;
+  dfl.layout = "v8-dfl";
+  EXPECT_EQ(Detector(CreateOpenCvDnnBackend(path), model, dfl).layout(), YoloLayout::kV8Dfl);
+  ModelDescription named = model;
+  named.class_names = kNames;
+  EXPECT_EQ(Detector(CreateOpenCvDnnBackend(path), named, DetectionOptions{}).layout(), YoloLayout::kV8Dfl);
+  named.class_names.resize(2);
+  EXPECT_THROW(Detector(CreateOpenCvDnnBackend(path), named, DetectionOptions{}), DataError);
+}
+
+TEST(OnnxRewrite, LeavesAGraphThatNeedsNothingUnchanged) {
+  const std::string bytes = ReadFileToString(kData / "tiny_yolo_v8.onnx");
+  std::string out;
+  const OnnxRewriteReport report = RewriteOnnxForOpenCv(bytes, "tiny", &out);
+  EXPECT_FALSE(report.Changed());
+  EXPECT_EQ(out, bytes);
+  EXPECT_THROW(RewriteOnnxForOpenCv("not a model", "junk.onnx", nullptr), ParseError);
+}
+
+}  // namespace
+}  // namespace mvtrack
