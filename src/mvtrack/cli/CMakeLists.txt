@@ -59,6 +59,8 @@ if(MVTRACK_BUILD_TESTS)
   add_test(NAME cli.detect_kill_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/detect_smoke_test.sh
     $<TARGET_FILE:mvtrack> ${MVTRACK_SOURCE_DIR}/tests/data/tiny_yolo_v8.onnx ${CMAKE_CURRENT_BINARY_DIR}/detect_smoke)
   set_tests_properties(cli.detect_kill_resume PROPERTIES TIMEOUT 600)
+  add_test(NAME cli.detect_layouts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/detect_layout_test.sh
+    $<TARGET_FILE:mvtrack> ${MVTRACK_SOURCE_DIR}/tests/data ${CMAKE_CURRENT_BINARY_DIR}/detect_layouts)
   add_test(NAME cli.workflow_matches_batch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow_smoke_test.sh
     $<TARGET_FILE:mvtrack> ${MVTRACK_SOURCE_DIR}/workflow/Snakefile ${CMAKE_CURRENT_BINARY_DIR}/workflow_smoke)
   set_tests_properties(cli.workflow_matches_batch PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)

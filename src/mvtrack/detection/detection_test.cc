@@ -114,6 +114,57 @@ TEST(Decode, DflHeadDecodesDistancesAtTheAnchor) {
   EXPECT_NEAR(boxes[0].confidence, 1.f / (1.f + std::exp(-2.f)), 1e-6);
 }
 
+TEST(Decode, EndToEndRowsAreBoxesWithoutNms) {
+  // [1, 300, 6]: x1 y1 x2 y2 score class; not v5 (that has 3 boxes per anchor cell).
+  int sizes[] = {1, 300, 6};
+  cv::Mat out(3, sizes, CV_32F, cv::Scalar(0));
+  float* d = out.ptr<float>();
+  const float rows[3][6] = {{10, 20, 30, 60, 0.9f, 2}, {12, 20, 30, 60, 0.8f, 2}, {0, 0, 5, 5, 0.1f, 0}};
+  std::copy(&rows[0][0], &rows[0][0] + 18, d);
+  EXPECT_EQ(DetectYoloLayout({1, 300, 6}, {640, 640}, 3, ""), YoloLayout::kEndToEnd);
+  EXPECT_EQ(DetectYoloLayout({1, 25200, 6}, {640, 640}, 1, ""), YoloLayout::kV5);  // 3 x 8400
+  EXPECT_FALSE(YoloLayoutNeedsNms(YoloLayout::kEndToEnd));
+  const auto boxes = DecodeYoloOutput(out, YoloLayout::kEndToEnd, {640, 640}, 0.2f);
+  ASSERT_EQ(boxes.size(), 2u);  // overlapping boxes of one class both stay: no NMS
+  EXPECT_EQ(boxes[0].class_id, 2);
+  EXPECT_FLOAT_EQ(boxes[0].x_centre_px, 20.f);
+  EXPECT_FLOAT_EQ(boxes[0].height_px, 40.f);
+  EXPECT_FLOAT_EQ(boxes[1].confidence, 0.8f);
+}
+
+TEST(Decode, EndToEndRawHeadSelectsTopKAnchorsThenPairs) {
+  // 64x64 input, 84 anchors, 2 classes; distances in strides. top_k 2: the two anchors with
+  // the best scores, then the best two (anchor, class) pairs, one anchor twice.
+  const int n = 84;
+  int sizes[] = {1, 6, n};
+  cv::Mat out(3, sizes, CV_32F, cv::Scalar(-10));
+  float* d = out.ptr<float>();
+  for (int side = 0; side < 4; ++side)
+    for (int i = 0; i < n; ++i) d[side * n + i] = 1.f;
+  d[4 * n + 0] = 3.f; d[5 * n + 0] = 2.5f;  // anchor 0: both classes high
+  d[4 * n + 70] = 2.f;                       // anchor 70 (stride 16): third-best pair
+  d[5 * n + 82] = 0.f;                       // below the others
+  const auto boxes = DecodeYoloOutput(out, YoloLayout::kDistTopK, {64, 64}, 0.2f, 2);
+  ASSERT_EQ(boxes.size(), 2u);
+  EXPECT_EQ(boxes[0].class_id, 0);
+  EXPECT_EQ(boxes[1].class_id, 1);
+  EXPECT_FLOAT_EQ(boxes[1].x_centre_px, 4.f);  // anchor (0.5, 0.5) of stride 8, 1 stride each side
+  EXPECT_FLOAT_EQ(boxes[1].width_px, 16.f);
+  EXPECT_NEAR(boxes[0].confidence, 1.f / (1.f + std::exp(-3.f)), 1e-6);
+  EXPECT_EQ(DecodeYoloOutput(out, YoloLayout::kDistTopK, {64, 64}, 0.2f, 3).size(), 3u);
+}
+
+TEST(Decode, ShapeThatFitsTwoLayoutsNeedsNamesOrALayout) {
+  // 67 channels: v8 with 63 classes or the raw DFL head with 3.
+  EXPECT_THROW(DetectYoloLayout({1, 67, 84}, {64, 64}, 0, ""), AmbiguousLayoutError);
+  EXPECT_EQ(DetectYoloLayout({1, 67, 84}, {64, 64}, 3, ""), YoloLayout::kV8Dfl);
+  EXPECT_EQ(DetectYoloLayout({1, 67, 84}, {64, 64}, 63, ""), YoloLayout::kV8);
+  EXPECT_EQ(DetectYoloLayout({1, 67, 84}, {64, 64}, 0, "v8"), YoloLayout::kV8);
+  EXPECT_EQ(DetectYoloLayout({1, 20, 84}, {64, 64}, 0, ""), YoloLayout::kV8);  // < 65: only v8
+  EXPECT_THROW(DetectYoloLayout({1, 60, 84}, {64, 64}, 0, "v8-dfl"), DataError);  // no class channels
+  EXPECT_THROW(DetectYoloLayout({1, 67, 84}, {64, 64}, 0, "yolo"), DataError);
+}
+
 TEST(Decode, RejectsShapesNoLayoutExplains) {
   EXPECT_THROW(DetectYoloLayout({1, 6, 100}, {64, 64}, 2, ""), DataError);
   EXPECT_THROW(DetectYoloLayout({1, 7, 84}, {64, 64}, 2, ""), DataError);
