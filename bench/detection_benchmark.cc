@@ -2,6 +2,10 @@
 // per frame: letterbox, inference, decode, NMS. The models are generated, not committed:
 //   scripts/bench_detection.sh    (exports them with python3-torch, then runs this)
 // or set MVTRACK_DETECTION_BENCH_MODELS to a folder of yolov8{n,m}_{640,1280}_rawhead_op12.onnx.
+// The *_full / ultralytics* cases are unmodified exports that load through the in-memory
+// rewrite (detection/onnx_graph_rewrite.h): yolov8n_640_op17.onnx from scripts/yolov8_arch.py
+// (another exporter's full graph) and ultralytics{83_yolov8n,84_yolo11n,84_yolo26n}_640.onnx
+// from `scripts/ultralytics_graphs.py --bench`.
 
 #include <cstdlib>
 #include <filesystem>
@@ -14,10 +18,9 @@
 
 namespace {
 
-void BM_OpenCvDnnYolov8(benchmark::State& state, const std::string& scale, int imgsz) {
+void BM_OnnxModel(benchmark::State& state, const std::string& file, int imgsz) {
   const char* dir = std::getenv("MVTRACK_DETECTION_BENCH_MODELS");
-  const std::filesystem::path model = std::filesystem::path(dir ? dir : "bench_models") /
-                                      ("yolov8" + scale + "_" + std::to_string(imgsz) + "_rawhead_op12.onnx");
+  const std::filesystem::path model = std::filesystem::path(dir ? dir : "bench_models") / file;
   if (!std::filesystem::exists(model)) {
     state.SkipWithError(("missing " + model.string() + " (run scripts/bench_detection.sh)").c_str());
     return;
@@ -34,10 +37,22 @@ void BM_OpenCvDnnYolov8(benchmark::State& state, const std::string& scale, int i
                                                   benchmark::Counter::kIsRate);
 }
 
+void BM_OpenCvDnnYolov8(benchmark::State& state, const std::string& scale, int imgsz) {
+  BM_OnnxModel(state, "yolov8" + scale + "_" + std::to_string(imgsz) + "_rawhead_op12.onnx", imgsz);
+}
+
 BENCHMARK_CAPTURE(BM_OpenCvDnnYolov8, n_640, std::string("n"), 640)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK_CAPTURE(BM_OpenCvDnnYolov8, n_1280, std::string("n"), 1280)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK_CAPTURE(BM_OpenCvDnnYolov8, m_640, std::string("m"), 640)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK_CAPTURE(BM_OpenCvDnnYolov8, m_1280, std::string("m"), 1280)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK_CAPTURE(BM_OnnxModel, yolov8n_640_full, std::string("yolov8n_640_op17.onnx"), 640)
+    ->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK_CAPTURE(BM_OnnxModel, ultralytics83_yolov8n_640, std::string("ultralytics83_yolov8n_640.onnx"), 640)
+    ->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK_CAPTURE(BM_OnnxModel, ultralytics84_yolo11n_640, std::string("ultralytics84_yolo11n_640.onnx"), 640)
+    ->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK_CAPTURE(BM_OnnxModel, ultralytics84_yolo26n_640, std::string("ultralytics84_yolo26n_640.onnx"), 640)
+    ->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 }  // namespace
 

@@ -11,6 +11,7 @@ cd "$(dirname "$0")/.."
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libceres-dev libopencv-dev
+  libonnx-dev libprotobuf-dev  # ONNX protobuf classes: in-memory rewrite of ultralytics exports
   libyaml-cpp-dev libyaml-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev libtomlplusplus-dev
   libcpp-httplib-dev nlohmann-json3-dev

@@ -523,7 +523,8 @@ META_COMMON = {"description": "Ultralytics {} model trained on tsd.yaml", "autho
                "docs": "https://docs.ultralytics.com", "stride": 32, "task": "detect", "batch": 1}
 
 
-def export(name, cfg, scale, version, out_dir, im, reg_max=16, end2end=False, title="YOLOv8n"):
+def export(name, cfg, scale, version, out_dir, im, reg_max=16, end2end=False, title="YOLOv8n",
+           with_reference=True):
     VERSION[0] = version
     torch.manual_seed(0)
     model = DetectionModel(cfg, scale, len(NAMES), version, reg_max, end2end).eval()
@@ -548,7 +549,7 @@ def export(name, cfg, scale, version, out_dir, im, reg_max=16, end2end=False, ti
     m = onnx.load(path)
     meta = dict(META_COMMON, description=META_COMMON["description"].format(title),
                 date="2026-12-16T00:00:00", version=f"{version}.0",
-                imgsz=[IMGSZ, IMGSZ], names={i: n for i, n in enumerate(NAMES)},
+                imgsz=list(im.shape[2:]), names={i: n for i, n in enumerate(NAMES)},
                 args={"batch": 1, "half": False, "dynamic": False, "simplify": False, "opset": 17,
                       "nms": False}, channels=3)
     if version == "8.4":
@@ -558,7 +559,8 @@ def export(name, cfg, scale, version, out_dir, im, reg_max=16, end2end=False, ti
         e.key, e.value = k, str(v)
     onnx.save(m, path)
     boxes = e2e_reference(y) if end2end else nms_reference(y)
-    write_reference(os.path.join(out_dir, name + ".ref.txt"), boxes, IMGSZ, IMGSZ)
+    if with_reference:
+        write_reference(os.path.join(out_dir, name + ".ref.txt"), boxes, im.shape[3], im.shape[2])
     ops = {}
     for n in m.graph.node:
         ops[n.op_type] = ops.get(n.op_type, 0) + 1
@@ -582,7 +584,18 @@ class AmbiguousHead(nn.Module):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default="tests/data")
+    ap.add_argument("--bench", action="store_true",
+                    help="full n-scale width at 640 px, no references (bench/detection_benchmark)")
     a = ap.parse_args()
+    if a.bench:  # YOLOv8n / YOLO11n / YOLO26n as ultralytics builds them (width 0.25)
+        im = fixed_input(640, 640).float().unsqueeze(0) / 255.0
+        v8n, v11n = (SCALE[0], 0.25, 1024), (SCALE_11[0], 0.25, 1024)
+        export("ultralytics83_yolov8n_640", YOLOV8, v8n, "8.3", a.out, im, with_reference=False)
+        export("ultralytics84_yolo11n_640", YOLO11, v11n, "8.4", a.out, im, title="YOLO11n",
+               with_reference=False)
+        export("ultralytics84_yolo26n_640", YOLO26, v11n, "8.4", a.out, im, reg_max=1, end2end=True,
+               title="YOLO26n", with_reference=False)
+        return
     rgb = fixed_input(IMGSZ, IMGSZ)
     write_ppm(os.path.join(a.out, "ultralytics_input.ppm"), rgb)
     im = rgb.float().unsqueeze(0) / 255.0
