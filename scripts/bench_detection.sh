@@ -22,6 +22,8 @@ for s in n m; do
     $PY scripts/yolov8_arch.py --scale $s --imgsz $sz --opsets 12 --raw-head --out "$OUT" 2>/dev/null | grep -v Warning
   done
 done
+# Unmodified ultralytics-style exports (YOLOv8n 8.3, YOLO11n / YOLO26n 8.4) for the Detector cases.
+$PY scripts/ultralytics_graphs.py --bench --out "$OUT" 2>/dev/null | grep onnx
 g++ -O2 -o "$OUT/opencv_dnn_probe" bench/opencv_dnn_probe.cc $(pkg-config --cflags --libs opencv4)
 echo "== OpenCV $(pkg-config --modversion opencv4) DNN"
 for f in "$OUT"/*.onnx; do
