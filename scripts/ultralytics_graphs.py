@@ -147,6 +147,16 @@ def tune_class_bias(model, im, target):
         scores = y[0, :, 4] if det.end2end else y[0, 4:]
         n = int((scores > CONF).sum())
         lo, hi = (mid, hi) if n < target else (lo, mid)
+    # The bisection leaves one score on the threshold, where float rounding of another
+    # runtime decides; step on until every score is clear of it by 1e-3.
+    for step in range(1, 100):
+        for c, b in zip(convs, base):
+            c.bias.data = b + hi + 0.01 * step
+        det.shape = None
+        y = model(im)
+        scores = y[0, :, 4] if det.end2end else y[0, 4:].max(0)[0]
+        if float((scores - CONF).abs().min()) > 1e-3:
+            break
     det.shape = None
 
 
@@ -220,13 +230,15 @@ def main():
                     help="full n-scale width at 640 px, no references (bench/detection_benchmark)")
     a = ap.parse_args()
     if a.bench:  # YOLOv8n / YOLO11n / YOLO26n as ultralytics builds them (width 0.25)
-        im = fixed_input(640, 640).float().unsqueeze(0) / 255.0
+        rgb = fixed_input(640, 640)
+        write_ppm(os.path.join(a.out, "ultralytics_input_640.ppm"), rgb)
+        im = rgb.float().unsqueeze(0) / 255.0
         v8n, v11n = (SCALE[0], 0.25, 1024), (SCALE_11[0], 0.25, 1024)
-        export("ultralytics83_yolov8n_640", YOLOV8, v8n, "8.3", a.out, im, with_reference=False)
+        export("ultralytics83_yolov8n_640", YOLOV8, v8n, "8.3", a.out, im, with_reference=True)
         export("ultralytics84_yolo11n_640", YOLO11, v11n, "8.4", a.out, im, title="YOLO11n",
-               with_reference=False)
+               with_reference=True)
         export("ultralytics84_yolo26n_640", YOLO26, v11n, "8.4", a.out, im, reg_max=1, end2end=True,
-               title="YOLO26n", with_reference=False)
+               title="YOLO26n", with_reference=True)
         return
     rgb = fixed_input(IMGSZ, IMGSZ)
     write_ppm(os.path.join(a.out, "ultralytics_input.ppm"), rgb)

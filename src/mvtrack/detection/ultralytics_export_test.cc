@@ -5,6 +5,7 @@
 // tests/data/ultralytics_input.ppm. Also: the layout refusals.
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -48,6 +49,40 @@ double MaxCornerError(const RefBox& r, const FrameDetection& d) {
   return std::max({std::abs(x1 - r.x1), std::abs(y1 - r.y1), std::abs(x2 - r.x2), std::abs(y2 - r.y2)});
 }
 
+// mvtrack's detections on `image_path` equal the reference: same count, each reference box
+// has a box of its class within 0.1 px (corners) and 1e-3 (confidence).
+void ExpectBoxesMatchReference(const std::filesystem::path& model_path, const std::filesystem::path& image_path,
+                               const std::filesystem::path& ref_path, cv::Size input_size) {
+  const ModelDescription model = DescribeOnnxModel(model_path);
+  EXPECT_EQ(model.class_names, kNames);
+  EXPECT_EQ(model.static_input_size, input_size);
+  DetectionOptions options;  // conf 0.2, IoU 0.7, 300 detections: the reference's settings
+  Detector detector(CreateOpenCvDnnBackend(model_path), model, options);
+  const cv::Mat image = cv::imread(image_path.string(), cv::IMREAD_COLOR);
+  ASSERT_EQ(image.size(), input_size);
+  const std::vector<FrameDetection> dets = detector.Detect(image);
+  const std::vector<RefBox> ref = ReadReference(ref_path);
+  ASSERT_GE(ref.size(), 20u);
+  EXPECT_EQ(dets.size(), ref.size());  // none extra, none missing
+  std::vector<bool> used(dets.size(), false);
+  double worst_px = 0.0, worst_conf = 0.0;
+  for (const RefBox& r : ref) {
+    int best = -1;
+    for (size_t i = 0; i < dets.size(); ++i) {
+      if (used[i] || dets[i].class_id != r.class_id) continue;
+      if (best < 0 || MaxCornerError(r, dets[i]) < MaxCornerError(r, dets[best])) best = static_cast<int>(i);
+    }
+    ASSERT_GE(best, 0) << "no mvtrack box of class " << r.class_id << " for reference conf " << r.conf;
+    used[best] = true;
+    worst_px = std::max(worst_px, MaxCornerError(r, dets[best]));
+    worst_conf = std::max(worst_conf, std::abs(dets[best].confidence - r.conf));
+  }
+  EXPECT_LT(worst_px, 0.1);
+  EXPECT_LT(worst_conf, 1e-3);
+  std::cout << model_path.filename().string() << ": " << ref.size() << " boxes, max corner difference "
+            << worst_px << " px, max conf difference " << worst_conf << "\n";
+}
+
 struct ExportCase {
   std::string name;
   std::string head_hint;
@@ -73,34 +108,8 @@ TEST_P(UltralyticsExport, LoadsAndMatchesTheReferenceDecode) {
   EXPECT_GT(report.splits_rewritten, 0);
   EXPECT_NE(rewritten.find("Ultralytics"), std::string::npos);  // the metadata stays
 
-  const ModelDescription model = DescribeOnnxModel(model_path);
-  EXPECT_EQ(model.class_names, kNames);
-  EXPECT_EQ(model.static_input_size, cv::Size(128, 128));
-  DetectionOptions options;  // conf 0.2, IoU 0.7, 300 detections: the reference's settings
-  Detector detector(CreateOpenCvDnnBackend(model_path), model, options);
-  const cv::Mat image = cv::imread((kData / "ultralytics_input.ppm").string(), cv::IMREAD_COLOR);
-  ASSERT_EQ(image.size(), cv::Size(128, 128));
-  const std::vector<FrameDetection> dets = detector.Detect(image);
-  const std::vector<RefBox> ref = ReadReference(kData / (c.name + ".ref.txt"));
-  ASSERT_GE(ref.size(), 20u);
-  EXPECT_EQ(dets.size(), ref.size());  // none extra, none missing
-  std::vector<bool> used(dets.size(), false);
-  double worst_px = 0.0, worst_conf = 0.0;
-  for (const RefBox& r : ref) {
-    int best = -1;
-    for (size_t i = 0; i < dets.size(); ++i) {
-      if (used[i] || dets[i].class_id != r.class_id) continue;
-      if (best < 0 || MaxCornerError(r, dets[i]) < MaxCornerError(r, dets[best])) best = static_cast<int>(i);
-    }
-    ASSERT_GE(best, 0) << "no mvtrack box of class " << r.class_id << " for reference conf " << r.conf;
-    used[best] = true;
-    worst_px = std::max(worst_px, MaxCornerError(r, dets[best]));
-    worst_conf = std::max(worst_conf, std::abs(dets[best].confidence - r.conf));
-  }
-  EXPECT_LT(worst_px, 0.1);
-  EXPECT_LT(worst_conf, 1e-3);
-  std::cout << c.name << ": " << ref.size() << " boxes, max corner difference " << worst_px
-            << " px, max conf difference " << worst_conf << "\n";
+  ExpectBoxesMatchReference(model_path, kData / "ultralytics_input.ppm", kData / (c.name + ".ref.txt"),
+                            cv::Size(128, 128));
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -111,6 +120,17 @@ INSTANTIATE_TEST_SUITE_P(
                       ExportCase{"ultralytics84_yolo11", "dfl", true, 1},
                       ExportCase{"ultralytics84_yolo26", "dist-e2e", true, 2}),
     [](const auto& test) { return test.param.name; });
+
+// The same at ultralytics' n-scale width and 640 px (two attention heads in C2PSA), from
+// `scripts/ultralytics_graphs.py --bench --out DIR` (36 MB, not committed).
+TEST(UltralyticsExport, FullWidthExportsMatchTheirReference) {
+  const char* dir = std::getenv("MVTRACK_ULTRALYTICS_BENCH_MODELS");
+  if (!dir) GTEST_SKIP() << "set MVTRACK_ULTRALYTICS_BENCH_MODELS (scripts/ultralytics_graphs.py --bench)";
+  const std::filesystem::path d(dir);
+  for (const char* name : {"ultralytics83_yolov8n_640", "ultralytics84_yolo11n_640", "ultralytics84_yolo26n_640"})
+    ExpectBoxesMatchReference(d / (std::string(name) + ".onnx"), d / "ultralytics_input_640.ppm",
+                              d / (std::string(name) + ".ref.txt"), cv::Size(640, 640));
+}
 
 TEST(UltralyticsExport, ClassCountDifferentFromTheNamesIsRefused) {
   const std::filesystem::path path = kData / "ultralytics84_yolo11.onnx";
