@@ -36,7 +36,7 @@ struct DetectionOptions {
     v("max_detections", max_detections);
     v("class_agnostic_nms", class_agnostic_nms);
     v("checkpoint_interval_s", checkpoint_interval_s);
-    v("layout", layout);
+    v("layout", layout, "output layout: auto, or v8, v8-dfl, v5, end2end for a shape that fits two");
   }
 
   void Check() const {

@@ -192,6 +192,7 @@ void CutBeforeDecode(GraphProto* graph, OnnxRewriteReport* report) {
     const std::string box_logits = FindLevelConcat(index, decode->input(0));
     if (box_logits.empty()) return;
     report->reg_max = static_cast<int>(LevelChannels(index, box_logits) / 4);
+    if (report->reg_max < 1) return;
     cut = "mvtrack_head_output";
     NodeProto join;
     join.set_op_type("Concat");

@@ -63,6 +63,9 @@ YoloLayout LayoutFromHint(const std::string& hint) {
   if (hint == "end2end") return YoloLayout::kEndToEnd;
   if (hint == "dist") return YoloLayout::kDist;
   if (hint == "dist-e2e") return YoloLayout::kDistTopK;
+  if (hint == "dfl-e2e")
+    throw DataError("an end-to-end head with DFL boxes (YOLOv10-style TopK after a reg_max-16 "
+                    "decode) is not supported; export the model with end2end=False");
   throw DataError(fmt::format("layout '{}': expected v8, v8-dfl, v5 or end2end", hint));
 }
 
