@@ -23,8 +23,19 @@ export function runMvtrack(mvtrack, argv) {
 
 // Starts `mvtrack <argv> --port 0` and resolves with {url, stop} once the server printed
 // its URL. stop() sends SIGTERM and waits for the exit code (rejects when it is not 0).
+// Servers still running: a skip must end them, or their inherited stderr keeps ctest waiting.
+const running = new Set();
+
+function skip(message) {
+  console.log(`SKIP: ${message}`);
+  for (const child of running) child.kill('SIGKILL');
+  process.exit(SKIP);
+}
+
 export function startApp(mvtrack, argv, { timeoutMs = 120000 } = {}) {
   const child = spawn(mvtrack, [...argv, '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
+  running.add(child);
+  child.on('exit', () => running.delete(child));
   const exited = new Promise((resolve) => child.on('exit', (code, signal) => resolve({ code, signal })));
   const url = new Promise((resolve, reject) => {
     const timer = setTimeout(() => reject(new Error(`no URL from mvtrack ${argv.join(' ')} in ${timeoutMs} ms`)), timeoutMs);
@@ -48,12 +59,10 @@ export async function launchBrowser() {
   try {
     playwright = await import('playwright-core');
   } catch {
-    console.log('SKIP: playwright-core is not installed (run npm ci in tests/e2e; scripts/setup.sh does)');
-    process.exit(SKIP);
+    skip('playwright-core is not installed (run npm ci in tests/e2e; scripts/setup.sh does)');
   }
   if (!existsSync(CHROMIUM)) {
-    console.log(`SKIP: no Chromium at ${CHROMIUM} (apt-get install chromium; scripts/setup.sh does)`);
-    process.exit(SKIP);
+    skip(`no Chromium at ${CHROMIUM} (apt-get install chromium; scripts/setup.sh does)`);
   }
   return playwright.chromium.launch({ executablePath: CHROMIUM, headless: true,
                                       args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage'] });
