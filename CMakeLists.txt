@@ -18,10 +18,24 @@ endif()
 option(MVTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MVTRACK_BUILD_TESTS "Build the unit tests" ON)
 option(MVTRACK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(MVTRACK_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang; tests and benchmarks off)" OFF)
 
 # Warnings: a deliberate subset. -Wconversion is left out because Eigen and OpenCV
 # headers drown real findings in int/double noise; -Wshadow catches the bugs we care about.
 set(MVTRACK_WARNINGS -Wall -Wextra -Wshadow -Wnon-virtual-dtor -Wpedantic)
+
+if(MVTRACK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MVTRACK_FUZZ needs clang (CXX=clang++), got ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  set(MVTRACK_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(MVTRACK_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
+  # As for MVTRACK_SANITIZE: our code is instrumented, the Debian libraries are not.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 if(MVTRACK_SANITIZE)
   # Under ASan, Eigen switches to its own aligned malloc (it tests __SANITIZE_ADDRESS__), while
@@ -68,8 +82,12 @@ set(MVTRACK_SHARED_DIR "${MVTRACK_SHARED_DEFAULT}" CACHE PATH "Folder holding da
 set(MVTRACK_SOURCE_DIR "${CMAKE_SOURCE_DIR}")
 
 add_subdirectory(src/mvtrack)
+if(MVTRACK_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(MVTRACK_BUILD_TESTS)
   add_subdirectory(tests/e2e)  # web apps in headless Chromium (node + playwright-core)
+  add_subdirectory(tests/reliability)  # bad-input corpus and injected faults
 endif()
 if(MVTRACK_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

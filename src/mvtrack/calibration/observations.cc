@@ -10,9 +10,6 @@
 namespace mvtrack {
 namespace {
 
-std::string Where(const PointAnnotation& p) {
-  return p.line > 0 ? fmt::format(" (line {})", p.line) : std::string();
-}
 
 std::string KnownCameras(const SceneConfig& scene) {
   std::string list;
@@ -30,11 +27,14 @@ std::vector<CameraObservations> CollectObservations(const SceneConfig& scene,
   for (const CameraAnnotations& cam : annotations.cameras) {
     const CameraConfig* config = scene.FindCamera(cam.camera);
     if (config == nullptr)
-      throw DataError(fmt::format("annotations name camera '{}' which the rig config '{}' does not have "
-                                  "(known cameras: {})",
-                                  cam.camera, scene.name, KnownCameras(scene)));
+      ThrowDataError(annotations.source, cam.points.empty() ? 0 : cam.points.front().line,
+                     fmt::format("annotations name camera '{}' which the rig config '{}' does not have "
+                                 "(known cameras: {})",
+                                 cam.camera, scene.name, KnownCameras(scene)));
     const int index = static_cast<int>(config - scene.cameras.data());
-    if (seen[index]) throw DataError(fmt::format("annotations list camera '{}' twice", cam.camera));
+    if (seen[index])
+      ThrowDataError(annotations.source, cam.points.empty() ? 0 : cam.points.front().line,
+                     fmt::format("annotations list camera '{}' twice", cam.camera));
     seen[index] = true;
     CameraObservations& out = by_camera[index];
     out.camera_index = index;
@@ -42,21 +42,23 @@ std::vector<CameraObservations> CollectObservations(const SceneConfig& scene,
     for (const PointAnnotation& p : cam.points) {
       const LandmarkGroup* group = scene.FindLandmarkGroup(p.group);
       if (group == nullptr)
-        throw DataError(fmt::format("annotations of camera '{}'{}: unknown landmark group '{}'", cam.camera,
-                                    Where(p), p.group));
+        ThrowDataError(annotations.source, p.line,
+                       fmt::format("annotations of camera '{}': unknown landmark group '{}'", cam.camera, p.group));
       const LandmarkPoint* point = group->Find(p.point);
       if (point == nullptr)
-        throw DataError(fmt::format("annotations of camera '{}'{}: landmark group '{}' has no point '{}'",
-                                    cam.camera, Where(p), p.group, p.point));
+        ThrowDataError(annotations.source, p.line,
+                       fmt::format("annotations of camera '{}': landmark group '{}' has no point '{}'", cam.camera,
+                                   p.group, p.point));
       if (!p.pixel) continue;
       const Eigen::Vector2d& px = *p.pixel;
       if (!std::isfinite(px.x()) || !std::isfinite(px.y()))
-        throw DataError(fmt::format("annotations of camera '{}'{}: {}.{} has a non-finite pixel ({}, {})",
-                                    cam.camera, Where(p), p.group, p.point, px.x(), px.y()));
+        ThrowDataError(annotations.source, p.line,
+                       fmt::format("annotations of camera '{}': {}.{} has a non-finite pixel ({}, {})", cam.camera,
+                                   p.group, p.point, px.x(), px.y()));
       if (!config->intrinsics.InImage(px.x(), px.y())) {
         warnings->push_back(fmt::format(
             "camera '{}'{}: {}.{} at ({}, {}) lies outside the {}x{} image; point ignored", cam.camera,
-            Where(p), p.group, p.point, px.x(), px.y(), config->intrinsics.width_px,
+            p.line > 0 ? fmt::format(" (line {})", p.line) : std::string(), p.group, p.point, px.x(), px.y(), config->intrinsics.width_px,
             config->intrinsics.height_px));
         continue;
       }

@@ -75,6 +75,7 @@ ImageAnnotations ReadImageAnnotations(std::istream& in, const std::string& sourc
     throw ParseError(source_name, 0, "empty file: expected a map from camera name to annotated points");
   RequireMap(root, source_name, "image annotations: top level (camera → group → point → [u, v])");
   ImageAnnotations annotations;
+  annotations.source = source_name;
   for (const auto& kv : root) {
     CameraAnnotations cam = ReadCamera(kv.first, kv.second, source_name);
     if (annotations.Find(cam.camera))

@@ -27,6 +27,7 @@ struct CameraAnnotations {
 
 struct ImageAnnotations {
   std::vector<CameraAnnotations> cameras;  // file order
+  std::string source;  // the file it was read from (for error messages), empty when built in memory
   const CameraAnnotations* Find(const std::string& camera) const;
   CameraAnnotations* Find(const std::string& camera);
 };

@@ -101,6 +101,7 @@ CameraPoses ReadCameraPoses(std::istream& in, const std::string& source_name) {
     throw ParseError(source_name, 0, "empty file: expected a map from camera name to {x, y, z, a_pan, a_tilt, a_roll}");
   RequireMap(root, source_name, "camera poses: top level (camera → {x, y, z, a_pan, a_tilt, a_roll})");
   CameraPoses poses;
+  poses.source = source_name;
   bool have_offsets = false;
   for (const auto& kv : root) {
     const std::string key = kv.first.Scalar();
@@ -111,7 +112,7 @@ CameraPoses ReadCameraPoses(std::istream& in, const std::string& source_name) {
       continue;
     }
     if (poses.Find(key)) throw ParseError(source_name, YamlLine(kv.first), fmt::format("camera '{}': listed twice", key));
-    poses.cameras.push_back(CameraPoseEntry{key, ReadPose(kv.second, key, source_name)});
+    poses.cameras.push_back(CameraPoseEntry{key, ReadPose(kv.second, key, source_name), YamlLine(kv.first)});
   }
   return poses;
 }

@@ -21,11 +21,13 @@ struct GroupOffset {
 struct CameraPoseEntry {
   std::string camera;
   TsdPose pose;
+  int line = 0;  // 1-based line of the camera's key in the source file, 0 when not from a file
 };
 
 struct CameraPoses {
   std::vector<CameraPoseEntry> cameras;  // file order
   std::vector<GroupOffset> offsets;
+  std::string source;  // the file it was read from (for error messages), empty when built in memory
   const TsdPose* Find(const std::string& camera) const;
   const GroupOffset* FindOffset(const std::string& group) const;
 };

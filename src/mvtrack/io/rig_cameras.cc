@@ -12,9 +12,10 @@ std::vector<Camera> MakeCameras(const SceneConfig& scene, const CameraPoses& pos
     if (!config) {
       std::string known;
       for (const auto& c : scene.cameras) known += (known.empty() ? "" : ", ") + c.name;
-      throw DataError(fmt::format("camera poses name camera '{}', which the rig config '{}' does not have "
-                                  "(its cameras: {})",
-                                  entry.camera, scene.name, known));
+      ThrowDataError(poses.source, entry.line,
+                     fmt::format("camera poses name camera '{}', which the rig config '{}' does not have "
+                                 "(its cameras: {})",
+                                 entry.camera, scene.name, known));
     }
     cameras.emplace_back(entry.camera, config->intrinsics, WorldFromCamFromTsd(entry.pose));
   }

@@ -1,18 +1,52 @@
 #include "mvtrack/io/yaml_util.h"
 
 #include <cmath>
+#include <unordered_map>
+#include <vector>
 
 #include "mvtrack/util/error.h"
 #include "mvtrack/util/options_yaml.h"
 
 namespace mvtrack {
 
+namespace {
+
+// yaml-cpp keeps both entries of a repeated key and `node[key]` returns the first, so a
+// setting written twice would silently lose the second. Walks the tree with an explicit stack
+// (a deeply nested file must not overflow the call stack).
+void CheckNoRepeatedKeys(const YAML::Node& root, const std::string& source_name) {
+  std::vector<YAML::Node> pending{root};
+  while (!pending.empty()) {
+    const YAML::Node node = pending.back();
+    pending.pop_back();
+    if (node.IsMap()) {
+      std::unordered_map<std::string, int> first_line;
+      for (const auto& kv : node) {
+        if (kv.first.IsScalar()) {
+          const auto [it, inserted] = first_line.emplace(kv.first.Scalar(), YamlLine(kv.first));
+          if (!inserted)
+            throw ParseError(source_name, YamlLine(kv.first),
+                             fmt::format("key '{}' listed twice (first at line {})", kv.first.Scalar(), it->second));
+        }
+        pending.push_back(kv.second);
+      }
+    } else if (node.IsSequence()) {
+      for (const auto& item : node) pending.push_back(item);
+    }
+  }
+}
+
+}  // namespace
+
 YAML::Node LoadYamlDocument(const std::string& text, const std::string& source_name) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ParseError(source_name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "invalid YAML: " + e.msg);
   }
+  CheckNoRepeatedKeys(root, source_name);
+  return root;
 }
 
 void RequireMap(const YAML::Node& node, const std::string& source_name, const std::string& context) {

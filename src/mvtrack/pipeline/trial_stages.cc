@@ -173,30 +173,35 @@ TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial,
 
 TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial, const TrackingInputs& in,
                                const TrackerOptions& options) {
-  RemoveStageSummary(trial.dir, "track");
   const Timer timer;
   int num_frames = 0;
   for (const CameraDetections& d : in.detections) num_frames = std::max(num_frames, static_cast<int>(d.frames.size()));
   ProgressReporter progress("track", num_frames);
   TrackerResult result = TrackObjects(in.cameras, in.detections, config.scene, options, &progress);
   progress.Finish();
-  // The two files are independent: the CSV is written on a second thread meanwhile.
+  // The CSV is written on a second thread meanwhile; both replace the old pair only when both
+  // were written (a full disk keeps the old YAML and CSV together, and their summary).
+  StagedFile yaml_file(trial.TrajectoriesPath());
+  StagedFile csv_file(trial.TrajectoriesCsvPath());
   std::exception_ptr csv_error;
   std::thread csv([&] {
     try {
-      WriteTrajectoriesCsv(trial.TrajectoriesCsvPath(), result.tracklets, config.scene.fps);
+      csv_file.Write([&](std::ostream& out) { WriteTrajectoriesCsv(out, result.tracklets, config.scene.fps); });
     } catch (...) {
       csv_error = std::current_exception();
     }
   });
   try {
-    WriteTsdTrajectories(trial.TrajectoriesPath(), result.tracklets);
+    yaml_file.Write([&](std::ostream& out) { WriteTsdTrajectories(out, result.tracklets); });
   } catch (...) {
     csv.join();
     throw;
   }
   csv.join();
   if (csv_error) std::rethrow_exception(csv_error);
+  RemoveStageSummary(trial.dir, "track");
+  yaml_file.Commit();
+  csv_file.Commit();
   MVTRACK_LOG_INFO("track: {} tracklets; wrote {}", result.tracklets.size(), trial.TrajectoriesPath().string());
   StageSummary summary = {{"tracklets", std::to_string(result.tracklets.size())},
                           {"frames", std::to_string(result.report.num_frames)},

@@ -50,6 +50,13 @@ class DataError : public InputError {
   using InputError::InputError;
 };
 
+// Bad content of data that came from `source` (a file; empty when the data was built in memory):
+// a ParseError naming the file and line when there is a file, else a DataError.
+[[noreturn]] inline void ThrowDataError(const std::string& source, int line, const std::string& what) {
+  if (!source.empty()) throw ParseError(source, line, what);
+  throw DataError(what);
+}
+
 // A violated internal invariant: a bug in mvtrack (exit code 2).
 class InternalError : public std::logic_error {
  public:

@@ -1,5 +1,7 @@
 #include "mvtrack/util/file_util.h"
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <system_error>
@@ -9,29 +11,57 @@
 
 namespace mvtrack {
 
-void WriteFileAtomically(const std::filesystem::path& path,
-                         const std::function<void(std::ostream&)>& write) {
+namespace {
+
+// The system's reason for the last failed write ("No space left on device", "File too large").
+std::string WriteFailure(const std::filesystem::path& path) {
+  const int err = errno;
+  return err != 0 ? fmt::format("{}: write failed: {}", path.string(), std::strerror(err))
+                  : fmt::format("{}: write failed", path.string());
+}
+
+}  // namespace
+
+StagedFile::StagedFile(std::filesystem::path path) : path_(std::move(path)) {
   namespace fs = std::filesystem;
-  const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  const fs::path parent = path_.has_parent_path() ? path_.parent_path() : fs::path(".");
   std::error_code ec;
   fs::create_directories(parent, ec);
   if (ec) throw FileError(fmt::format("{}: cannot create folder: {}", parent.string(), ec.message()));
   // The pid makes concurrent writers (batch jobs) never share a temporary file.
-  const fs::path tmp = parent / fmt::format(".{}.tmp{}", path.filename().string(), ::getpid());
-  try {
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) throw FileError(fmt::format("{}: cannot open for writing", tmp.string()));
-      write(out);
-      out.flush();
-      if (!out) throw FileError(fmt::format("{}: write failed", path.string()));
-    }
-    fs::rename(tmp, path, ec);
-    if (ec) throw FileError(fmt::format("{}: cannot rename into place: {}", path.string(), ec.message()));
-  } catch (...) {
-    fs::remove(tmp, ec);
-    throw;
-  }
+  tmp_ = parent / fmt::format(".{}.tmp{}", path_.filename().string(), ::getpid());
+}
+
+StagedFile::~StagedFile() {
+  std::error_code ec;
+  if (!tmp_.empty()) std::filesystem::remove(tmp_, ec);
+}
+
+void StagedFile::Write(const std::function<void(std::ostream&)>& write) {
+  std::ofstream out(tmp_, std::ios::binary | std::ios::trunc);
+  if (!out) throw FileError(fmt::format("{}: cannot open for writing: {}", tmp_.string(), std::strerror(errno)));
+  errno = 0;
+  write(out);
+  out.flush();
+  if (!out) throw FileError(WriteFailure(path_));
+  out.close();
+  if (!out) throw FileError(WriteFailure(path_));
+  written_ = true;
+}
+
+void StagedFile::Commit() {
+  MVTRACK_CHECK_MSG(written_, "StagedFile::Commit before a successful Write: {}", path_.string());
+  std::error_code ec;
+  std::filesystem::rename(tmp_, path_, ec);
+  if (ec) throw FileError(fmt::format("{}: cannot rename into place: {}", path_.string(), ec.message()));
+  tmp_.clear();
+}
+
+void WriteFileAtomically(const std::filesystem::path& path,
+                         const std::function<void(std::ostream&)>& write) {
+  StagedFile file(path);
+  file.Write(write);
+  file.Commit();
 }
 
 std::ifstream OpenForReading(const std::filesystem::path& path) {

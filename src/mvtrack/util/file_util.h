@@ -16,6 +16,27 @@ namespace mvtrack {
 void WriteFileAtomically(const std::filesystem::path& path,
                          const std::function<void(std::ostream&)>& write);
 
+// The first half of WriteFileAtomically, for outputs that must change together (a YAML and its
+// CSV): Write() fills the temporary file, Commit() renames it over the target. A StagedFile
+// destroyed uncommitted removes its temporary file and leaves the target untouched, so a
+// failure in either of two files keeps both old ones.
+class StagedFile {
+ public:
+  explicit StagedFile(std::filesystem::path path);
+  ~StagedFile();
+  StagedFile(const StagedFile&) = delete;
+  StagedFile& operator=(const StagedFile&) = delete;
+  // Throws FileError (naming the target and the system's reason) when the file cannot be written.
+  void Write(const std::function<void(std::ostream&)>& write);
+  void Commit();  // after a successful Write()
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+  std::filesystem::path tmp_;
+  bool written_ = false;
+};
+
 // Opens `path` for reading or throws FileError naming it.
 std::ifstream OpenForReading(const std::filesystem::path& path);
 

@@ -49,6 +49,42 @@ TEST(WriteFileAtomically, FailureKeepsOldFileAndLeavesNoTemporary) {
   EXPECT_EQ(n, 1);
 }
 
+TEST(StagedFile, PairChangesTogetherOrNotAtAll) {
+  const fs::path dir = TempDir();
+  const fs::path yaml = dir / "a.yaml";
+  const fs::path csv = dir / "a.csv";
+  WriteFileAtomically(yaml, [](std::ostream& out) { out << "old yaml"; });
+  WriteFileAtomically(csv, [](std::ostream& out) { out << "old csv"; });
+  {
+    StagedFile first(yaml);
+    StagedFile second(csv);
+    first.Write([](std::ostream& out) { out << "new yaml"; });
+    EXPECT_THROW(second.Write([](std::ostream& out) {
+                   out << "half";
+                   throw DataError("disk full");
+                 }),
+                 DataError);
+    // Neither is committed: both go out of scope here.
+  }
+  EXPECT_EQ(ReadFileToString(yaml), "old yaml");
+  EXPECT_EQ(ReadFileToString(csv), "old csv");
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) n += entry.is_regular_file() ? 1 : 0;
+  EXPECT_EQ(n, 2) << "a temporary file was left behind";
+  {
+    StagedFile first(yaml);
+    StagedFile second(csv);
+    first.Write([](std::ostream& out) { out << "new yaml"; });
+    second.Write([](std::ostream& out) { out << "new csv"; });
+    EXPECT_EQ(ReadFileToString(yaml), "old yaml");  // nothing visible before the commit
+    first.Commit();
+    second.Commit();
+  }
+  EXPECT_EQ(ReadFileToString(yaml), "new yaml");
+  EXPECT_EQ(ReadFileToString(csv), "new csv");
+  EXPECT_THROW(StagedFile(dir / "b.txt").Commit(), InternalError);
+}
+
 TEST(OpenForReading, MissingFileNamesThePath) {
   try {
     OpenForReading("/nonexistent/dir/file.yaml");

@@ -1,0 +1,7 @@
+kitchen-window:
+  x: 3
+  "y": -1
+  z: 2
+  a_pan: -1.57
+  a_tilt: -0.44
+  a_roll: 0

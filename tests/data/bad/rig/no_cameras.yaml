@@ -1,0 +1,2 @@
+name: tiny
+fps: 30

@@ -1,0 +1,12 @@
+# Bad input and injected faults against the real CLI (issue 16; python3 standard library only).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# Every file of tests/data/bad/ fails as tests/data/bad/cases.tsv says: exit code, message naming
+# the file, no crash or "internal error", nothing written before lost.
+add_test(NAME reliability.bad_inputs
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.py $<TARGET_FILE:mvtrack>
+                 ${PROJECT_SOURCE_DIR}/tests/data/bad ${CMAKE_BINARY_DIR}/reliability/bad_inputs)
+# kill -9 at 21 random moments of track, run and batch (rerun byte-identical) and a full disk.
+add_test(NAME reliability.faults
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/faults.py $<TARGET_FILE:mvtrack>
+                 ${CMAKE_BINARY_DIR}/reliability/faults 7)
+set_tests_properties(reliability.bad_inputs reliability.faults PROPERTIES TIMEOUT 900)
