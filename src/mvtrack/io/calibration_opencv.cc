@@ -20,6 +20,19 @@ std::vector<double> ReadNumbers(const cv::FileNode& node, const std::string& sou
                                 int* rows, int* cols) {
   std::vector<double> values;
   if (node.isMap()) {
+    // OpenCV allocates rows x cols before it reads `data`: a corrupt size would ask for
+    // gigabytes. A calibration matrix has at most a few dozen numbers.
+    constexpr int kMaxElements = 64;
+    const cv::FileNode rows_node = node["rows"], cols_node = node["cols"], data_node = node["data"];
+    if (!rows_node.isInt() || !cols_node.isInt() || !data_node.isSeq())
+      throw ParseError(source, 0, fmt::format("{}: expected an opencv-matrix (rows, cols, dt, data)", key));
+    const int declared_rows = static_cast<int>(rows_node), declared_cols = static_cast<int>(cols_node);
+    if (declared_rows < 1 || declared_cols < 1 || declared_rows > kMaxElements || declared_cols > kMaxElements ||
+        declared_rows * declared_cols > kMaxElements ||
+        static_cast<size_t>(declared_rows * declared_cols) != data_node.size())
+      throw ParseError(source, 0,
+                       fmt::format("{}: rows {} x cols {} does not match {} data values (at most {} expected)", key,
+                                   declared_rows, declared_cols, data_node.size(), kMaxElements));
     cv::Mat m;
     try {
       node >> m;
@@ -169,8 +182,14 @@ std::vector<ImportedCamera> ReadOpenCvCalibration(const std::string& text, const
     } else {
       throw ParseError(source_name, 0, "camera_matrix: missing key (nor a 'cameras' list)");
     }
+  } catch (const InputError&) {
+    throw;
   } catch (const cv::Exception& e) {
     throw ParseError(source_name, 0, fmt::format("not a valid OpenCV FileStorage file: {}", e.msg));
+  } catch (const std::exception& e) {
+    // OpenCV 4.6's parser lets standard exceptions out on some malformed files (a key that
+    // starts with ':' gives std::length_error).
+    throw ParseError(source_name, 0, fmt::format("not a valid OpenCV FileStorage file (OpenCV's parser: {})", e.what()));
   }
   CheckCameraNames(cameras, source_name);
   return cameras;

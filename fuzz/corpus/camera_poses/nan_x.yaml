@@ -1,0 +1,7 @@
+table-side:
+  x: .nan
+  "y": -1
+  z: 2
+  a_pan: -1.57
+  a_tilt: -0.44
+  a_roll: 0

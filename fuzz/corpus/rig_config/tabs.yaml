@@ -1,0 +1,2 @@
+tracking:
+	gate_chi2: 9

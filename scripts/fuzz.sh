@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses (fuzz/, clang with ASan + UBSan) into build-fuzz/ and runs each
+# for SECONDS (default 30), starting from the committed seeds in fuzz/corpus/<harness>/ and
+# replaying every earlier finding in fuzz/regressions/<harness>/. New inputs go to
+# build-fuzz/corpus/<harness>/, findings to build-fuzz/findings/. Prints a table (executions,
+# coverage, result) and writes it to build-fuzz/fuzz_report.md; exits 1 on any finding.
+#   bash scripts/fuzz.sh [SECONDS] [HARNESS ...]     e.g. bash scripts/fuzz.sh 600 rig_config
+#   MVTRACK_SKIP_APT=1  skip installing clang
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SECONDS_EACH=${1:-30}
+shift || true
+if [[ "${MVTRACK_SKIP_APT:-0}" != "1" ]] && ! command -v clang++ >/dev/null; then
+  SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends clang >/dev/null
+fi
+B=build-fuzz
+CC=clang CXX=clang++ cmake -S . -B "$B" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMVTRACK_FUZZ=ON \
+  -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" >/dev/null
+cmake --build "$B" -j "$(nproc)" --target fuzz_all
+harnesses=("$@")
+if ((${#harnesses[@]} == 0)); then
+  # opencv_calibration runs only when named: OpenCV 4.6's FileStorage parser aborts the harness
+  # process on some malformed files (std::terminate inside libopencv_core under the sanitizers;
+  # the mvtrack binary gets an exception it reports as a parse error, tests/data/bad has two),
+  # so a short run would stop on OpenCV's bug rather than ours.
+  mapfile -t harnesses < <(cd fuzz/corpus && ls -d */ | tr -d / | grep -v '^opencv_calibration$')
+fi
+mkdir -p "$B/findings"
+report="$B/fuzz_report.md"
+printf '| harness | seconds | executions | coverage (edges) | corpus | result |\n|---|---|---|---|---|---|\n' >"$report"
+status=0
+clean=0
+found=0
+export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+for h in "${harnesses[@]}"; do
+  exe="$B/fuzz/${h}_fuzzer"
+  corpus="$B/corpus/$h"
+  mkdir -p "$corpus"
+  log="$B/findings/$h.log"
+  result=clean
+  if [[ -d "fuzz/regressions/$h" ]] && compgen -G "fuzz/regressions/$h/*" >/dev/null; then
+    "$exe" -runs=0 fuzz/regressions/"$h"/* >"$log.regressions" 2>&1 || { result="regression failed"; status=1; }
+  fi
+  if ! "$exe" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+       -print_final_stats=1 -artifact_prefix="$B/findings/$h-" "$corpus" "fuzz/corpus/$h" >"$log" 2>&1; then
+    result="FINDING (see $log)"; status=1
+  fi
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+  cov=$(grep -oE 'cov: [0-9]+' "$log" | tail -1 | grep -oE '[0-9]+' || echo "?")
+  files=$(find "$corpus" -type f | wc -l)
+  printf '| %s | %s | %s | %s | %s | %s |\n' "$h" "$SECONDS_EACH" "$execs" "$cov" "$files" "$result" | tee -a "$report"
+  if [[ $result == clean ]]; then clean=$((clean + 1)); else found=$((found + 1)); fi
+done
+echo "fuzz: report in $report"
+echo "fuzz: $clean passed, $found failed"
+exit $status
