@@ -1,5 +1,5 @@
 // Throughput of the TSD detection reader and writer on a real-size camera file: 5,400 frames
-// (a 3-minute trial at 30 fps), ~176k detections, the TSD class names (SPEC §2, §3).
+// (a 3-minute trial at 30 fps), ~176k detections, the TSD class names (docs/conventions.md §7, §9).
 //
 //   io_benchmark --benchmark_filter=Detections
 //
@@ -37,7 +37,7 @@ const std::vector<std::string>& TsdClassNames() {
   return kNames;
 }
 
-// Rounded like the published files, whose size (14.7 MB for 176k detections, SPEC §3) means
+// Rounded like the published files, whose size (14.7 MB for 176k detections, docs/conventions.md §7) means
 // about 7 characters per number.
 double Round(double v, double step) { return std::round(v / step) * step; }
 double Px(double v) { return Round(v, 1e-3); }

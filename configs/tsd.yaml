@@ -1,4 +1,4 @@
-# mvtrack rig configuration: the Table Setting Dataset (SPEC §2).
+# mvtrack rig configuration: the Table Setting Dataset (docs/conventions.md).
 # Six 1280x720 30 fps webcams, a table and a counter that may move a few centimetres between
 # trials, a world-origin tape marker on the floor, 29 tableware classes.
 # Units: metres, radians, pixels, seconds. Every stage section is optional; absent keys take
@@ -69,7 +69,7 @@ classes:
   - {name: glass--wine,          unique: false, size_m: [0.08, 0.08, 0.20]}
   - {name: cup-coffee,           unique: false, size_m: [0.09, 0.09, 0.09]}
 
-# Merged after detection because even people confuse them (SPEC §2).
+# Merged after detection because even people confuse them (docs/conventions.md §9).
 class_merges:
   - {from: [salt, sugar], to: salt/sugar}
   - {from: ["utensil-spoon, salad", "utensil-fork, salad"], to: "utensil, salad"}

@@ -1,6 +1,6 @@
 #pragma once
 // A camera's empty-scene background: the per-pixel temporal median of frames spread evenly
-// over its video (SPEC §5: a median, not the paper's mean, so a person who passes through
+// over its video (conventions.md §10: a median, not the paper's mean, so a person who passes through
 // disappears instead of leaving a ghost). Used by the calibration pictures and the web UI.
 // OpenCV stays private: images cross this interface as plain 8-bit BGR buffers.
 

@@ -1,5 +1,5 @@
 #pragma once
-// Joint camera-pose calibration of one trial (SPEC §2, paper step 4.1.2): the pose of every
+// Joint camera-pose calibration of one trial (conventions.md §5, paper step 4.1.2): the pose of every
 // camera and the x, y offsets of the movable landmark groups from clicked landmark pixels, in
 // one Levenberg-Marquardt problem with pixel residuals through the rig's distortion model.
 //

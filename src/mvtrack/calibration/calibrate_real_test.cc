@@ -1,5 +1,5 @@
-// Calibration on the real annotations of TSD trial s028t01 (SPEC §2: the paper's solver
-// reached 3.7 px RMS; the least-squares optimum is below 2 px) and on bad input.
+// Calibration on the real annotations of TSD trial s028t01 (the paper's solver reached 3.7 px
+// RMS on them; the least-squares optimum is below 2 px) and on bad input.
 
 #include <filesystem>
 #include <sstream>

@@ -1,5 +1,5 @@
 #pragma once
-// Options of the joint camera-pose calibration (SPEC §2, paper step 4.1.2), read from the rig
+// Options of the joint camera-pose calibration (conventions.md §5, paper step 4.1.2), read from the rig
 // config's `calibration:` section with RigConfig::ReadSection("calibration", &options).
 
 #include <string>

@@ -3,7 +3,7 @@
 // snavely_reprojection_error.h: small structs with a static Create()).
 //
 // Camera parameter blocks: `world_from_cam` rotation as an Eigen quaternion, memory order
-// [x, y, z, w] (use ceres::EigenQuaternionManifold, non-singular everywhere, SPEC §2), and the
+// [x, y, z, w] (use ceres::EigenQuaternionManifold, non-singular everywhere, conventions.md §5), and the
 // camera centre in the world (metres). A movable landmark group adds a block [dx, dy] (metres).
 
 #include <array>

@@ -1,7 +1,7 @@
 #pragma once
 // A calibrated camera: name, intrinsics and pose. The one object the tracker, simulator,
 // calibration report and plots use to go between world points, pixels and rays, so every
-// stage uses the same distortion model (SPEC §5: the paper's code ignored k1, k2 in rays).
+// stage uses the same distortion model (conventions.md §3, §10: the paper's code ignored k1, k2 in rays).
 
 #include <optional>
 #include <string>

@@ -11,7 +11,11 @@
 //   yd = y·radial + p1 (r² + 2y²) + 2 p2 x y
 //   u = fx·xd + cx,  v = fy·yd + cy
 // A point is visible only if p.z > 0 and r² is below the radius where the radial polynomial
-// folds back (SPEC §2; for the TSD r² ≈ 1.18): beyond it, the pixel is meaningless.
+// folds back (conventions.md §3; for the TSD r² ≈ 1.18): beyond it, the pixel is meaningless.
+//
+// Pixels (conventions.md §4): u to the right, v down, origin at the top-left corner of the
+// image; continuous, so an image spans 0 ≤ u ≤ width_px, 0 ≤ v ≤ height_px (InImage) and no
+// half-pixel shift is applied anywhere.
 
 #include <array>
 #include <cmath>
@@ -41,7 +45,7 @@ struct Intrinsics {
   std::array<double, kNumParams> Params() const { return {fx, fy, cx, cy, k1, k2, p1, p2, k3}; }
   static Intrinsics FromParams(const double* params, int width_px, int height_px);
 
-  // The TSD webcams: f = 750 px, k1 = 0.0903886121, k2 = -0.189294119, 1280x720 (SPEC §2).
+  // The TSD webcams: f = 750 px, k1 = 0.0903886121, k2 = -0.189294119, 1280x720 (conventions.md §3).
   static Intrinsics Tsd();
 
   // Largest r² = (x/z)² + (y/z)² for which the radial distortion is still monotonic;

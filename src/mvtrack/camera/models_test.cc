@@ -7,7 +7,7 @@ namespace mvtrack {
 namespace {
 
 TEST(Intrinsics, TsdFoldRadiusMatchesSpec) {
-  // SPEC §2: the k1, k2 polynomial folds back beyond r² ≈ 1.18; image corners are at 0.96.
+  // conventions.md §3: the k1, k2 polynomial folds back beyond r² ≈ 1.18; image corners are at 0.96.
   const double max_r2 = Intrinsics::Tsd().MaxRadiusSquared();
   EXPECT_NEAR(max_r2, 1.181, 0.002);
   Intrinsics none;

@@ -1,6 +1,6 @@
 #pragma once
 // Conversions between `world_from_cam` and the pose conventions users bring:
-// - TSD pan/tilt/roll (SPEC §2): R = F·Ry(pan)·Rx(tilt)·Rz(roll), F = [[1,0,0],[0,0,1],[0,-1,0]],
+// - TSD pan/tilt/roll (conventions.md §5): R = F·Ry(pan)·Rx(tilt)·Rz(roll), F = [[1,0,0],[0,0,1],[0,-1,0]],
 //   camera centre (x, y, z). Exact both ways.
 // - OpenCV rvec/tvec: Rodrigues vector and translation of cam_from_world.
 // - 3x4 projection matrix P = K [R | t] (cam_from_world), by RQ decomposition.
@@ -12,7 +12,7 @@
 
 namespace mvtrack {
 
-// TSD pose: centre in metres, angles in radians (SPEC §2).
+// TSD pose: centre in metres, angles in radians (conventions.md §5).
 struct TsdPose {
   double x = 0.0;
   double y = 0.0;
@@ -27,17 +27,17 @@ struct TsdPose {
   }
 };
 
-// Right-handed elementary rotations of SPEC §2.
+// Right-handed elementary rotations of conventions.md §5.
 Eigen::Matrix3d RotationX(double angle_rad);
 Eigen::Matrix3d RotationY(double angle_rad);
 Eigen::Matrix3d RotationZ(double angle_rad);
-// F of SPEC §2: maps the TSD "camera looks along world +y" frame onto camera axes.
+// F of conventions.md §5: maps the TSD "camera looks along world +y" frame onto camera axes.
 Eigen::Matrix3d TsdBaseRotation();
 
 Rigid3d WorldFromCamFromTsd(const TsdPose& pose);
 
 // Angles with tilt in [-π/2, π/2] and pan, roll in (-π, π]. At tilt = ±π/2 pan and roll are
-// one rotation (SPEC §2); the whole rotation goes into pan and roll is 0. The rotation
+// one rotation (conventions.md §5); the whole rotation goes into pan and roll is 0. The rotation
 // reconstructed from the result equals the input to ~1e-9.
 TsdPose TsdFromWorldFromCam(const Rigid3d& world_from_cam);
 

@@ -1,5 +1,5 @@
 // `mvtrack convert calibration|detections|trajectories <in> <out>`: converts between the
-// TSD files and the formats other tools use (SPEC §4). Formats are guessed from the file
+// TSD files and the formats other tools use (conventions.md §8). Formats are guessed from the file
 // names unless --from/--to give them.
 
 #include <iostream>

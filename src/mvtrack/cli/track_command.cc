@@ -1,6 +1,6 @@
 // `mvtrack track <trial-dir> [--config rig.yaml] [--paper-mode]`: reads the trial's camera
 // poses and every camera's detections, runs the 3D tracker and writes the trajectories
-// (`*.3dtrajetories.yaml`, SPEC §3), the CSV and the two top-down plots.
+// (`*.3dtrajetories.yaml`, conventions.md §7), the CSV and the two top-down plots.
 
 #include <iostream>
 #include <optional>

@@ -1,6 +1,6 @@
 #pragma once
 // Scores 3D trajectories against ground truth with the tracking literature's metrics
-// (SPEC §4): CLEAR-MOT as py-motmetrics, IDF1, HOTA as TrackEval, all on 3D distance with a
+// (conventions.md §8): CLEAR-MOT as py-motmetrics, IDF1, HOTA as TrackEval, all on 3D distance with a
 // threshold in metres that every output states; plus position errors for resting and moving
 // objects and the share of objects that end within a radius of their true final position.
 //

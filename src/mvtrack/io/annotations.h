@@ -1,6 +1,6 @@
 #pragma once
 // Clicked image positions of landmarks, per camera: the TSD `*.imageannotations.yaml`
-// (SPEC §3): camera → group (table, counter, origin) → point (ul, ur, lr, ll) → [u, v] or null.
+// (conventions.md §7): camera → group (table, counter, origin) → point (ul, ur, lr, ll) → [u, v] or null.
 
 #include <filesystem>
 #include <iosfwd>

@@ -1,5 +1,5 @@
 #pragma once
-// Calibrations from and to the formats users bring (SPEC §4): intrinsics and `world_from_cam`
+// Calibrations from and to the formats users bring (conventions.md §8): intrinsics and `world_from_cam`
 // per camera name.
 //
 // - OpenCV FileStorage XML/YAML/JSON (cv::FileStorage): `camera_matrix` (3x3),
@@ -84,7 +84,7 @@ std::vector<ImportedCamera> ReadCalibration(const std::filesystem::path& path, C
 void WriteCalibration(const std::filesystem::path& path, CalibrationFormat format,
                       const std::vector<ImportedCamera>& cameras, double metres_per_unit);
 
-// TSD pan/tilt/roll poses of the cameras (SPEC §2), no landmark offsets.
+// TSD pan/tilt/roll poses of the cameras (conventions.md §5), no landmark offsets.
 CameraPoses ToCameraPoses(const std::vector<ImportedCamera>& cameras);
 // Cameras of a poses file with the rig's intrinsics; DataError for a camera the rig lacks.
 std::vector<ImportedCamera> FromCameraPoses(const CameraPoses& poses, const RigConfig& rig);

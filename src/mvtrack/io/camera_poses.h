@@ -1,5 +1,5 @@
 #pragma once
-// Solved camera poses of a trial: the TSD `*.cameraposes.yaml` (SPEC §3): camera →
+// Solved camera poses of a trial: the TSD `*.cameraposes.yaml` (conventions.md §7): camera →
 // {x, y, z, a_pan, a_tilt, a_roll}, plus `table-offsets-to-correct-position` →
 // {<group>_x, <group>_y, …} for the movable landmark groups.
 

@@ -1,6 +1,6 @@
 #pragma once
 // 2D detections of one camera over a trial, and the TSD `*.yolodetections.yaml` format
-// (SPEC §3): a map from the frame index as a string ('0', '1', …) to a list of
+// (conventions.md §7): a map from the frame index as a string ('0', '1', …) to a list of
 // `[class, [x_centre, y_centre, w, h], conf]` in pixels. The reader streams (libyaml
 // events): a 5,400-frame file of ~15 MB reads at well over 30 MB/s on one core.
 

@@ -1,5 +1,5 @@
 #pragma once
-// MOTChallenge text files (SPEC §4).
+// MOTChallenge text files (conventions.md §8).
 //
 // 2D detections, one file per camera, one line per detection:
 //   frame,id,bb_left,bb_top,bb_width,bb_height,conf,x,y,z

@@ -2,7 +2,7 @@
 // The rig configuration: one user-facing YAML file that describes a scene (cameras,
 // landmarks, classes, class merges, frame rate) and holds the options of every stage in
 // sections (`calibration:`, `detection:`, `tracking:`, `simulation:`, `evaluation:`, `plotting:`). The TSD
-// setup (SPEC §2) ships as configs/tsd.yaml and is built into the binary as the default.
+// setup (docs/conventions.md) ships as configs/tsd.yaml and is built into the binary as the default.
 //
 // Unknown keys and wrong types are ParseErrors naming the file, line and key. Stage sections
 // are kept as YAML and read by each stage with RigConfig::ReadSection(), which applies the

@@ -1,5 +1,5 @@
 #pragma once
-// 3D trajectories with covariance: the TSD `*.3dtrajetories.yaml` (SPEC §3, the published
+// 3D trajectories with covariance: the TSD `*.3dtrajetories.yaml` (conventions.md §7, the published
 // spelling): a list of tracklets `[class, [[frame, [x, y, z], [[3x3 covariance]]], …]]`,
 // readable by PyYAML; and a CSV for pandas/R with one row per tracklet per frame:
 //   tracklet_id,class,frame,t_s,x_m,y_m,z_m,cov_xx,cov_xy,cov_xz,cov_yy,cov_yz,cov_zz,num_cameras

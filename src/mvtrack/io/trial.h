@@ -1,5 +1,5 @@
 #pragma once
-// A TSD trial folder (SPEC §3): files prefixed `sSSStTT.`, found from the folder itself.
+// A TSD trial folder (docs/conventions.md §7): files prefixed `sSSStTT.`, found from the folder itself.
 
 #include <filesystem>
 #include <map>

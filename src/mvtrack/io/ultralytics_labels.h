@@ -1,5 +1,5 @@
 #pragma once
-// Import of ultralytics `predict --save-txt --save-conf` label folders (SPEC §4, issue 6):
+// Import of ultralytics `predict --save-txt --save-conf` label folders (conventions.md §8, issue 6):
 // one text file per frame that has detections, named `<stem>_<n>.txt` (video sources) or
 // `<n>.txt`, each line `cls cx cy w h conf` with cx, cy, w, h normalised to the image size.
 // The frame index is the trailing number of the file name minus `first_frame_number`

@@ -1,5 +1,5 @@
 #pragma once
-// The stages of the pipeline over a TSD trial folder (SPEC §3). Each reads its inputs from
+// The stages of the pipeline over a TSD trial folder (conventions.md §7). Each reads its inputs from
 // the folder, writes its outputs there atomically and returns what it did; the `calibrate`,
 // `track`, `plot` and `evaluate` subcommands, `mvtrack run`, `batch` and `demo` all call these,
 // so a trial processed by hand and one processed in a batch give the same files.

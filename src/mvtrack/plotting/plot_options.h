@@ -33,7 +33,7 @@ struct PlotOptions {
   // Final positions: uncertainty ellipse at this many σ of the x-y covariance (0: none).
   double ellipse_sigmas = 2.0;
   // A final position within this distance of the true final position counts as correct in
-  // the error summary (SPEC: 5 cm).
+  // the error summary (5 cm, as evaluation.final_position_radius_m).
   double final_error_threshold_m = 0.05;
   std::string trial_name;  // shown in the title ("s028t01"); empty: no name
 

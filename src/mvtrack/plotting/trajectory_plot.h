@@ -1,6 +1,6 @@
 #pragma once
 // Top-down (x-y) plots of a trial, the published `*.3dtrajetories.png` and
-// `*.3dtrajetories.finalpositions.png` (SPEC §3; the paper's Figures 8b and 9):
+// `*.3dtrajetories.finalpositions.png` (conventions.md §7; the paper's Figures 8b and 9):
 // - PlotTrajectories: landmark groups outlined (shifted by the solved offsets), cameras
 //   (a triangle along the viewing direction projected to the floor, a ringed dot for cameras
 //   that look straight down), every tracklet's path in its class colour with opacity from

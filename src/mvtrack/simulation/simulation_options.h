@@ -44,7 +44,7 @@ struct DetectionModelOptions {
   double false_positives_per_frame = 1.0;
   int ghosts_per_camera = 1;
   double ghost_probability = 0.3;
-  // Probability that a class of a merge group (SPEC §2: salt/sugar, the salad utensils) is
+  // Probability that a class of a merge group (conventions.md §9: salt/sugar, the salad utensils) is
   // reported as another member of its group.
   double class_confusion_probability = 0.1;
   // Probability of a second box near the first (a duplicate the NMS did not remove).

@@ -10,7 +10,7 @@
 //   WriteSimulatedTrial(trial, layout);
 //
 // The same config and options give byte-identical files. The written folder is a TSD trial
-// (SPEC §3): `*.<camera>.yolodetections.yaml`, `*.imageannotations.yaml` (landmarks
+// (conventions.md §7): `*.<camera>.yolodetections.yaml`, `*.imageannotations.yaml` (landmarks
 // projected with click noise), the true poses as `*.cameraposes.groundtruth.yaml` (so a
 // calibration writing `*.cameraposes.yaml` does not overwrite the truth), and
 // `groundtruth.csv`.

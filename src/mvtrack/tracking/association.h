@@ -1,6 +1,6 @@
 #pragma once
 // Association of one camera's detections of one class with the predicted tracks of that
-// class (SPEC §5): a global assignment on the negative log-likelihood of the pixel
+// class (conventions.md §10): a global assignment on the negative log-likelihood of the pixel
 // innovation, gated by a chi-square test. At most one detection per track, one track per
 // detection. The paper's greedy nearest-ray rule is here too, for paper_mode.
 

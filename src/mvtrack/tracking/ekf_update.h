@@ -1,6 +1,6 @@
 #pragma once
 // The EKF measurement step from one detection's pixel in one camera (paper §4.5): the
-// measurement model is the camera's projection with its distortion (SPEC §5), linearised
+// measurement model is the camera's projection with its distortion (conventions.md §3), linearised
 // with the analytic Jacobian of Camera::ProjectWorld. One camera is enough to update a
 // track; the depth along that camera's ray stays uncertain.
 

@@ -1,5 +1,5 @@
 #pragma once
-// Offline smoothing (SPEC §5): a backward Rauch–Tung–Striebel pass over a finished track.
+// Offline smoothing (conventions.md §10): a backward Rauch–Tung–Striebel pass over a finished track.
 // For the IMM each forward step records the model most probable after that frame's
 // measurements and that model's mixed state at the previous frame (imm_filter.h:
 // MostProbableModel, ImmState::last_start); the pass smooths through that model, starting

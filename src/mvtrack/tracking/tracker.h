@@ -1,6 +1,11 @@
 #pragma once
-// The 3D tracker (paper §4.4–4.5 with the improvements of SPEC §5): per-camera 2D detections
-// and calibrated cameras in, 3D tracklets with covariance out.
+// The 3D tracker (paper §4.4–4.5 with the improvements of docs/conventions.md §10): per-camera
+// 2D detections and calibrated cameras in, 3D tracklets with covariance out.
+//
+// World frame (conventions.md §2): right-handed, metres, z up, the floor at z = 0, axes and
+// origin those of the rig's landmarks (TSD: the tape marker between table and counter). Track
+// states, tracklet positions (m) and covariances (m²) are in that frame; cameras map it to
+// pixels with world_from_cam (conventions.md §3, §4).
 //
 // Per frame: every track is predicted (IMM, imm_filter.h); then, camera by camera and class
 // by class, the predicted tracks and that camera's detections are matched by a gated global

@@ -2,7 +2,7 @@
 // Options of the 3D tracker (the rig config's `tracking:` section). Every constant of the
 // paper's §4.4–4.5 lives here; `paper_mode` switches to the paper's own configuration
 // (position-only random walk, greedy nearest ray, no smoothing, rays without distortion) so
-// the improvements of SPEC §5 can be measured against it on the same detections.
+// the improvements of conventions.md §10 can be measured against it on the same detections.
 
 namespace mvtrack {
 
