@@ -1,6 +1,6 @@
 #pragma once
 // Options of the joint camera-pose calibration (conventions.md §5, paper step 4.1.2), read from the rig
-// config's `calibration:` section with RigConfig::ReadSection("calibration", &options).
+// config's `calibration:` section with `config.Read<CalibrationOptions>()`.
 
 #include <string>
 
@@ -25,12 +25,16 @@ struct IntrinsicsRefinementOptions {
 
   template <typename V>
   void VisitFields(V& v) {
-    v("separate_focal_lengths", separate_focal_lengths);
-    v("refine_principal_point", refine_principal_point);
-    v("min_trials", min_trials);
-    v("min_points", min_points);
-    v("max_focal_sigma_ratio", max_focal_sigma_ratio);
-    v("max_distortion_sigma", max_distortion_sigma);
+    v("separate_focal_lengths", separate_focal_lengths,
+      "solve fx and fy separately (else one f with the config's fy/fx ratio)");
+    v("refine_principal_point", refine_principal_point,
+      "also solve cx, cy (weakly observable from a few clicks)");
+    v("min_trials", min_trials, "refine a camera only when it is solved in at least this many trials");
+    v("min_points", min_points, "... and has at least this many annotated points over them");
+    v("max_focal_sigma_ratio", max_focal_sigma_ratio,
+      "focal sigma above this fraction of f: camera held at the config's intrinsics");
+    v("max_distortion_sigma", max_distortion_sigma,
+      "k1 or k2 sigma above this: camera held at the config's intrinsics");
   }
   void Check() const;
 };
@@ -54,18 +58,19 @@ struct CheckerboardOptions {
 
   template <typename V>
   void VisitFields(V& v) {
-    v("tangential", tangential);
-    v("k3", k3);
-    v("sector_based", sector_based);
-    v("subpixel_window_px", subpixel_window_px);
-    v("video_frames", video_frames);
-    v("view_warning_px", view_warning_px);
-    v("min_views", min_views);
+    v("tangential", tangential, "also solve the tangential distortion p1, p2");
+    v("k3", k3, "also solve the radial term k3");
+    v("sector_based", sector_based, "use findChessboardCornersSB (slow, ~2 s per 1280x720 image)");
+    v("subpixel_window_px", subpixel_window_px, "cornerSubPix half window [px]");
+    v("video_frames", video_frames, "frames sampled evenly from a checkerboard video");
+    v("view_warning_px", view_warning_px, "warn for a view whose RMS reprojection error exceeds this [px]");
+    v("min_views", min_views, "refuse with fewer views that show the board");
   }
   void Check() const;
 };
 
 struct CalibrationOptions {
+  static constexpr const char* kSection = "calibration";  // rig config section
   // A trial whose overall RMS reprojection error exceeds this is rejected (paper: 10 px).
   double max_rms_px = 10.0;
   // Robust loss on each point's reprojection residual: "none", "huber" or "cauchy", with its
@@ -110,26 +115,36 @@ struct CalibrationOptions {
 
   template <typename V>
   void VisitFields(V& v) {
-    v("max_rms_px", max_rms_px);
-    v("robust_loss", robust_loss);
-    v("robust_loss_scale_px", robust_loss_scale_px);
-    v("outlier_warning_px", outlier_warning_px);
-    v("annotation_sigma_px", annotation_sigma_px);
-    v("min_points_per_camera", min_points_per_camera);
-    v("collinear_tolerance_m", collinear_tolerance_m);
-    v("coplanar_tolerance_m", coplanar_tolerance_m);
-    v("max_joint_starts", max_joint_starts);
-    v("candidate_rms_ratio", candidate_rms_ratio);
-    v("use_config_guess", use_config_guess);
-    v("compare_starts", compare_starts);
-    v("same_optimum_tolerance_m", same_optimum_tolerance_m);
-    v("same_optimum_tolerance_deg", same_optimum_tolerance_deg);
-    v("max_iterations", max_iterations);
-    v("function_tolerance", function_tolerance);
-    v("compute_covariance", compute_covariance);
-    v("background_frames", background_frames);
-    v("refine_intrinsics", refine_intrinsics);
-    v("checkerboard", checkerboard);
+    v("max_rms_px", max_rms_px,
+      "reject a trial whose overall RMS reprojection error exceeds this [px] (paper: 10)");
+    v("robust_loss", robust_loss, "loss on each point's residual: none, huber or cauchy");
+    v("robust_loss_scale_px", robust_loss_scale_px, "scale of the robust loss [px]");
+    v("outlier_warning_px", outlier_warning_px,
+      "warn in the report for a point whose residual exceeds this [px]");
+    v("annotation_sigma_px", annotation_sigma_px,
+      "standard deviation of a clicked point [px]; weights priors, scales pose sigmas");
+    v("min_points_per_camera", min_points_per_camera, "a camera with fewer annotated points is left out");
+    v("collinear_tolerance_m", collinear_tolerance_m,
+      "points closer than this to one line are collinear: camera left out [m]");
+    v("coplanar_tolerance_m", coplanar_tolerance_m, "points within this of a plane use the planar PnP [m]");
+    v("max_joint_starts", max_joint_starts, "combinations of per-camera PnP candidates solved jointly");
+    v("candidate_rms_ratio", candidate_rms_ratio,
+      "a PnP candidate joins when its RMS <= this x the best one's + 1 px");
+    v("use_config_guess", use_config_guess, "start from the config's initial_pose instead of per-camera PnP");
+    v("compare_starts", compare_starts, "also solve from the other start and report whether both agree");
+    v("same_optimum_tolerance_m", same_optimum_tolerance_m,
+      "two solutions agree when every camera centre is within this [m]");
+    v("same_optimum_tolerance_deg", same_optimum_tolerance_deg,
+      "... and every orientation within this [deg]");
+    v("max_iterations", max_iterations, "Levenberg-Marquardt iteration limit");
+    v("function_tolerance", function_tolerance, "Levenberg-Marquardt relative cost-change tolerance");
+    v("compute_covariance", compute_covariance,
+      "report pose standard deviations from the solver's covariance");
+    v("background_frames", background_frames,
+      "frames sampled evenly for the median background of the pictures");
+    v("refine_intrinsics", refine_intrinsics, "`calibrate --refine-intrinsics`: intrinsics over many trials");
+    v("checkerboard", checkerboard,
+      "`calibrate-intrinsics`: one camera's intrinsics from checkerboard images");
   }
 
   // Throws OptionError for values out of range or an unknown robust loss.

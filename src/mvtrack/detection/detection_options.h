@@ -8,6 +8,7 @@
 namespace mvtrack {
 
 struct DetectionOptions {
+  static constexpr const char* kSection = "detection";  // rig config section
   // Letterbox size in pixels (the paper ran YOLOv8 at 1280). A model with a static input
   // shape uses its own size instead.
   int imgsz = 1280;
@@ -26,12 +27,14 @@ struct DetectionOptions {
 
   template <typename V>
   void VisitFields(V& v) {
-    v("imgsz", imgsz);
-    v("confidence_threshold", confidence_threshold);
-    v("nms_iou_threshold", nms_iou_threshold);
-    v("max_detections", max_detections);
-    v("class_agnostic_nms", class_agnostic_nms);
-    v("checkpoint_interval_s", checkpoint_interval_s);
+    v("imgsz", imgsz, "letterbox size [px], a multiple of 32 (paper: 1280); a static model uses its own");
+    v("confidence_threshold", confidence_threshold,
+      "detections below this confidence are dropped (paper: 0.2)");
+    v("nms_iou_threshold", nms_iou_threshold, "IoU above which the weaker box of a class is suppressed");
+    v("max_detections", max_detections, "most detections kept per frame after NMS");
+    v("class_agnostic_nms", class_agnostic_nms, "suppress across classes too");
+    v("checkpoint_interval_s", checkpoint_interval_s,
+      "time between checkpoint flushes of a resumable run [s]");
   }
 
   void Check() const {

@@ -23,6 +23,7 @@ namespace mvtrack {
 
 // The `evaluation:` section of the rig config.
 struct EvaluationOptions {
+  static constexpr const char* kSection = "evaluation";  // rig config section
   double match_threshold_m = 0.15;           // CLEAR-MOT/IDF1 gate; HOTA similarity reaches 0 here
   double moving_speed_threshold_mps = 0.05;  // true speed above which an object counts as moving
   double final_position_radius_m = 0.05;     // "ends within" radius
@@ -30,10 +31,13 @@ struct EvaluationOptions {
 
   template <typename V>
   void VisitFields(V& v) {
-    v("match_threshold_m", match_threshold_m);
-    v("moving_speed_threshold_mps", moving_speed_threshold_mps);
-    v("final_position_radius_m", final_position_radius_m);
-    v("per_class", per_class);
+    v("match_threshold_m", match_threshold_m,
+      "CLEAR-MOT/IDF1 match distance; HOTA similarity reaches 0 here [m]");
+    v("moving_speed_threshold_mps", moving_speed_threshold_mps,
+      "true speed above which an object counts as moving [m/s]");
+    v("final_position_radius_m", final_position_radius_m,
+      "an object ends correctly within this of its true final position [m]");
+    v("per_class", per_class, "also report every class on its own");
   }
   void Check() const;
 };

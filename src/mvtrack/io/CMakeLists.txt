@@ -14,6 +14,7 @@ mvtrack_add_library(NAME mvtrack_io
     calibration_toml.cc
     calibration_util.cc
     camera_poses.cc
+    config_sections.cc
     csv_reader.cc
     detections.cc
     format_util.cc

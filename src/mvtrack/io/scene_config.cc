@@ -271,13 +271,9 @@ RigConfig LoadRigConfigOrDefault(const std::optional<std::filesystem::path>& pat
   return path ? ReadRigConfig(*path) : BuiltinTsdConfig();
 }
 
-void WriteRigConfig(std::ostream& out, const RigConfig& config) {
-  const SceneConfig& scene = config.scene;
-  YAML::Emitter e;
-  e.SetDoublePrecision(17);
-  e << YAML::BeginMap;
+void EmitSceneConfig(YAML::Emitter& e, const SceneConfig& scene) {
   e << YAML::Key << "name" << YAML::Value << scene.name;
-  e << YAML::Key << "fps" << YAML::Value << scene.fps;
+  e << YAML::Key << "fps" << YAML::Value << YamlDouble(scene.fps);
   e << YAML::Key << "cameras" << YAML::Value << YAML::BeginSeq;
   for (const auto& c : scene.cameras) {
     e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << c.name;
@@ -294,11 +290,11 @@ void WriteRigConfig(std::ostream& out, const RigConfig& config) {
   for (const auto& g : scene.landmarks) {
     e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << g.name;
     e << YAML::Key << "movable" << YAML::Value << g.movable;
-    e << YAML::Key << "offset_prior_sigma_m" << YAML::Value << g.offset_prior_sigma_m;
+    e << YAML::Key << "offset_prior_sigma_m" << YAML::Value << YamlDouble(g.offset_prior_sigma_m);
     e << YAML::Key << "points" << YAML::Value << YAML::BeginMap;
     for (const auto& p : g.points)
-      e << YAML::Key << p.name << YAML::Value << YAML::Flow << YAML::BeginSeq << p.position_in_world.x()
-        << p.position_in_world.y() << p.position_in_world.z() << YAML::EndSeq;
+      e << YAML::Key << p.name << YAML::Value << YAML::Flow << YAML::BeginSeq << YamlDouble(p.position_in_world.x())
+        << YamlDouble(p.position_in_world.y()) << YamlDouble(p.position_in_world.z()) << YAML::EndSeq;
     e << YAML::EndMap;
     if (!g.outline.empty()) e << YAML::Key << "outline" << YAML::Value << YAML::Flow << g.outline;
     e << YAML::EndMap;
@@ -308,13 +304,20 @@ void WriteRigConfig(std::ostream& out, const RigConfig& config) {
   for (const auto& c : scene.classes)
     e << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << c.name << YAML::Key << "unique"
       << YAML::Value << c.unique << YAML::Key << "size_m" << YAML::Value << YAML::Flow << YAML::BeginSeq
-      << c.size_m.x() << c.size_m.y() << c.size_m.z() << YAML::EndSeq << YAML::EndMap;
+      << YamlDouble(c.size_m.x()) << YamlDouble(c.size_m.y()) << YamlDouble(c.size_m.z()) << YAML::EndSeq << YAML::EndMap;
   e << YAML::EndSeq;
   e << YAML::Key << "class_merges" << YAML::Value << YAML::BeginSeq;
   for (const auto& m : scene.merges)
     e << YAML::Flow << YAML::BeginMap << YAML::Key << "from" << YAML::Value << YAML::Flow << m.from << YAML::Key
       << "to" << YAML::Value << m.to << YAML::EndMap;
   e << YAML::EndSeq;
+}
+
+void WriteRigConfig(std::ostream& out, const RigConfig& config) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << YAML::BeginMap;
+  EmitSceneConfig(e, config.scene);
   for (const auto& [name, node] : config.sections) e << YAML::Key << name << YAML::Value << node;
   e << YAML::EndMap;
   out << e.c_str() << "\n";

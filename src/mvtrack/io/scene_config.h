@@ -5,9 +5,12 @@
 // setup (docs/conventions.md) ships as configs/tsd.yaml and is built into the binary as the default.
 //
 // Unknown keys and wrong types are ParseErrors naming the file, line and key. Stage sections
-// are kept as YAML and read by each stage with RigConfig::ReadSection(), which applies the
-// same strict checks and the options' Check().
+// are kept as YAML; an options struct names its section (`static constexpr const char*
+// kSection = "tracking";`) and is read with `config.Read<TrackerOptions>()`, which applies the
+// same strict checks and the options' Check(). `mvtrack config show` writes every section's
+// effective options with WriteEffectiveRigConfig (config_sections.h).
 
+#include <concepts>
 #include <filesystem>
 #include <iosfwd>
 #include <map>
@@ -80,6 +83,12 @@ struct SceneConfig {
   void Check() const;
 };
 
+// An options struct that names its rig config section in `kSection`.
+template <typename T>
+concept SectionOptions = requires {
+  { T::kSection } -> std::convertible_to<const char*>;
+};
+
 struct RigConfig {
   std::string source;  // file path or "<built-in tsd>", for error messages
   SceneConfig scene;
@@ -88,6 +97,15 @@ struct RigConfig {
 
   // Names of the stage sections a config may have.
   static const std::vector<std::string>& SectionNames();
+
+  // The options of section Options::kSection: the file's values over the defaults, checked
+  // (errors as ReadSection's).
+  template <SectionOptions Options>
+  Options Read() const {
+    Options options;
+    ReadSection(Options::kSection, &options);
+    return options;
+  }
 
   // Fills `options` from section `name` (defaults where absent), then calls options->Check();
   // its OptionError is rethrown naming this file and the line of the offending key (or of the
@@ -115,7 +133,10 @@ RigConfig BuiltinTsdConfig();
 // `path` when given, else the built-in TSD configuration.
 RigConfig LoadRigConfigOrDefault(const std::optional<std::filesystem::path>& path);
 
-// Writes the scene and the stage sections; ReadRigConfig of the output gives an equal config.
+// The scene's keys (name, fps, cameras, landmarks, classes, class_merges) into an open map.
+void EmitSceneConfig(YAML::Emitter& out, const SceneConfig& scene);
+// Writes the scene and the stage sections as given; ReadRigConfig of the output gives an
+// equal config.
 void WriteRigConfig(std::ostream& out, const RigConfig& config);
 void WriteRigConfig(const std::filesystem::path& path, const RigConfig& config);
 

@@ -62,28 +62,35 @@ struct DetectionModelOptions {
 
   template <typename V>
   void VisitFields(V& v) {
-    v("pixel_noise_sigma_px", pixel_noise_sigma_px);
-    v("motion_blur_gain", motion_blur_gain);
-    v("box_size_noise", box_size_noise);
-    v("miss_probability_base", miss_probability_base);
-    v("miss_probability_per_px_speed", miss_probability_per_px_speed);
-    v("miss_probability_per_m", miss_probability_per_m);
-    v("miss_reference_depth_m", miss_reference_depth_m);
-    v("max_miss_probability", max_miss_probability);
-    v("miss_burst_probability", miss_burst_probability);
-    v("min_box_size_px", min_box_size_px);
-    v("false_positives_per_frame", false_positives_per_frame);
-    v("ghosts_per_camera", ghosts_per_camera);
-    v("ghost_probability", ghost_probability);
-    v("class_confusion_probability", class_confusion_probability);
-    v("duplicate_probability", duplicate_probability);
-    v("confidence_base", confidence_base);
-    v("confidence_per_px_speed", confidence_per_px_speed);
-    v("confidence_per_m", confidence_per_m);
-    v("confidence_per_px_error", confidence_per_px_error);
-    v("confidence_sigma", confidence_sigma);
-    v("min_confidence", min_confidence);
-    v("max_confidence", max_confidence);
+    v("pixel_noise_sigma_px", pixel_noise_sigma_px, "box-centre noise sigma of a resting object [px]");
+    v("motion_blur_gain", motion_blur_gain, "extra centre noise per px/frame of image speed");
+    v("box_size_noise", box_size_noise, "relative noise of box width and height");
+    v("miss_probability_base", miss_probability_base, "probability that a visible object is missed");
+    v("miss_probability_per_px_speed", miss_probability_per_px_speed,
+      "extra miss probability per px/frame of image speed");
+    v("miss_probability_per_m", miss_probability_per_m,
+      "extra miss probability per metre beyond miss_reference_depth_m");
+    v("miss_reference_depth_m", miss_reference_depth_m, "depth up to which distance adds no misses [m]");
+    v("max_miss_probability", max_miss_probability, "upper bound of the miss probability");
+    v("miss_burst_probability", miss_burst_probability,
+      "probability that a miss continues into the next frame");
+    v("min_box_size_px", min_box_size_px, "boxes smaller than this (larger side) are not detected [px]");
+    v("false_positives_per_frame", false_positives_per_frame,
+      "random false positives per frame and camera (Poisson mean)");
+    v("ghosts_per_camera", ghosts_per_camera,
+      "fixed spots per camera that the detector keeps mistaking for an object");
+    v("ghost_probability", ghost_probability, "probability that a ghost is present in a frame");
+    v("class_confusion_probability", class_confusion_probability,
+      "probability that a merge-group class is reported as another member");
+    v("duplicate_probability", duplicate_probability,
+      "probability of a second box near the first (missed by NMS)");
+    v("confidence_base", confidence_base, "confidence of an easy detection before penalties");
+    v("confidence_per_px_speed", confidence_per_px_speed, "confidence lost per px/frame of image speed");
+    v("confidence_per_m", confidence_per_m, "confidence lost per metre of depth");
+    v("confidence_per_px_error", confidence_per_px_error, "confidence lost per px of centre error");
+    v("confidence_sigma", confidence_sigma, "normal noise added to the confidence");
+    v("min_confidence", min_confidence, "detections below this confidence are dropped (paper: 0.2)");
+    v("max_confidence", max_confidence, "upper clamp of the confidence");
   }
   void Check() const;
 };
@@ -94,6 +101,7 @@ DetectionModelOptions DetectionModelPreset(const std::string& preset);
 const std::vector<std::string>& DetectionModelPresetNames();
 
 struct SimulationOptions {
+  static constexpr const char* kSection = "simulation";  // rig config section
   std::string preset = "paper";
   double duration_s = 180.0;  // the frame rate comes from the scene
   int num_objects = 20;
@@ -141,39 +149,44 @@ struct SimulationOptions {
 
   template <typename V>
   void VisitFields(V& v) {
-    v("preset", preset);
-    v("duration_s", duration_s);
-    v("num_objects", num_objects);
-    v("seed", seed);
-    v("camera_position_jitter_m", camera_position_jitter_m);
-    v("camera_rotation_jitter_deg", camera_rotation_jitter_deg);
-    v("group_offset_max_m", group_offset_max_m);
-    v("min_instances", min_instances);
-    v("max_instances", max_instances);
-    v("stackable_classes", stackable_classes);
-    v("stack_probability", stack_probability);
-    v("stack_height_min_m", stack_height_min_m);
-    v("stack_height_max_m", stack_height_max_m);
-    v("placement_gap_m", placement_gap_m);
-    v("person_radius_m", person_radius_m);
-    v("person_height_m", person_height_m);
-    v("person_reach_m", person_reach_m);
-    v("walk_speed_m_s", walk_speed_m_s);
-    v("carry_speed_min_m_s", carry_speed_min_m_s);
-    v("carry_speed_max_m_s", carry_speed_max_m_s);
-    v("carry_acceleration_m_s2", carry_acceleration_m_s2);
-    v("hand_height_m", hand_height_m);
-    v("carry_curvature_m", carry_curvature_m);
-    v("two_object_probability", two_object_probability);
-    v("pickup_pause_min_s", pickup_pause_min_s);
-    v("pickup_pause_max_s", pickup_pause_max_s);
-    v("place_pause_min_s", place_pause_min_s);
-    v("place_pause_max_s", place_pause_max_s);
-    v("idle_pause_min_s", idle_pause_min_s);
-    v("idle_pause_max_s", idle_pause_max_s);
-    v("annotation_click_noise_px", annotation_click_noise_px);
-    v("detection", detection);
-    v("video", video);
+    v("preset", preset, "detector model preset: easy, paper or hard (explicit detection keys override)");
+    v("duration_s", duration_s, "length of the trial [s]");
+    v("num_objects", num_objects, "objects carried in the trial");
+    v("seed", seed, "random seed (same seed, same files)");
+    v("camera_position_jitter_m", camera_position_jitter_m,
+      "true camera centres: config guess + normal noise of this sigma [m]");
+    v("camera_rotation_jitter_deg", camera_rotation_jitter_deg,
+      "true camera orientations: normal noise of this sigma [deg]");
+    v("group_offset_max_m", group_offset_max_m,
+      "movable landmark groups are displaced uniformly within +-this [m]");
+    v("min_instances", min_instances, "fewest instances of a class that allows several");
+    v("max_instances", max_instances, "most instances of a class that allows several");
+    v("stackable_classes", stackable_classes, "classes whose instances may be stacked on the table");
+    v("stack_probability", stack_probability, "probability that a stackable object is stacked");
+    v("stack_height_min_m", stack_height_min_m, "least height of a stacked centre above the one below [m]");
+    v("stack_height_max_m", stack_height_max_m,
+      "greatest height of a stacked centre above the one below [m]");
+    v("placement_gap_m", placement_gap_m, "least gap between object footprints on a surface [m]");
+    v("person_radius_m", person_radius_m, "radius of the person (occluding cylinder) [m]");
+    v("person_height_m", person_height_m, "height of the person [m]");
+    v("person_reach_m", person_reach_m, "horizontal distance from the body axis to the hands [m]");
+    v("walk_speed_m_s", walk_speed_m_s, "walking speed without objects [m/s]");
+    v("carry_speed_min_m_s", carry_speed_min_m_s, "least cruise speed of a carry [m/s]");
+    v("carry_speed_max_m_s", carry_speed_max_m_s, "greatest cruise speed of a carry [m/s]");
+    v("carry_acceleration_m_s2", carry_acceleration_m_s2, "acceleration limit of a carry [m/s²]");
+    v("hand_height_m", hand_height_m, "height of a carried object's centre [m]");
+    v("carry_curvature_m", carry_curvature_m, "largest sideways bulge of a carry path [m]");
+    v("two_object_probability", two_object_probability, "probability that a carry takes two objects");
+    v("pickup_pause_min_s", pickup_pause_min_s, "shortest pause at a pick-up [s]");
+    v("pickup_pause_max_s", pickup_pause_max_s, "longest pause at a pick-up [s]");
+    v("place_pause_min_s", place_pause_min_s, "shortest pause when placing [s]");
+    v("place_pause_max_s", place_pause_max_s, "longest pause when placing [s]");
+    v("idle_pause_min_s", idle_pause_min_s, "shortest idle pause between carries [s]");
+    v("idle_pause_max_s", idle_pause_max_s, "longest idle pause between carries [s]");
+    v("annotation_click_noise_px", annotation_click_noise_px,
+      "normal noise sigma of the simulated landmark clicks [px]");
+    v("detection", detection, "the synthetic detector (defaults from the preset)");
+    v("video", video, "the synthetic videos of `simulate --render-videos`");
   }
   void Check() const;
 };

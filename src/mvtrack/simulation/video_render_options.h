@@ -23,11 +23,11 @@ struct VideoRenderOptions {
 
   template <typename V>
   void VisitFields(V& v) {
-    v("scale", scale);
-    v("fourcc", fourcc);
-    v("floor_grid_m", floor_grid_m);
-    v("person_opacity", person_opacity);
-    v("surface_thickness_m", surface_thickness_m);
+    v("scale", scale, "video size relative to the camera image size (0, 4]");
+    v("fourcc", fourcc, "codec FourCC of the .mp4 (mp4v or MJPG)");
+    v("floor_grid_m", floor_grid_m, "spacing of the floor grid (0: none) [m]");
+    v("person_opacity", person_opacity, "opacity of the person, 0..1");
+    v("surface_thickness_m", surface_thickness_m, "thickness of table and counter tops [m]");
   }
   // Throws OptionError for a scale outside (0, 4], a fourcc that is not 4 characters, a
   // negative grid or thickness, an opacity outside [0, 1].

@@ -7,6 +7,7 @@
 namespace mvtrack {
 
 struct TrackerOptions {
+  static constexpr const char* kSection = "tracking";  // rig config section
   // Input filtering.
   double min_confidence = 0.5;
   // A detection centre further than this fraction of the image size outside the image is

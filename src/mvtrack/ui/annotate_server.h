@@ -8,6 +8,10 @@
 //   POST /api/save                 AnnotateSession::Save
 //   POST /api/solve                AnnotateSession::Solve (writes nothing)
 
+#include <filesystem>
+#include <functional>
+#include <string>
+
 #include "mvtrack/ui/annotate_session.h"
 #include "mvtrack/ui/web_server.h"
 
@@ -18,13 +22,14 @@ inline constexpr const char* kAnnotatePagePath = "/annotate/";
 // Rig config section `annotate:`: the `--from` registration and the server. The solve and the
 // background images use the `calibration:` section, as `mvtrack calibrate` does.
 struct AnnotateOptions {
+  static constexpr const char* kSection = "annotate";  // rig config section
   ImageTransferOptions transfer;
   WebServerOptions server;
 
   template <typename V>
   void VisitFields(V& v) {
-    v("transfer", transfer);
-    v("server", server);
+    v("transfer", transfer, "`annotate --from`: carrying clicks over from another trial");
+    v("server", server, "the local web server");
   }
   void Check() const {
     transfer.Check();
@@ -34,5 +39,21 @@ struct AnnotateOptions {
 
 // Registers the pages and routes; `session` must outlive `server`.
 void AddAnnotateRoutes(WebServer& server, AnnotateSession& session);
+
+// What `mvtrack annotate` reports around the serving.
+struct AnnotateServeCallbacks {
+  // Per camera that --from tried: its name and the transfer's one-line detail.
+  std::function<void(const std::string& camera, const std::string& detail)> on_transfer;
+  std::function<void(const std::string& url)> on_listening;  // once bound
+};
+struct AnnotateServeReport {
+  int cameras_with_clicks = 0;
+  std::string annotations_path;  // where every change was saved as it was made
+};
+// `mvtrack annotate DIR [--from OTHER]`: a session on the trial folder (calibration options
+// from the config's `calibration:` section), served with `options` until SIGINT/SIGTERM.
+AnnotateServeReport ServeAnnotate(const RigConfig& config, const std::filesystem::path& trial_dir,
+                                  const std::filesystem::path& from_dir, const AnnotateOptions& options,
+                                  const AnnotateServeCallbacks& callbacks);
 
 }  // namespace mvtrack

@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "mvtrack/calibration/background.h"
+#include "mvtrack/image/image.h"
 #include "mvtrack/io/annotations.h"
 
 namespace mvtrack {
@@ -28,13 +28,13 @@ struct ImageTransferOptions {
 
   template <typename V>
   void VisitFields(V& v) {
-    v("max_features", max_features);
-    v("ratio_test", ratio_test);
-    v("ransac_threshold_px", ransac_threshold_px);
-    v("min_inliers", min_inliers);
-    v("min_inlier_ratio", min_inlier_ratio);
-    v("unchanged_px", unchanged_px);
-    v("max_carry_px", max_carry_px);
+    v("max_features", max_features, "ORB keypoints per image");
+    v("ratio_test", ratio_test, "Lowe's ratio for a feature match to count");
+    v("ransac_threshold_px", ransac_threshold_px, "RANSAC inlier distance of the homography [px]");
+    v("min_inliers", min_inliers, "fewer homography inliers: registration failed");
+    v("min_inlier_ratio", min_inlier_ratio, "least share of inliers among the ratio-tested matches");
+    v("unchanged_px", unchanged_px, "largest point shift that counts as 'did not move' [px]");
+    v("max_carry_px", max_carry_px, "larger point shifts are not carried over [px]");
   }
   void Check() const;  // OptionError for non-positive values or ratios outside (0, 1]
 };

@@ -13,7 +13,7 @@
 #include <string>
 #include <unordered_map>
 
-#include "mvtrack/calibration/background.h"
+#include "mvtrack/image/image.h"
 
 namespace mvtrack {
 
@@ -23,9 +23,9 @@ struct FrameSourceOptions {
   int max_forward_skip = 48;      // read on (without decoding to JPEG) instead of seeking
   template <typename V>
   void VisitFields(V& v) {
-    v("cache_frames", cache_frames);
-    v("jpeg_quality", jpeg_quality);
-    v("max_forward_skip", max_forward_skip);
+    v("cache_frames", cache_frames, "JPEG frames kept per camera");
+    v("jpeg_quality", jpeg_quality, "JPEG quality 1..100");
+    v("max_forward_skip", max_forward_skip, "frames read on instead of seeking [frames]");
   }
   // Throws OptionError for a cache below 1, a quality outside 1..100, a negative skip.
   void Check() const;

@@ -32,6 +32,7 @@ namespace mvtrack {
 
 // Rig config section `viewer:`.
 struct ViewerOptions {
+  static constexpr const char* kSection = "viewer";  // rig config section
   // Uncertainty ellipses are drawn at this many standard deviations.
   double ellipse_sigma = 2.0;
   // Points of a projected track are kept while within this fraction of the image size
@@ -46,12 +47,13 @@ struct ViewerOptions {
 
   template <typename V>
   void VisitFields(V& v) {
-    v("ellipse_sigma", ellipse_sigma);
-    v("image_margin", image_margin);
-    v("map_path_step_frames", map_path_step_frames);
-    v("max_range_frames", max_range_frames);
-    v("frames", frames);
-    v("server", server);
+    v("ellipse_sigma", ellipse_sigma, "uncertainty ellipses at this many standard deviations");
+    v("image_margin", image_margin, "projected track points kept this fraction of the image size outside it");
+    v("map_path_step_frames", map_path_step_frames,
+      "top-down summary paths keep every this many frames [frames]");
+    v("max_range_frames", max_range_frames, "most frames one /api/frames request may ask for [frames]");
+    v("frames", frames, "decoded video frames");
+    v("server", server, "the local web server");
   }
   // Throws OptionError for a non-positive sigma, step or range, a negative margin.
   void Check() const;

@@ -59,10 +59,10 @@ struct WebServerOptions {
 
   template <typename V>
   void VisitFields(V& v) {
-    v("host", host);
-    v("port", port);
-    v("max_body_bytes", max_body_bytes);
-    v("num_threads", num_threads);
+    v("host", host, "listen address (loopback: not reachable from the network)");
+    v("port", port, "TCP port (0: a free port)");
+    v("max_body_bytes", max_body_bytes, "request bodies above this are refused with 413 [bytes]");
+    v("num_threads", num_threads, "server worker threads");
   }
   // Throws OptionError for an empty host, a port outside 0..65535, non-positive sizes.
   void Check() const;

@@ -37,6 +37,16 @@ concept HasVisitFields = requires(T& t) {
   t.VisitFields(std::declval<int (&)(const char*, int&)>());
 };
 
+// The shortest decimal that reads back as `value` (finite), always with a '.' in the mantissa
+// ("750.0", "0.15", "1.0e-12") so YAML 1.1 readers (PyYAML) read a number. For files people
+// read: yaml-cpp's own double output prints 17 digits ("0.14999999999999999").
+inline std::string YamlDouble(double value) {
+  std::string s = fmt::format("{}", value);
+  const size_t exponent = s.find('e');
+  if (s.find('.') == std::string::npos) s.insert(exponent == std::string::npos ? s.size() : exponent, ".0");
+  return s;
+}
+
 // 1-based line of a node, 0 when unknown.
 inline int YamlLine(const YAML::Node& node) {
   const int line = node.Mark().line;
@@ -135,11 +145,19 @@ void ReadValue(const YAML::Node& node, const std::string& file, const std::strin
 class FieldWriter {
  public:
   explicit FieldWriter(YAML::Emitter& out) : out_(out) {}
+  // The description follows the value (`key: value  # doc`); a nested struct's goes after its
+  // key, before its own fields.
   template <typename T>
   void operator()(const char* name, T& field, const char* doc = nullptr) {
+    const bool has_doc = doc != nullptr && *doc != '\0';
     out_ << YAML::Key << name << YAML::Value;
-    Write(field);
-    if (doc != nullptr && *doc != '\0') out_ << YAML::Comment(doc);
+    if constexpr (HasVisitFields<T>) {
+      if (has_doc) out_ << YAML::Comment(doc);
+      Write(field);
+    } else {
+      Write(field);
+      if (has_doc) out_ << YAML::Comment(doc);
+    }
   }
 
  private:
@@ -152,11 +170,16 @@ class FieldWriter {
     } else if constexpr (std::is_same_v<T, std::vector<double>> || std::is_same_v<T, std::vector<int>> ||
                          std::is_same_v<T, std::vector<std::string>>) {
       out_ << YAML::Flow << YAML::BeginSeq;
-      for (const auto& v : field) out_ << v;
+      for (const auto& v : field) WriteScalar(v);
       out_ << YAML::EndSeq;
     } else {
-      out_ << field;
+      WriteScalar(field);
     }
+  }
+  template <typename T>
+  void WriteScalar(const T& value) {
+    if constexpr (std::is_same_v<T, double>) out_ << YamlDouble(value);
+    else out_ << value;
   }
   YAML::Emitter& out_;
 };

@@ -91,5 +91,34 @@ TEST(WriteOptions, DocumentedFieldsBecomeCommentsAndStillRoundTrip) {
   EXPECT_DOUBLE_EQ(back.inner.sigma_px, 0.75);
 }
 
+// Numbers people read: the shortest decimal that reads back exactly, always with a '.'.
+TEST(YamlDouble, ShortestExactAndRecognisableAsANumber) {
+  EXPECT_EQ(YamlDouble(0.15), "0.15");
+  EXPECT_EQ(YamlDouble(750.0), "750.0");
+  EXPECT_EQ(YamlDouble(-1.6), "-1.6");
+  EXPECT_EQ(YamlDouble(1e-12), "1.0e-12");
+  for (double v : {0.1, 1.0 / 3.0, 1e-12, 2.5e20, -0.0903886121, 6.02214076e23}) {
+    EXPECT_EQ(YAML::Load(YamlDouble(v)).as<double>(), v) << YamlDouble(v);
+  }
+}
+
+struct Documented {
+  Inner inner;
+  double gain = 0.1;
+  template <typename V>
+  void VisitFields(V& v) {
+    v("inner", inner, "the inner part");
+    v("gain", gain, "a gain [1]");
+  }
+};
+
+TEST(WriteOptions, NestedDescriptionFollowsItsKey) {
+  YAML::Emitter out;
+  WriteOptions(out, Documented());
+  EXPECT_EQ(std::string(out.c_str()),
+            "inner:  # the inner part\n  sigma_px: 2.0  # pixel noise of a detection's centre [px]\n"
+            "gain: 0.1  # a gain [1]");
+}
+
 }  // namespace
 }  // namespace mvtrack
