@@ -69,6 +69,10 @@ set(MVTRACK_SOURCE_DIR "${CMAKE_SOURCE_DIR}")
 
 add_subdirectory(src/mvtrack)
 if(MVTRACK_BUILD_TESTS)
+  # Every module links what its files include, and docs/architecture.md's table is current.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME layers.check COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/check_layers.py)
+  add_test(NAME layers.check_catches_bad_links COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/check_layers_test.py)
   add_subdirectory(tests/e2e)  # web apps in headless Chromium (node + playwright-core)
 endif()
 if(MVTRACK_BUILD_BENCHMARKS)

@@ -1,6 +1,7 @@
 # Order follows the layer table in docs/architecture.md: a module only links modules above it.
 add_subdirectory(util)
 add_subdirectory(camera)
+add_subdirectory(image)
 add_subdirectory(io)
 add_subdirectory(calibration)
 add_subdirectory(detection)

@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "mvtrack/calibration/background.h"
 #include "mvtrack/calibration/calibrate.h"
+#include "mvtrack/image/image.h"
 #include "mvtrack/io/annotations.h"
 #include "mvtrack/io/scene_config.h"
 

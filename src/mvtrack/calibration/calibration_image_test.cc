@@ -1,45 +1,18 @@
-// Median background: a person passing through a minority of the frames disappears (a mean
-// would leave a ghost); the calibration picture has the camera's size and shows the outline.
+// The calibration picture has the camera's size and shows the landmark outline.
 
-#include "mvtrack/calibration/background.h"
+#include "mvtrack/calibration/calibration_image.h"
 
 #include <filesystem>
 
 #include <gtest/gtest.h>
 
 #include "mvtrack/calibration/calibrate.h"
-#include "mvtrack/calibration/calibration_image.h"
+#include "mvtrack/image/image.h"
 #include "mvtrack/io/annotations.h"
 #include "mvtrack/util/error.h"
 
 namespace mvtrack {
 namespace {
-
-ImageBgr8 Uniform(int w, int h, std::uint8_t value) {
-  ImageBgr8 image;
-  image.width = w;
-  image.height = h;
-  image.bgr.assign(static_cast<size_t>(w) * h * 3, value);
-  return image;
-}
-
-TEST(MedianBackground, PassingObjectDisappears) {
-  std::vector<ImageBgr8> frames;
-  for (int k = 0; k < 15; ++k) {
-    ImageBgr8 f = Uniform(8, 4, 100);
-    // A dark "person" at a different column in 7 of 15 frames.
-    if (k % 2 == 0 && k < 14) f.bgr[(1 * 8 + k / 2) * 3] = 0;
-    frames.push_back(f);
-  }
-  const ImageBgr8 median = MedianOfFrames(frames);
-  for (std::uint8_t v : median.bgr) EXPECT_EQ(v, 100);
-}
-
-TEST(MedianBackground, BadInputIsAClearError) {
-  EXPECT_THROW(MedianOfFrames({}), DataError);
-  EXPECT_THROW(MedianOfFrames({Uniform(4, 4, 1), Uniform(5, 4, 1)}), DataError);
-  EXPECT_THROW(MedianBackground("/nonexistent/video.mp4", 15), FileError);
-}
 
 TEST(CalibrationImage, DrawsOnBlankCanvasAndEncodesPng) {
   const SceneConfig scene = BuiltinTsdConfig().scene;

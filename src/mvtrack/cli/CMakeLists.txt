@@ -8,12 +8,14 @@ mvtrack_add_library(NAME mvtrack_cli
     convert_command.cc
     detect_command.cc
     evaluate_command.cc
+    global_options.cc
     pipeline_commands.cc
     plot_command.cc
     simulate_command.cc
     track_command.cc
     view_command.cc
-  PUBLIC_LINK CLI11::CLI11 mvtrack_ui mvtrack_pipeline mvtrack_calibration mvtrack_detection mvtrack_evaluation mvtrack_io mvtrack_plotting mvtrack_simulation mvtrack_tracking mvtrack_util)
+  PUBLIC_LINK mvtrack_io CLI11::CLI11
+  PRIVATE_LINK mvtrack_ui mvtrack_pipeline mvtrack_calibration mvtrack_util)
 
 add_executable(mvtrack main.cc)
 target_compile_options(mvtrack PRIVATE ${MVTRACK_WARNINGS})
@@ -30,6 +32,9 @@ if(MVTRACK_BUILD_TESTS)
   add_test(NAME cli.config_roundtrip COMMAND ${CMAKE_COMMAND}
     -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/roundtrip.yaml
     -P ${CMAKE_CURRENT_SOURCE_DIR}/config_roundtrip_test.cmake)
+  add_test(NAME cli.global_flags COMMAND ${CMAKE_COMMAND}
+    -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR} -DCONFIG=${PROJECT_SOURCE_DIR}/configs/tsd.yaml
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/global_flags_test.cmake)
   add_test(NAME cli.unknown_subcommand COMMAND mvtrack frobnicate)
   set_tests_properties(cli.unknown_subcommand PROPERTIES WILL_FAIL TRUE)
   add_test(NAME cli.missing_config COMMAND mvtrack config check --config /nonexistent.yaml)

@@ -1,4 +1,4 @@
-#include "mvtrack/calibration/background.h"
+#include "mvtrack/image/image.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,8 +1,9 @@
 #pragma once
-// A camera's empty-scene background: the per-pixel temporal median of frames spread evenly
-// over its video (conventions.md §10: a median, not the paper's mean, so a person who passes through
-// disappears instead of leaving a ghost). Used by the calibration pictures and the web UI.
-// OpenCV stays private: images cross this interface as plain 8-bit BGR buffers.
+// Images as the modules exchange them: 8-bit BGR buffers (calibration pictures, the web UI's
+// frames and backgrounds, the simulator's rendered videos), PNG encoding, and a camera's
+// empty-scene background: the per-pixel temporal median of frames spread evenly over its
+// video (conventions.md §10: a median, not the paper's mean, so a person who passes through
+// disappears instead of leaving a ghost). OpenCV stays private to the .cc.
 
 #include <cstdint>
 #include <filesystem>

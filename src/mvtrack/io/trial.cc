@@ -25,6 +25,7 @@ fs::path TrialFiles::ObjectTrackingPath(const std::string& suffix) const {
 }
 fs::path TrialFiles::AnnotationsPath() const { return ObjectTrackingPath("imageannotations.yaml"); }
 fs::path TrialFiles::CameraPosesPath() const { return ObjectTrackingPath("cameraposes.yaml"); }
+fs::path TrialFiles::TrueCameraPosesPath() const { return ObjectTrackingPath("cameraposes.groundtruth.yaml"); }
 fs::path TrialFiles::DetectionsPath(const std::string& camera) const {
   return ObjectTrackingPath(camera + ".yolodetections.yaml");
 }

@@ -22,6 +22,9 @@ struct TrialFiles {
   // Paths an output of this trial gets (whether or not the file exists yet).
   std::filesystem::path AnnotationsPath() const;
   std::filesystem::path CameraPosesPath() const;
+  // …cameraposes.groundtruth.yaml: the true poses of a simulated trial (kept apart so a
+  // calibration writing CameraPosesPath() does not overwrite them).
+  std::filesystem::path TrueCameraPosesPath() const;
   std::filesystem::path DetectionsPath(const std::string& camera) const;
   std::filesystem::path VideoPath(const std::string& camera) const;
   std::filesystem::path TrajectoriesPath() const;       // …3dtrajetories.yaml

@@ -5,9 +5,9 @@
 #include <exception>
 #include <thread>
 
-#include "mvtrack/calibration/background.h"
 #include "mvtrack/calibration/calibration_image.h"
 #include "mvtrack/calibration/report.h"
+#include "mvtrack/image/image.h"
 #include "mvtrack/io/annotations.h"
 #include "mvtrack/io/detections.h"
 #include "mvtrack/io/ground_truth.h"
@@ -109,8 +109,10 @@ CalibrationResult CalibrateTrialFolder(const RigConfig& config, const TrialFiles
   WriteCalibrationReportYaml(TrialOutputPath(trial, "calibration.report.yaml"), result);
   if (write_images) WriteCalibrationPictures(trial, config.scene, result, annotations, options);
   if (!result.accepted)
-    throw DataError(fmt::format("calibration of {} rejected: {}; no camera poses written (report: {})", trial.prefix,
-                                result.rejection, TrialOutputPath(trial, "calibration.report.txt").string()));
+    throw CalibrationRejectedError(
+        fmt::format("calibration of {} rejected: {}; no camera poses written (report: {})", trial.prefix,
+                    result.rejection, TrialOutputPath(trial, "calibration.report.txt").string()),
+        text);
   WriteCameraPoses(trial.CameraPosesPath(), result.ToCameraPoses());
   MVTRACK_LOG_INFO("calibrate: {} of {} cameras, RMS {:.2f} px; wrote {}", result.NumSolved(), result.cameras.size(),
                    result.rms_px, trial.CameraPosesPath().string());

@@ -10,7 +10,7 @@ mvtrack_add_library(NAME mvtrack_plotting
     plot_elements.cc
     plot_layout.cc
     trajectory_plot.cc
-  PUBLIC_LINK mvtrack_io mvtrack_camera
+  PUBLIC_LINK mvtrack_io mvtrack_camera mvtrack_util
   PRIVATE_LINK PkgConfig::CAIRO)
 
 mvtrack_add_test(NAME plotting_test

@@ -8,8 +8,8 @@ mvtrack_add_library(NAME mvtrack_simulation
     simulator.cc
     trial_writer.cc
     video_renderer.cc
-  PUBLIC_LINK mvtrack_io mvtrack_camera
-  PRIVATE_LINK ${OpenCV_LIBS})
+  PUBLIC_LINK mvtrack_io mvtrack_image mvtrack_camera
+  PRIVATE_LINK mvtrack_util ${OpenCV_LIBS})
 
 mvtrack_add_test(NAME simulation_test
   SRCS simulation_test.cc

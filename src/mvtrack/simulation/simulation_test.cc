@@ -355,7 +355,7 @@ TEST(SimulationWriteTest, WritesADiscoverableTsdTrialThatReadsBack) {
     ASSERT_EQ(back.frames.size(), dets.frames.size());
     EXPECT_EQ(back.NumDetections(), dets.NumDetections());
   }
-  const CameraPoses poses = ReadCameraPoses(TrueCameraPosesPath(layout));
+  const CameraPoses poses = ReadCameraPoses(layout.TrueCameraPosesPath());
   ASSERT_EQ(poses.cameras.size(), 6u);
   EXPECT_NEAR(poses.cameras[0].pose.x, trial.true_poses.cameras[0].pose.x, 1e-12);
   const std::vector<GroundTruthRow> gt = ReadGroundTruth(*found.ground_truth);

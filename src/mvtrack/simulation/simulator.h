@@ -11,7 +11,7 @@
 //
 // The same config and options give byte-identical files. The written folder is a TSD trial
 // (conventions.md §7): `*.<camera>.yolodetections.yaml`, `*.imageannotations.yaml` (landmarks
-// projected with click noise), the true poses as `*.cameraposes.groundtruth.yaml` (so a
+// projected with click noise), the true poses as `*.cameraposes.groundtruth.yaml` (TrialFiles::TrueCameraPosesPath) (so a
 // calibration writing `*.cameraposes.yaml` does not overwrite the truth), and
 // `groundtruth.csv`.
 
@@ -32,9 +32,6 @@
 #include "mvtrack/simulation/simulation_options.h"
 
 namespace mvtrack {
-
-// Suffix of the true camera poses file, after `sSSStTT.mocap.objecttracking.`.
-inline constexpr const char* kTrueCameraPosesSuffix = "cameraposes.groundtruth.yaml";
 
 struct SimulatedTrial {
   SimulationOptions options;  // as used (preset applied)
@@ -62,9 +59,6 @@ ImageAnnotations SimulateAnnotations(const SimulatedScene& scene, const Simulati
 
 // Writes the trial folder (created when missing) with the io writers, each file atomically.
 void WriteSimulatedTrial(const SimulatedTrial& trial, const TrialFiles& layout);
-
-// Path of the true poses file of a trial layout.
-std::filesystem::path TrueCameraPosesPath(const TrialFiles& layout);
 
 // A few lines for people: objects, carries, frames, per camera detections, misses, FPs.
 std::string FormatSimulationSummary(const SimulatedTrial& trial);

@@ -11,10 +11,6 @@
 
 namespace mvtrack {
 
-std::filesystem::path TrueCameraPosesPath(const TrialFiles& layout) {
-  return layout.ObjectTrackingPath(kTrueCameraPosesSuffix);
-}
-
 void WriteSimulatedTrial(const SimulatedTrial& trial, const TrialFiles& layout) {
   MVTRACK_CHECK(!layout.prefix.empty());
   std::error_code ec;
@@ -22,7 +18,7 @@ void WriteSimulatedTrial(const SimulatedTrial& trial, const TrialFiles& layout) 
   if (ec) throw FileError(fmt::format("{}: cannot create folder: {}", layout.dir.string(), ec.message()));
   for (const auto& [camera, dets] : trial.detections) WriteTsdDetections(layout.DetectionsPath(camera), dets);
   WriteImageAnnotations(layout.AnnotationsPath(), trial.annotations);
-  WriteCameraPoses(TrueCameraPosesPath(layout), trial.true_poses);
+  WriteCameraPoses(layout.TrueCameraPosesPath(), trial.true_poses);
   WriteGroundTruth(layout.GroundTruthPath(), trial.ground_truth);
 }
 

@@ -144,7 +144,7 @@ void DrawFloorGrid(cv::Mat& img, const Camera& camera, const SimulatedScene& sce
   }
 }
 
-cv::Mat ToMat(const RenderedFrame& f) {
+cv::Mat ToMat(const ImageBgr8& f) {
   return cv::Mat(f.height, f.width, CV_8UC3, const_cast<std::uint8_t*>(f.bgr.data()));
 }
 
@@ -185,7 +185,7 @@ SimulatedVideoRenderer::SimulatedVideoRenderer(const SimulatedTrial& trial, cons
   options_.Check();
   for (const SimulatedObject& o : trial.scene.objects) object_bgr_.push_back(class_colour(o.class_name));
   for (const Camera& camera : trial.cameras) {
-    RenderedFrame f;
+    ImageBgr8 f;
     RenderedVideoSize(camera, options_, &f.width, &f.height);
     f.bgr.resize(static_cast<size_t>(f.width) * f.height * 3);
     cv::Mat img = ToMat(f);
@@ -208,11 +208,11 @@ SimulatedVideoRenderer::SimulatedVideoRenderer(const SimulatedTrial& trial, cons
   }
 }
 
-RenderedFrame SimulatedVideoRenderer::Render(int camera_index, int frame) const {
+ImageBgr8 SimulatedVideoRenderer::Render(int camera_index, int frame) const {
   MVTRACK_CHECK(camera_index >= 0 && camera_index < num_cameras());
   MVTRACK_CHECK(frame >= 0 && frame < trial_.motion.num_frames);
   const Camera& camera = trial_.cameras[static_cast<size_t>(camera_index)];
-  RenderedFrame out = backgrounds_[static_cast<size_t>(camera_index)];
+  ImageBgr8 out = backgrounds_[static_cast<size_t>(camera_index)];
   cv::Mat img = ToMat(out);
   const double scale = static_cast<double>(out.width) / camera.intrinsics().width_px;
 

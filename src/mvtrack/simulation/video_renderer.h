@@ -14,18 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "mvtrack/image/image.h"
 #include "mvtrack/io/trial.h"
 #include "mvtrack/simulation/simulator.h"
 #include "mvtrack/simulation/video_render_options.h"
 
 namespace mvtrack {
-
-// 8-bit BGR frame, row-major.
-struct RenderedFrame {
-  int width = 0;
-  int height = 0;
-  std::vector<std::uint8_t> bgr;
-};
 
 // Size of the rendered video of a camera: the image size times options.scale, rounded to even
 // numbers (codecs want even sizes).
@@ -51,12 +45,12 @@ class SimulatedVideoRenderer {
 
   int num_cameras() const { return static_cast<int>(backgrounds_.size()); }
   // Frame `frame` (0 ≤ frame < num_frames) of camera `camera_index` (into trial.cameras).
-  RenderedFrame Render(int camera_index, int frame) const;
+  ImageBgr8 Render(int camera_index, int frame) const;
 
  private:
   const SimulatedTrial& trial_;
   VideoRenderOptions options_;
-  std::vector<RenderedFrame> backgrounds_;         // per camera
+  std::vector<ImageBgr8> backgrounds_;         // per camera
   std::vector<std::array<std::uint8_t, 3>> object_bgr_;  // per object
 };
 

@@ -22,7 +22,7 @@ SimulatedTrial ShortTrial(double duration_s) {
   return SimulateTrial(BuiltinTsdConfig(), o);
 }
 
-int ColourDistance(const RenderedFrame& f, int x, int y, const std::array<std::uint8_t, 3>& bgr) {
+int ColourDistance(const ImageBgr8& f, int x, int y, const std::array<std::uint8_t, 3>& bgr) {
   const size_t i = (static_cast<size_t>(y) * f.width + x) * 3;
   return std::abs(f.bgr[i] - bgr[0]) + std::abs(f.bgr[i + 1] - bgr[1]) + std::abs(f.bgr[i + 2] - bgr[2]);
 }
@@ -73,14 +73,14 @@ TEST(VideoRendererTest, ObjectIsDrawnInItsColourAtItsProjectionUnlessThePersonCo
   const Eigen::Vector2d centre = *camera.ProjectWorld(open_view.motion.object_positions[0]);
   const int x = static_cast<int>(centre.x() * 0.5), y = static_cast<int>(centre.y() * 0.5);
   {
-    const RenderedFrame f = SimulatedVideoRenderer(open_view, SyntheticClassColours(config.scene), options).Render(0, 0);
+    const ImageBgr8 f = SimulatedVideoRenderer(open_view, SyntheticClassColours(config.scene), options).Render(0, 0);
     EXPECT_LE(ColourDistance(f, x, y, plate_bgr), 3);
     // The plate is 0.26 m wide ≈ 70 px at 2.8 m in the full image: 35 px left of its centre
     // (in the half-size video) is no longer plate.
     EXPECT_GT(ColourDistance(f, x - 35, y, plate_bgr), 60);
   }
   const SimulatedTrial hidden = OnePlateTrial(true);
-  const RenderedFrame f = SimulatedVideoRenderer(hidden, SyntheticClassColours(config.scene), options).Render(0, 0);
+  const ImageBgr8 f = SimulatedVideoRenderer(hidden, SyntheticClassColours(config.scene), options).Render(0, 0);
   EXPECT_GT(ColourDistance(f, x, y, plate_bgr), 60);
 }
 
@@ -120,7 +120,7 @@ TEST(VideoRendererTest, WrittenVideoReadsBackWithItsFramesInOrder) {
     for (int f = 0; f < 60; ++f) {
       ASSERT_TRUE(capture.read(frame)) << f;
       if (f % 20 != 0) continue;
-      const RenderedFrame expected = renderer.Render(static_cast<int>(cam), f);
+      const ImageBgr8 expected = renderer.Render(static_cast<int>(cam), f);
       const cv::Mat e(expected.height, expected.width, CV_8UC3, const_cast<std::uint8_t*>(expected.bgr.data()));
       EXPECT_LT(cv::norm(frame, e, cv::NORM_L1) / (frame.total() * 3.0), 4.0) << "camera " << cam << " frame " << f;
     }

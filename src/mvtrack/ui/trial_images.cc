@@ -60,7 +60,7 @@ ImageBgr8 FromMat(const cv::Mat& mat) {
 }  // namespace
 
 CanvasPoses FindCanvasPoses(const TrialFiles& trial) {
-  const auto truth = trial.ObjectTrackingPath("cameraposes.groundtruth.yaml");
+  const auto truth = trial.TrueCameraPosesPath();
   if (std::filesystem::exists(truth))
     if (auto poses = TryReadPoses(truth)) return {std::move(poses), truth.filename().string()};
   if (trial.camera_poses)

@@ -1,6 +1,6 @@
 #pragma once
 // The picture a web app shows for one camera of a trial: the temporal median background of
-// its video (calibration/background.h) when `video.<camera>.data.mp4` exists, else a neutral
+// its video (image/image.h) when `video.<camera>.data.mp4` exists, else a neutral
 // canvas of the camera's image size. On the canvas the landmark groups are drawn faintly
 // from the best pose the folder offers (simulated true poses, then solved poses, then the
 // config's initial guess), so a simulated trial without videos can still be annotated.
@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "mvtrack/calibration/background.h"
+#include "mvtrack/image/image.h"
 #include "mvtrack/io/camera_poses.h"
 #include "mvtrack/io/scene_config.h"
 #include "mvtrack/io/trial.h"

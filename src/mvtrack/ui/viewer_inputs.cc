@@ -4,8 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "mvtrack/io/camera_poses.h"
 #include "mvtrack/io/rig_cameras.h"
-#include "mvtrack/simulation/simulator.h"
 #include "mvtrack/ui/viewer_data.h"
 #include "mvtrack/util/error.h"
 #include "mvtrack/util/logging.h"
@@ -18,7 +18,7 @@ CameraPoses ReadViewerPoses(const SceneConfig& scene, const TrialFiles& trial, s
     *source = trial.camera_poses->filename().string();
     return ReadCameraPoses(*trial.camera_poses);
   }
-  const std::filesystem::path truth = TrueCameraPosesPath(trial);
+  const std::filesystem::path truth = trial.TrueCameraPosesPath();
   if (std::filesystem::exists(truth)) {
     MVTRACK_LOG_WARN("view: no solved camera poses; showing the simulated true poses ({})", truth.filename().string());
     *source = truth.filename().string();

@@ -142,7 +142,7 @@ SimulatedTrial SlidingPlateTrial(int num_frames) {
   return t;
 }
 
-double MeanAbsDifference(const ImageBgr8& a, const RenderedFrame& b) {
+double MeanAbsDifference(const ImageBgr8& a, const ImageBgr8& b) {
   EXPECT_EQ(a.bgr.size(), b.bgr.size());
   double sum = 0.0;
   for (size_t i = 0; i < a.bgr.size() && i < b.bgr.size(); ++i) sum += std::abs(a.bgr[i] - b.bgr[i]);
