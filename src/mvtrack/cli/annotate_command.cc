@@ -8,11 +8,7 @@
 #include <string>
 
 #include "mvtrack/cli/command.h"
-#include "mvtrack/io/scene_config.h"
-#include "mvtrack/io/trial.h"
 #include "mvtrack/ui/annotate_server.h"
-#include "mvtrack/ui/annotate_session.h"
-#include "mvtrack/ui/web_server.h"
 
 namespace mvtrack {
 namespace {
@@ -20,42 +16,25 @@ namespace {
 struct AnnotateCommandOptions {
   std::string trial_dir;
   std::string from_dir;
-  std::string config_path;
   std::optional<int> port;
   std::optional<std::string> host;
 };
 
 void RunAnnotateCommand(const AnnotateCommandOptions& cli) {
-  RigConfig config = LoadRigConfigOrDefault(
-      cli.config_path.empty() ? std::nullopt : std::optional<std::filesystem::path>(cli.config_path));
-  AnnotateOptions annotate;
-  config.ReadSection("annotate", &annotate);
-  if (cli.port) annotate.server.port = *cli.port;
-  if (cli.host) annotate.server.host = *cli.host;
-  annotate.Check();
-  AnnotateSessionOptions options;
-  config.ReadSection("calibration", &options.calibration);
-  options.transfer = annotate.transfer;
-  TrialFiles trial = DiscoverTrial(cli.trial_dir);
-  std::optional<TrialFiles> from;
-  if (!cli.from_dir.empty()) from = DiscoverTrial(cli.from_dir);
-  AnnotateSession session(std::move(config), std::move(trial), options, from);
-  if (from) {
-    const Json state = session.StateJson();
-    for (const Json& camera : state["cameras"])
-      if (!camera["transfer"].is_null())
-        std::cerr << "from " << cli.from_dir << ": " << camera["name"].get<std::string>() << ": "
-                  << camera["transfer"]["detail"].get<std::string>() << "\n";
-  }
-  WebServer server(annotate.server);
-  AddAnnotateRoutes(server, session);
-  server.Bind();
-  std::cout << server.Url(kAnnotatePagePath) << std::endl;  // one line, flushed: tests wait for it
-  server.Run();
+  const RigConfig config = LoadConfigOption();
+  AnnotateOptions options = config.Read<AnnotateOptions>();
+  if (cli.port) options.server.port = *cli.port;
+  if (cli.host) options.server.host = *cli.host;
+  AnnotateServeCallbacks callbacks;
+  callbacks.on_transfer = [&cli](const std::string& camera, const std::string& detail) {
+    std::cerr << "from " << cli.from_dir << ": " << camera << ": " << detail << "\n";
+  };
+  // One line, flushed: tests wait for it.
+  callbacks.on_listening = [](const std::string& url) { std::cout << url << std::endl; };
+  const AnnotateServeReport report = ServeAnnotate(config, cli.trial_dir, cli.from_dir, options, callbacks);
   // Every change was written when it was made; there is nothing left to save here.
-  std::cerr << "annotate: stopped; " << session.CurrentAnnotations().cameras.size()
-            << " cameras with clicks (changes were saved to "
-            << session.StateJson()["annotations_path"].get<std::string>() << " as they were made)\n";
+  std::cerr << "annotate: stopped; " << report.cameras_with_clicks << " cameras with clicks (changes were saved to "
+            << report.annotations_path << " as they were made)\n";
 }
 
 }  // namespace
@@ -66,7 +45,7 @@ void SetupAnnotateCommand(CLI::App& app) {
   cmd->add_option("trial-dir", options->trial_dir, "Trial folder")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--from", options->from_dir, "Start from this other trial's annotations (cameras that did not move)")
       ->check(CLI::ExistingDirectory);
-  cmd->add_option("--config,-c", options->config_path, "Rig config YAML (default: built-in TSD)");
+  AddConfigOption(cmd);
   cmd->add_option("--port", options->port, "Port (default: the config's annotate.server.port, 0: a free one)")->check(CLI::Range(0, 65535));
   cmd->add_option("--host", options->host, "Address to listen on (default: loopback only)");
   cmd->callback([options] { RunAnnotateCommand(*options); });

@@ -9,83 +9,44 @@
 
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <string>
 
-#include "mvtrack/calibration/calibrate.h"
-#include "mvtrack/calibration/intrinsics_refinement.h"
-#include "mvtrack/calibration/intrinsics_report.h"
-#include "mvtrack/calibration/report.h"
 #include "mvtrack/cli/command.h"
+#include "mvtrack/pipeline/trial_commands.h"
 #include "mvtrack/pipeline/trial_stages.h"
-#include "mvtrack/io/annotations.h"
-#include "mvtrack/io/scene_config.h"
-#include "mvtrack/io/trial.h"
 #include "mvtrack/util/error.h"
-#include "mvtrack/util/file_util.h"
-#include "mvtrack/util/logging.h"
 
 namespace mvtrack {
 namespace {
 
 struct CalibrateCommandOptions {
   std::vector<std::string> trial_dirs;
-  std::string config_path;
   bool from_guess = false;
   bool no_images = false;
   bool refine_intrinsics = false;
   std::string output_config = "rig.refined.yaml";
 };
 
-// `rig.refined.yaml` → `rig.refined.report.txt`.
-std::filesystem::path ReportPath(const std::filesystem::path& config_path, const std::string& extension) {
-  std::filesystem::path p = config_path;
-  return p.replace_extension("").string() + ".report" + extension;
-}
-
-void RunRefineIntrinsicsCommand(const CalibrateCommandOptions& cli) {
-  const RigConfig config = LoadRigConfigOrDefault(
-      cli.config_path.empty() ? std::nullopt : std::optional<std::filesystem::path>(cli.config_path));
-  CalibrationOptions options;
-  config.ReadSection("calibration", &options);
-  if (cli.from_guess) options.use_config_guess = true;
-  std::vector<TrialAnnotations> trials;
-  for (const std::string& dir : cli.trial_dirs) {
-    const TrialFiles trial = DiscoverTrial(dir);
-    if (!trial.annotations)
-      throw FileError(fmt::format("{}: no image annotations ({})", dir, trial.AnnotationsPath().string()));
-    trials.push_back({trial.prefix, ReadImageAnnotations(*trial.annotations)});
-  }
-  const IntrinsicsRefinementResult result = RefineIntrinsics(config.scene, trials, options);
-  RigConfig refined = config;
-  refined.scene = result.Apply(config.scene);
-  const std::string text = FormatIntrinsicsRefinementReport(result);
-  WriteFileAtomically(ReportPath(cli.output_config, ".txt"), [&](std::ostream& out) { out << text; });
-  WriteIntrinsicsRefinementReportYaml(ReportPath(cli.output_config, ".yaml"), result);
-  WriteRigConfig(std::filesystem::path(cli.output_config), refined);
-  std::cout << text << "wrote " << cli.output_config << " and " << ReportPath(cli.output_config, ".txt").string()
-            << "\n";
-}
-
 void RunCalibrateCommand(const CalibrateCommandOptions& cli) {
-  if (cli.refine_intrinsics) return RunRefineIntrinsicsCommand(cli);
+  const RigConfig config = LoadConfigOption();
+  CalibrationOptions options = config.Read<CalibrationOptions>();
+  if (cli.from_guess) options.use_config_guess = true;
+  if (cli.refine_intrinsics) {
+    const RefineIntrinsicsReport report = RefineIntrinsicsOverTrials(
+        config, std::vector<std::filesystem::path>(cli.trial_dirs.begin(), cli.trial_dirs.end()), options,
+        cli.output_config);
+    std::cout << report.text << "wrote " << report.config_path.string() << " and " << report.report_txt_path.string()
+              << "\n";
+    return;
+  }
   if (cli.trial_dirs.size() != 1)
     throw OptionError(fmt::format("calibrate takes one trial folder (got {}); several only with --refine-intrinsics",
                                  cli.trial_dirs.size()));
-  const RigConfig config = LoadRigConfigOrDefault(
-      cli.config_path.empty() ? std::nullopt : std::optional<std::filesystem::path>(cli.config_path));
-  CalibrationOptions options;
-  config.ReadSection("calibration", &options);
-  if (cli.from_guess) options.use_config_guess = true;
-  const TrialFiles trial = DiscoverTrial(cli.trial_dirs.front());
   try {
-    const CalibrationResult result = CalibrateTrialFolder(config, trial, options, !cli.no_images);
-    std::cout << FormatCalibrationReport(result, trial.prefix);
-    std::cout << "wrote " << trial.CameraPosesPath().string() << "\n";
-  } catch (const DataError&) {
-    // Rejected: the report was written; show it before the one-line error.
-    const auto report = TrialOutputPath(trial, "calibration.report.txt");
-    if (std::filesystem::exists(report)) std::cout << ReadFileToString(report);
+    const CalibrateTrialReport report = CalibrateTrial(config, cli.trial_dirs.front(), options, !cli.no_images);
+    std::cout << report.text << "wrote " << report.trial.CameraPosesPath().string() << "\n";
+  } catch (const CalibrationRejectedError& e) {
+    std::cout << e.report_text();  // the rejected report before the one-line error
     throw;
   }
 }
@@ -98,7 +59,7 @@ void SetupCalibrateCommand(CLI::App& app) {
   cmd->add_option("trial-dir", options->trial_dirs, "Trial folder with *.imageannotations.yaml (several with "
                                                    "--refine-intrinsics)")
       ->required();
-  cmd->add_option("--config,-c", options->config_path, "Rig config YAML (default: built-in TSD)");
+  AddConfigOption(cmd);
   cmd->add_flag("--from-guess", options->from_guess, "Start from the config's initial_pose instead of PnP");
   cmd->add_flag("--no-images", options->no_images, "Do not draw the per-camera pictures");
   cmd->add_flag("--refine-intrinsics", options->refine_intrinsics,

@@ -6,7 +6,20 @@
 
 #include <CLI/CLI.hpp>
 
+#include "mvtrack/io/scene_config.h"
+
 namespace mvtrack {
+
+// The global flags -v/--verbose, -q/--quiet and -c/--config FILE, accepted before and after
+// the subcommand (`mvtrack track DIR --quiet`): main() adds them to the app and makes every
+// subcommand fall through to it; a subcommand that uses the rig config also lists --config in
+// its own help with AddConfigOption. Both write the one path that LoadConfigOption() reads.
+void AddGlobalOptions(CLI::App& app);
+void AddConfigOption(CLI::App* command);
+// The rig config named by --config, else the built-in TSD configuration.
+RigConfig LoadConfigOption();
+// The --config path as given ("" when none).
+const std::string& ConfigOptionPath();
 
 // Registered in main.cc, one line each.
 void SetupConfigCommand(CLI::App& app);

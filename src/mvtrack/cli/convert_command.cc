@@ -27,7 +27,6 @@ struct ConvertCommandOptions {
   std::string output;
   std::string from;
   std::string to;
-  std::string config_path;
   // calibration
   std::string units = "m";
   std::string out_units;
@@ -46,13 +45,8 @@ std::string Lower(std::string s) {
   return s;
 }
 
-RigConfig LoadRig(const ConvertCommandOptions& o) {
-  return LoadRigConfigOrDefault(o.config_path.empty() ? std::nullopt
-                                                      : std::optional<std::filesystem::path>(o.config_path));
-}
-
 void RunConvertCalibration(const ConvertCommandOptions& o) {
-  const RigConfig rig = LoadRig(o);
+  const RigConfig rig = LoadConfigOption();
   const CalibrationFormat from = o.from.empty() ? GuessCalibrationFormat(o.input) : ParseCalibrationFormat(o.from);
   const bool to_config = Lower(o.to) == "config";
   CalibrationReadOptions read;
@@ -171,7 +165,7 @@ void RunConvertDetections(const ConvertCommandOptions& o) {
 }
 
 void RunConvertTrajectories(const ConvertCommandOptions& o) {
-  const RigConfig rig = LoadRig(o);
+  const RigConfig rig = LoadConfigOption();
   const std::vector<Tracklet> tracklets = ReadTrajectories(o.input);
   const std::string to = Lower(o.to.empty() ? std::filesystem::path(o.output).extension().string() : o.to);
   const std::filesystem::path out(o.output);
@@ -190,7 +184,7 @@ void RunConvertTrajectories(const ConvertCommandOptions& o) {
 void AddInOut(CLI::App* app, ConvertCommandOptions* o) {
   app->add_option("input", o->input, "Input file (a folder for ultralytics labels)")->required();
   app->add_option("output", o->output, "Output file")->required();
-  app->add_option("--config,-c", o->config_path, "Rig config YAML (default: built-in TSD)");
+  AddConfigOption(app);
 }
 
 }  // namespace

@@ -10,78 +10,28 @@
 #include <optional>
 
 #include "mvtrack/cli/command.h"
-#include "mvtrack/evaluation/evaluate.h"
-#include "mvtrack/io/ground_truth.h"
-#include "mvtrack/io/scene_config.h"
-#include "mvtrack/io/trajectories.h"
-#include "mvtrack/io/trial.h"
-#include "mvtrack/util/error.h"
-#include "mvtrack/util/file_util.h"
-#include "mvtrack/util/logging.h"
+#include "mvtrack/pipeline/trial_commands.h"
 
 namespace mvtrack {
 namespace {
-
-namespace fs = std::filesystem;
 
 struct EvaluateCommandOptions {
   std::string trial_dir;
   std::string truth_path;
   std::string tracks_path;
-  std::string config_path;
   std::optional<double> threshold_m;
   bool per_class = false;
   std::string json_path;
 };
 
-struct EvaluationInputs {
-  fs::path truth;
-  fs::path tracks;
-};
-
-// Explicit paths win; the rest comes from the trial folder.
-EvaluationInputs FindInputs(const EvaluateCommandOptions& options) {
-  EvaluationInputs inputs{options.truth_path, options.tracks_path};
-  if (!options.trial_dir.empty()) {
-    const TrialFiles trial = DiscoverTrial(options.trial_dir);
-    if (inputs.truth.empty()) {
-      if (!trial.ground_truth)
-        throw FileError(fmt::format("{}: no ground truth ({}) in the trial folder", options.trial_dir,
-                                    trial.GroundTruthPath().filename().string()));
-      inputs.truth = *trial.ground_truth;
-    }
-    if (inputs.tracks.empty()) {
-      if (trial.trajectories) inputs.tracks = *trial.trajectories;
-      else if (fs::exists(trial.TrajectoriesCsvPath())) inputs.tracks = trial.TrajectoriesCsvPath();
-      else
-        throw FileError(fmt::format("{}: no trajectories ({} or .csv) in the trial folder; run `mvtrack track` first",
-                                    options.trial_dir, trial.TrajectoriesPath().filename().string()));
-    }
-  }
-  if (inputs.truth.empty() || inputs.tracks.empty())
-    throw OptionError("evaluate: give a trial folder, or both --truth and --tracks");
-  return inputs;
-}
-
 void RunEvaluateCommand(const EvaluateCommandOptions& options) {
-  const EvaluationInputs inputs = FindInputs(options);
-  const RigConfig config = LoadRigConfigOrDefault(
-      options.config_path.empty() ? std::nullopt : std::optional<fs::path>(options.config_path));
-  EvaluationOptions evaluation;
-  config.ReadSection("evaluation", &evaluation);
+  const RigConfig config = LoadConfigOption();
+  EvaluationOptions evaluation = config.Read<EvaluationOptions>();
   if (options.threshold_m) evaluation.match_threshold_m = *options.threshold_m;
   if (options.per_class) evaluation.per_class = true;
-
-  const std::vector<GroundTruthRow> truth = ReadGroundTruth(inputs.truth);
-  const std::vector<Tracklet> tracks = ReadTrajectories(inputs.tracks);
-  MVTRACK_LOG_INFO("evaluating {} tracklets of {} against {}", tracks.size(), inputs.tracks.string(),
-                   inputs.truth.string());
-  const EvaluationReport report = EvaluateTrajectories(truth, tracks, config.scene, evaluation);
+  const EvaluationReport report = EvaluateTrial(
+      config, {options.trial_dir, options.truth_path, options.tracks_path, options.json_path}, evaluation);
   std::cout << report.ToText();
-  if (!options.json_path.empty()) {
-    WriteFileAtomically(options.json_path, [&](std::ostream& out) { out << report.ToJson(); });
-    MVTRACK_LOG_INFO("wrote {}", options.json_path);
-  }
 }
 
 }  // namespace
@@ -94,7 +44,7 @@ void SetupEvaluateCommand(CLI::App& app) {
   cmd->add_option("--truth", options->truth_path, "Ground truth CSV (default: the trial's groundtruth.csv)");
   cmd->add_option("--tracks", options->tracks_path,
                   "Trajectories, *.3dtrajetories.yaml or .csv (default: the trial's)");
-  cmd->add_option("--config,-c", options->config_path, "Rig config YAML for class merges and fps (default: built-in TSD)");
+  AddConfigOption(cmd);
   cmd->add_option("--threshold", options->threshold_m, "Match threshold in metres (default 0.15, or the config's)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--per-class", options->per_class, "Also report every class on its own");

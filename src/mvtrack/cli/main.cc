@@ -7,7 +7,6 @@
 
 #include "mvtrack/cli/command.h"
 #include "mvtrack/util/error.h"
-#include "mvtrack/util/logging.h"
 
 #ifndef MVTRACK_VERSION
 #define MVTRACK_VERSION "0.0.0"
@@ -17,15 +16,9 @@ int main(int argc, char** argv) {
   CLI::App app{"mvtrack: 3D trajectories of objects from several stationary, synchronised cameras"};
   app.set_version_flag("--version", std::string("mvtrack ") + MVTRACK_VERSION);
   app.require_subcommand(1);
-  bool verbose = false;
-  bool quiet = false;
-  app.add_flag("-v,--verbose", verbose, "Log debug details");
-  app.add_flag("-q,--quiet", quiet, "Log only warnings and errors");
-  app.parse_complete_callback([&] {
-    mvtrack::SetLogLevel(verbose ? mvtrack::LogLevel::kDebug
-                                 : (quiet ? mvtrack::LogLevel::kWarning : mvtrack::LogLevel::kInfo));
-  });
-  mvtrack::SetLogLevel(mvtrack::LogLevel::kInfo);
+  // -v, -q, -c before or after the subcommand (command.h); before the subcommands, which
+  // inherit the fall-through.
+  mvtrack::AddGlobalOptions(app);
 
   // Subcommands, one line each (see command.h).
   mvtrack::SetupConfigCommand(app);

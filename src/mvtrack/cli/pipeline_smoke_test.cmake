@@ -2,13 +2,7 @@
 #   demo; run (twice: the second run finds every stage up to date; --from track reruns);
 #   batch over three trials, one of them broken, which fails alone;
 #   calibrate on a copy of the real s028t01 annotations.
-function(run_checked)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
-  endif()
-  set(LAST_OUT "${out}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run_checked.cmake)
 
 set(W ${OUT_DIR}/pipeline_smoke)
 file(REMOVE_RECURSE ${W})

@@ -6,14 +6,13 @@
 #include <optional>
 
 #include "mvtrack/cli/command.h"
-#include "mvtrack/pipeline/trial_stages.h"
+#include "mvtrack/pipeline/trial_commands.h"
 
 namespace mvtrack {
 namespace {
 
 struct PlotCommandOptions {
   std::string trial_dir;
-  std::string config_path;
   bool svg = false;
   bool no_truth = false;
   std::optional<int> width_px;
@@ -22,16 +21,14 @@ struct PlotCommandOptions {
 };
 
 void RunPlotCommand(const PlotCommandOptions& o) {
-  const RigConfig config = LoadRigConfigOrDefault(
-      o.config_path.empty() ? std::nullopt : std::optional<std::filesystem::path>(o.config_path));
-  PlotOptions plot;
-  config.ReadSection("plotting", &plot);
+  const RigConfig config = LoadConfigOption();
+  PlotOptions plot = config.Read<PlotOptions>();
   if (o.width_px) plot.width_px = *o.width_px;
   if (o.height_px) plot.height_px = *o.height_px;
   if (o.scale) plot.scale = *o.scale;
   if (o.no_truth) plot.show_truth = false;
   plot.Check();
-  for (const auto& path : PlotTrialFolder(config, DiscoverTrial(o.trial_dir), plot, o.svg))
+  for (const auto& path : PlotTrial(config, o.trial_dir, plot, o.svg))
     std::cout << "wrote " << path.string() << "\n";
 }
 
@@ -41,7 +38,7 @@ void SetupPlotCommand(CLI::App& app) {
   auto options = std::make_shared<PlotCommandOptions>();
   CLI::App* cmd = app.add_subcommand("plot", "Top-down plots of a tracked trial (trajectories, final positions)");
   cmd->add_option("trial_dir", options->trial_dir, "Trial folder")->required()->check(CLI::ExistingDirectory);
-  cmd->add_option("--config,-c", options->config_path, "Rig config YAML (default: built-in TSD)");
+  AddConfigOption(cmd);
   cmd->add_flag("--svg", options->svg, "Also write SVG versions");
   cmd->add_flag("--no-truth", options->no_truth, "Do not draw the ground truth even when the trial has one");
   cmd->add_option("--width", options->width_px, "PNG width in pixels (default: the config's plotting.width_px)");

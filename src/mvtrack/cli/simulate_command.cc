@@ -3,25 +3,17 @@
 // TSD trial folder with its ground truth (see simulation/simulator.h) and prints a summary;
 // with --render-videos also a synthetic video per camera (simulation/video_renderer.h).
 
-#include <algorithm>
-#include <cmath>
 #include <iostream>
 #include <optional>
 
 #include "mvtrack/cli/command.h"
-#include "mvtrack/io/scene_config.h"
-#include "mvtrack/io/trial.h"
-#include "mvtrack/plotting/palette.h"
-#include "mvtrack/simulation/simulator.h"
-#include "mvtrack/simulation/video_renderer.h"
-#include "mvtrack/util/logging.h"
+#include "mvtrack/pipeline/trial_commands.h"
 
 namespace mvtrack {
 namespace {
 
 struct SimulateCommandOptions {
   std::string out_dir;
-  std::string config_path;
   std::string preset;
   std::optional<double> duration_s;
   std::optional<int> num_objects;
@@ -31,38 +23,19 @@ struct SimulateCommandOptions {
   bool render_videos = false;
 };
 
-// Share of white mixed into the plots' class colours for the video's objects, so the
-// viewer's overlays (drawn in the pure colours) stand out on them.
-constexpr double kVideoColourWhite = 0.35;
-
-ClassColourBgr LightPaletteColours(const SceneConfig& scene) {
-  return [scene](const std::string& class_name) {
-    const Rgb c = StyleColour(std::max(0, scene.TrackedClassIndex(class_name)));
-    auto byte = [](double v) {
-      return static_cast<std::uint8_t>(std::lround(255.0 * ((1.0 - kVideoColourWhite) * v + kVideoColourWhite)));
-    };
-    return std::array<std::uint8_t, 3>{byte(c.b), byte(c.g), byte(c.r)};
-  };
-}
-
 void RunSimulateCommand(const SimulateCommandOptions& cli) {
-  const RigConfig config = LoadRigConfigOrDefault(
-      cli.config_path.empty() ? std::nullopt : std::optional<std::filesystem::path>(cli.config_path));
+  const RigConfig config = LoadConfigOption();
   SimulationOptions options = ReadSimulationOptions(config, cli.preset);
   if (cli.duration_s) options.duration_s = *cli.duration_s;
   if (cli.num_objects) options.num_objects = *cli.num_objects;
   if (cli.seed) options.seed = *cli.seed;
-  options.Check();
-  const SimulatedTrial trial = SimulateTrial(config, options);
-  TrialFiles layout;
-  layout.dir = cli.out_dir;
-  layout.prefix = TrialPrefix(cli.session, cli.trial);
-  WriteSimulatedTrial(trial, layout);
-  std::cout << FormatSimulationSummary(trial) << "wrote " << layout.dir.string() << " (prefix " << layout.prefix
-            << "; true poses: " << TrueCameraPosesPath(layout).filename().string() << ", truth: "
-            << layout.GroundTruthPath().filename().string() << ")\n";
-  if (cli.render_videos) {
-    const VideoRenderReport r = RenderSimulatedVideos(trial, LightPaletteColours(config.scene), layout, options.video);
+  const SimulateTrialReport report =
+      SimulateTrialFolder(config, cli.out_dir, options, {cli.session, cli.trial, cli.render_videos});
+  std::cout << report.summary << "wrote " << report.layout.dir.string() << " (prefix " << report.layout.prefix
+            << "; true poses: " << report.true_poses_path.filename().string() << ", truth: "
+            << report.layout.GroundTruthPath().filename().string() << ")\n";
+  if (report.videos) {
+    const VideoRenderReport& r = *report.videos;
     std::cout << fmt::format("rendered {} videos of {} frames ({}x{}, {}) in {:.1f} s\n", r.videos.size(),
                              r.num_frames, r.width, r.height, options.video.fourcc, r.seconds);
   }
@@ -74,7 +47,7 @@ void SetupSimulateCommand(CLI::App& app) {
   auto options = std::make_shared<SimulateCommandOptions>();
   CLI::App* cmd = app.add_subcommand("simulate", "Write a simulated TSD trial with ground truth");
   cmd->add_option("out-dir", options->out_dir, "Trial folder to write (created when missing)")->required();
-  cmd->add_option("--config,-c", options->config_path, "Rig config YAML (default: built-in TSD)");
+  AddConfigOption(cmd);
   cmd->add_option("--preset", options->preset, "Detection model: easy, paper or hard (default: the config's)")
       ->check(CLI::IsMember(DetectionModelPresetNames()));
   cmd->add_option("--duration", options->duration_s, "Trial length in seconds (default 180)");

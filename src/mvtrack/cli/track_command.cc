@@ -3,51 +3,37 @@
 // (`*.3dtrajetories.yaml`, conventions.md §7), the CSV and the two top-down plots.
 
 #include <iostream>
-#include <optional>
 
 #include "mvtrack/cli/command.h"
-#include "mvtrack/pipeline/trial_stages.h"
-#include "mvtrack/io/scene_config.h"
-#include "mvtrack/io/trial.h"
-#include "mvtrack/tracking/tracker.h"
+#include "mvtrack/pipeline/trial_commands.h"
 
 namespace mvtrack {
 namespace {
 
 struct TrackCommandOptions {
   std::string trial_dir;
-  std::string config_path;
   bool paper_mode = false;
 };
 
 void RunTrackCommand(const TrackCommandOptions& options) {
-  const RigConfig config = LoadRigConfigOrDefault(
-      options.config_path.empty() ? std::nullopt : std::optional<std::filesystem::path>(options.config_path));
-  TrackerOptions tracker_options;
-  config.ReadSection("tracking", &tracker_options);
+  const RigConfig config = LoadConfigOption();
+  TrackerOptions tracker_options = config.Read<TrackerOptions>();
   if (options.paper_mode) tracker_options.paper_mode = true;
-  // Rediscovered after tracking so the plot stage sees the new trajectories.
-  const TrackerResult result = TrackTrialFolder(config, DiscoverTrial(options.trial_dir), tracker_options);
-  const TrialFiles trial = DiscoverTrial(options.trial_dir);
+  const TrackTrialReport report = TrackTrial(config, options.trial_dir, tracker_options);
 
-  const TrackerReport& r = result.report;
+  const TrackerReport& r = report.result.report;
   std::cout << fmt::format("{} frames, {} cameras{}: {} detections, {} used, rejected {} low-confidence, {} invalid, "
                            "{} unknown class\n",
                            r.num_frames, r.num_cameras, tracker_options.paper_mode ? " (paper mode)" : "",
                            r.detections.total, r.detections_used, r.detections.low_confidence, r.detections.invalid,
                            r.detections.unknown_class);
   std::cout << fmt::format("{} tracklets ({} started, {} duplicates deleted, {} too short) in {:.2f} s ({:.0f} frames/s)\n",
-                           result.tracklets.size(), r.tracks_started, r.tracks_deleted_as_duplicates,
+                           report.result.tracklets.size(), r.tracks_started, r.tracks_deleted_as_duplicates,
                            r.tracks_too_short, r.seconds_total, r.num_frames / std::max(1e-9, r.seconds_total));
   for (const auto& [name, count] : r.tracklets_per_class) std::cout << fmt::format("  {}: {}\n", name, count);
-  std::cout << "wrote " << trial.TrajectoriesPath().string() << "\n      " << trial.TrajectoriesCsvPath().string() << "\n";
-
-  PlotOptions plot_options;
-  config.ReadSection("plotting", &plot_options);
-  // The tracklets just written are drawn from memory: reading the YAML back costs more than
-  // both plots.
-  for (const auto& path : PlotTrialFolder(config, trial, result.tracklets, plot_options, /*svg=*/false))
-    std::cout << "      " << path.string() << "\n";
+  std::cout << "wrote " << report.trial.TrajectoriesPath().string() << "\n      "
+            << report.trial.TrajectoriesCsvPath().string() << "\n";
+  for (const auto& path : report.plots) std::cout << "      " << path.string() << "\n";
 }
 
 }  // namespace
@@ -56,7 +42,7 @@ void SetupTrackCommand(CLI::App& app) {
   auto options = std::make_shared<TrackCommandOptions>();
   CLI::App* cmd = app.add_subcommand("track", "3D trajectories from a trial's camera poses and detections");
   cmd->add_option("trial-dir", options->trial_dir, "Trial folder (sSSStTT.* files)")->required();
-  cmd->add_option("--config,-c", options->config_path, "Rig config YAML (default: built-in TSD)");
+  AddConfigOption(cmd);
   cmd->add_flag("--paper-mode", options->paper_mode,
                 "The paper's configuration: random walk, greedy nearest ray, no smoothing, no distortion");
   cmd->callback([options] { RunTrackCommand(*options); });

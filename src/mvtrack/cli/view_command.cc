@@ -5,38 +5,24 @@
 #include <optional>
 
 #include "mvtrack/cli/command.h"
-#include "mvtrack/io/scene_config.h"
-#include "mvtrack/io/trial.h"
 #include "mvtrack/ui/viewer_server.h"
-#include "mvtrack/ui/web_server.h"
-#include "mvtrack/util/logging.h"
 
 namespace mvtrack {
 namespace {
 
 struct ViewCommandOptions {
   std::string trial_dir;
-  std::string config_path;
   std::optional<int> port;
   std::optional<std::string> host;
 };
 
 void RunViewCommand(const ViewCommandOptions& cli) {
-  const RigConfig config = LoadRigConfigOrDefault(
-      cli.config_path.empty() ? std::nullopt : std::optional<std::filesystem::path>(cli.config_path));
-  ViewerOptions options;
-  config.ReadSection("viewer", &options);
+  const RigConfig config = LoadConfigOption();
+  ViewerOptions options = config.Read<ViewerOptions>();
   if (cli.port) options.server.port = *cli.port;
   if (cli.host) options.server.host = *cli.host;
-  options.Check();
-  ViewerApp app(config, DiscoverTrial(cli.trial_dir), options);
-  WebServer server(options.server);
-  app.AddRoutes(server);
-  server.Bind();
   // The URL alone on its line: scripts (and tests/e2e) wait for it.
-  std::cout << server.Url("/view/") << std::endl;
-  MVTRACK_LOG_INFO("view: serving {} (Ctrl-C to stop)", server.Url("/view/"));
-  server.Run();
+  ServeViewer(config, cli.trial_dir, options, [](const std::string& url) { std::cout << url << std::endl; });
 }
 
 }  // namespace
@@ -45,7 +31,7 @@ void SetupViewCommand(CLI::App& app) {
   auto options = std::make_shared<ViewCommandOptions>();
   CLI::App* cmd = app.add_subcommand("view", "Look at a trial: videos, detections, 3D tracks and truth in the browser");
   cmd->add_option("trial-dir", options->trial_dir, "Trial folder (sSSStTT.* files)")->required();
-  cmd->add_option("--config,-c", options->config_path, "Rig config YAML (default: built-in TSD)");
+  AddConfigOption(cmd);
   cmd->add_option("--port,-p", options->port, "Port (default: the config's viewer.server.port, 0: a free one)")
       ->check(CLI::Range(0, 65535));
   cmd->add_option("--host", options->host, "Address to bind (default 127.0.0.1: this machine only)");

@@ -72,6 +72,14 @@ std::optional<DatasetTrial> TrialInFolder(const fs::path& dir) {
 
 }  // namespace
 
+std::vector<DatasetTrial> SelectDatasetTrials(const std::filesystem::path& root, const std::string& sessions,
+                                              const std::string& trials) {
+  std::vector<DatasetTrial> found = FindDatasetTrials(root, IndexRanges(sessions), IndexRanges(trials));
+  if (found.empty())
+    throw DataError(fmt::format("{}: no trials found (expected <session>/<trial>/sSSStTT.* files)", root.string()));
+  return found;
+}
+
 std::vector<DatasetTrial> FindDatasetTrials(const fs::path& root, const IndexRanges& sessions,
                                             const IndexRanges& trials) {
   if (!fs::is_directory(root)) throw FileError(fmt::format("{}: not a folder", root.string()));

@@ -35,6 +35,11 @@ struct DatasetTrial {
 std::vector<DatasetTrial> FindDatasetTrials(const std::filesystem::path& root, const IndexRanges& sessions,
                                             const IndexRanges& trials);
 
+// FindDatasetTrials with the selections as IndexRanges specs ("1-5,8"; empty: all). Throws
+// DataError when nothing is selected.
+std::vector<DatasetTrial> SelectDatasetTrials(const std::filesystem::path& root, const std::string& sessions,
+                                              const std::string& trials);
+
 struct BatchOptions {
   int jobs = 2;
   bool force = false;

@@ -8,7 +8,9 @@
 #include "mvtrack/pipeline/stage_stamp.h"
 #include "mvtrack/pipeline/trial_stages.h"
 #include "mvtrack/plotting/dataset_plot.h"
+#include "mvtrack/util/error.h"
 #include "mvtrack/util/file_util.h"
+#include "mvtrack/util/logging.h"
 
 namespace mvtrack {
 
@@ -179,6 +181,24 @@ void PlotBatchSummary(const std::vector<BatchSummaryRow>& rows, const std::files
     bars.push_back(b);
   }
   PlotDatasetSummary(bars, "mvtrack batch", out_png_or_svg);
+}
+
+DatasetBatchReport RunDatasetBatch(const std::filesystem::path& root, const DatasetBatchOptions& options,
+                                   const std::filesystem::path& mvtrack_exe) {
+  const auto trials = SelectDatasetTrials(root, options.sessions, options.trials);
+  DatasetBatchReport report;
+  if (options.summary_only) {
+    report.rows = SummarizeTrialFolders(trials);
+  } else {
+    MVTRACK_LOG_INFO("batch: {} trials, {} jobs", trials.size(), options.batch.jobs);
+    report.rows = SummarizeBatch(RunBatch(trials, options.batch, mvtrack_exe));
+  }
+  report.summary_csv = options.summary_path.empty() ? root / "mvtrack_batch_summary.csv" : options.summary_path;
+  report.summary_plot = std::filesystem::path(report.summary_csv).replace_extension(".png");
+  WriteBatchSummaryCsv(report.summary_csv, report.rows);
+  PlotBatchSummary(report.rows, report.summary_plot);
+  for (const auto& r : report.rows) report.failed += r.status == "ok" ? 0 : 1;
+  return report;
 }
 
 }  // namespace mvtrack

@@ -46,4 +46,23 @@ std::string FormatBatchSummary(const std::vector<BatchSummaryRow>& rows);
 // Per-trial bars of calibration RMS, tracklets and time, failed trials marked (PNG or SVG).
 void PlotBatchSummary(const std::vector<BatchSummaryRow>& rows, const std::filesystem::path& out_png_or_svg);
 
+// `mvtrack batch ROOT`: the selected trials run (or, with `summary_only`, only summarised as
+// they are), the summary written as CSV and as a plot beside it.
+struct DatasetBatchOptions {
+  std::string sessions;                // IndexRanges spec, e.g. "1-5,8" (empty: all)
+  std::string trials;
+  std::filesystem::path summary_path;  // empty: <root>/mvtrack_batch_summary.csv
+  bool summary_only = false;
+  BatchOptions batch;
+};
+struct DatasetBatchReport {
+  std::vector<BatchSummaryRow> rows;
+  std::filesystem::path summary_csv;
+  std::filesystem::path summary_plot;  // the CSV's path with .png
+  int failed = 0;  // rows whose status is not "ok"
+};
+// Throws DataError when the selection finds no trial, OptionError for bad ranges or options.
+DatasetBatchReport RunDatasetBatch(const std::filesystem::path& root, const DatasetBatchOptions& options,
+                                   const std::filesystem::path& mvtrack_exe);
+
 }  // namespace mvtrack

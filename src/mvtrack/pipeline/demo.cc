@@ -78,8 +78,7 @@ DemoReport RunDemo(const RigConfig& config, const DemoOptions& options) {
                    report.num_cameras, report.num_detections, layout.dir.string());
 
   timer.Restart();
-  CalibrationOptions calibration;
-  config.ReadSection("calibration", &calibration);
+  CalibrationOptions calibration = config.Read<CalibrationOptions>();
   const CalibrationResult calib = CalibrateTrialFolder(config, DiscoverTrial(layout.dir), calibration, true);
   report.calibrated_cameras = calib.NumSolved();
   report.calibration_rms_px = calib.rms_px;
@@ -87,8 +86,7 @@ DemoReport RunDemo(const RigConfig& config, const DemoOptions& options) {
   report.timings.push_back({"calibrate", timer.ElapsedSeconds()});
 
   timer.Restart();
-  TrackerOptions tracking;
-  config.ReadSection("tracking", &tracking);
+  TrackerOptions tracking = config.Read<TrackerOptions>();
   const TrialFiles trial = DiscoverTrial(layout.dir);
   const TrackingInputs inputs = ReadTrackingInputs(config, trial);
   const TrackerResult tracked = TrackTrialFolder(config, trial, inputs, tracking);
@@ -96,14 +94,12 @@ DemoReport RunDemo(const RigConfig& config, const DemoOptions& options) {
   report.timings.push_back({"track", timer.ElapsedSeconds()});
 
   timer.Restart();
-  PlotOptions plot;
-  config.ReadSection("plotting", &plot);
+  PlotOptions plot = config.Read<PlotOptions>();
   report.plots = PlotTrialFolder(config, DiscoverTrial(layout.dir), tracked.tracklets, plot, /*svg=*/false);
   report.timings.push_back({"plot", timer.ElapsedSeconds()});
 
   timer.Restart();
-  EvaluationOptions evaluation;
-  config.ReadSection("evaluation", &evaluation);
+  EvaluationOptions evaluation = config.Read<EvaluationOptions>();
   report.evaluation = EvaluateTrialFolder(config, DiscoverTrial(layout.dir), evaluation);
   report.timings.push_back({"evaluate", timer.ElapsedSeconds()});
 

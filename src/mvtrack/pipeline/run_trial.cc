@@ -68,10 +68,9 @@ struct StageSpec {
   std::function<void(const TrialFiles&)> run;
 };
 
-template <typename Options>
-std::string OptionsText(const RigConfig& config, const std::string& section) {
-  Options options;
-  config.ReadSection(section, &options);
+template <SectionOptions Options>
+std::string OptionsText(const RigConfig& config) {
+  const Options options = config.Read<Options>();
   YAML::Emitter e;
   e.SetDoublePrecision(17);
   WriteOptions(e, options);
@@ -112,17 +111,15 @@ std::vector<StageSpec> BuildStages(const RigConfig& config, const RunTrialOption
          for (const auto& [camera, path] : t.videos) out.push_back(t.DetectionsPath(camera));
          return out;
        },
-       scene + OptionsText<DetectionOptions>(config, "detection") + options.names_path,
+       scene + OptionsText<DetectionOptions>(config) + options.names_path,
        [&config, &options](const TrialFiles& t) { DetectTrialFolder(config, t, options.model_path, options.names_path); }});
   stages.push_back(
       {"calibrate", [](const TrialFiles& t) -> std::string { return t.annotations ? "" : "no image annotations"; },
        [](const TrialFiles& t) { return std::vector<fs::path>{t.AnnotationsPath()}; },
        [](const TrialFiles& t) { return std::vector<fs::path>{t.CameraPosesPath()}; },
-       scene + OptionsText<CalibrationOptions>(config, "calibration"),
+       scene + OptionsText<CalibrationOptions>(config),
        [&config, &options](const TrialFiles& t) {
-         CalibrationOptions o;
-         config.ReadSection("calibration", &o);
-         CalibrateTrialFolder(config, t, o, options.calibration_images);
+         CalibrateTrialFolder(config, t, config.Read<CalibrationOptions>(), options.calibration_images);
        }});
   stages.push_back(
       {"track",
@@ -136,12 +133,8 @@ std::vector<StageSpec> BuildStages(const RigConfig& config, const RunTrialOption
          return in;
        },
        [](const TrialFiles& t) { return std::vector<fs::path>{t.TrajectoriesPath(), t.TrajectoriesCsvPath()}; },
-       scene + OptionsText<TrackerOptions>(config, "tracking"),
-       [&config](const TrialFiles& t) {
-         TrackerOptions o;
-         config.ReadSection("tracking", &o);
-         TrackTrialFolder(config, t, o);
-       }});
+       scene + OptionsText<TrackerOptions>(config),
+       [&config](const TrialFiles& t) { TrackTrialFolder(config, t, config.Read<TrackerOptions>()); }});
   stages.push_back(
       {"plot", [](const TrialFiles& t) -> std::string { return t.trajectories ? "" : "no trajectories"; },
        [](const TrialFiles& t) {
@@ -150,12 +143,8 @@ std::vector<StageSpec> BuildStages(const RigConfig& config, const RunTrialOption
          return in;
        },
        [](const TrialFiles& t) { return std::vector<fs::path>{t.TrajectoriesPlotPath(), t.FinalPositionsPlotPath()}; },
-       scene + OptionsText<PlotOptions>(config, "plotting"),
-       [&config](const TrialFiles& t) {
-         PlotOptions o;
-         config.ReadSection("plotting", &o);
-         PlotTrialFolder(config, t, o, /*svg=*/false);
-       }});
+       scene + OptionsText<PlotOptions>(config),
+       [&config](const TrialFiles& t) { PlotTrialFolder(config, t, config.Read<PlotOptions>(), /*svg=*/false); }});
   stages.push_back(
       {"evaluate",
        [](const TrialFiles& t) -> std::string {
@@ -164,12 +153,8 @@ std::vector<StageSpec> BuildStages(const RigConfig& config, const RunTrialOption
        },
        [](const TrialFiles& t) { return std::vector<fs::path>{t.GroundTruthPath(), t.TrajectoriesPath()}; },
        [](const TrialFiles& t) { return std::vector<fs::path>{TrialOutputPath(t, "evaluation.json")}; },
-       scene + OptionsText<EvaluationOptions>(config, "evaluation"),
-       [&config](const TrialFiles& t) {
-         EvaluationOptions o;
-         config.ReadSection("evaluation", &o);
-         EvaluateTrialFolder(config, t, o);
-       }});
+       scene + OptionsText<EvaluationOptions>(config),
+       [&config](const TrialFiles& t) { EvaluateTrialFolder(config, t, config.Read<EvaluationOptions>()); }});
   return stages;
 }
 

@@ -1,40 +1,95 @@
 #include "mvtrack/pipeline/trial_detection.h"
 
+#include <algorithm>
+
+#include <opencv2/core.hpp>
+
 #include "mvtrack/detection/detector.h"
 #include "mvtrack/detection/detector_backend.h"
-#include "mvtrack/detection/video_detection.h"
+#include "mvtrack/io/mot.h"
 #include "mvtrack/pipeline/stage_stamp.h"
 #include "mvtrack/util/error.h"
+#include "mvtrack/util/file_util.h"
 #include "mvtrack/util/logging.h"
 #include "mvtrack/util/timer.h"
 
 namespace mvtrack {
 
-int DetectTrialFolder(const RigConfig& config, const TrialFiles& trial, const std::filesystem::path& model_path,
-                      const std::filesystem::path& names_path) {
-  RemoveStageSummary(trial.dir, "detect");
-  const Timer timer;
-  DetectionOptions options;
-  config.ReadSection("detection", &options);
-  const ModelDescription model = DescribeOnnxModel(model_path, names_path);
+namespace fs = std::filesystem;
+
+void DetectTrialOptions::Check() const {
+  MVTRACK_CHECK_OPTION(threads >= 0, "--threads: expected >= 0, got {}", threads);
+  MVTRACK_CHECK_OPTION(frame_stride >= 1, "--stride: expected >= 1, got {}", frame_stride);
+}
+
+namespace {
+
+DetectTrialReport DetectCameras(const RigConfig& config, const TrialFiles& trial, const DetectTrialOptions& o) {
+  o.Check();
+  DetectionOptions options = config.Read<DetectionOptions>();
+  if (o.imgsz > 0) options.imgsz = o.imgsz;
+  options.Check();
+  if (o.threads > 0) cv::setNumThreads(o.threads);
+  const ModelDescription model = DescribeOnnxModel(o.model_path, o.names_path);
+  if (!model.static_input_size.empty() && o.imgsz > 0 && model.static_input_size != cv::Size(o.imgsz, o.imgsz))
+    MVTRACK_LOG_WARN("{} has a static {}x{} input; --imgsz {} is ignored", o.model_path.string(),
+                     model.static_input_size.width, model.static_input_size.height, o.imgsz);
   VideoDetectionOptions video_options;
+  video_options.frame_stride = o.frame_stride;
+  video_options.first_frame = o.first_frame;
+  video_options.end_frame = o.end_frame;
   video_options.checkpoint_interval_s = options.checkpoint_interval_s;
   video_options.output_class_names = MergedClassNames(model.class_names, config.scene);
-  int total = 0;
+  if (o.should_stop) video_options.should_stop = [&o](int) { return o.should_stop(); };
+
+  DetectTrialReport report;
   std::string broken;
   for (const auto& [camera, video] : trial.videos) {
-    const std::filesystem::path out = trial.DetectionsPath(camera);
-    if (std::filesystem::exists(out)) {  // complete: files appear only when a camera is done
-      std::filesystem::remove(CheckpointPath(out));  // stale when a kill came right after the rename
-      continue;
+    if (!o.cameras.empty() && std::find(o.cameras.begin(), o.cameras.end(), camera) == o.cameras.end()) continue;
+    CameraDetectionOutcome outcome;
+    outcome.camera = camera;
+    outcome.output = trial.DetectionsPath(camera);
+    if (fs::exists(outcome.output) && !o.force) {  // complete: files appear only when a camera is done
+      fs::remove(CheckpointPath(outcome.output));  // stale when a kill came right after the rename
+      outcome.skipped_existing = true;
+    } else {
+      Detector detector(CreateOpenCvDnnBackend(o.model_path), model, options);
+      video_options.progress_label = "detect " + camera;
+      outcome.result = DetectVideo(video, outcome.output, detector, video_options);
+      if (outcome.result.interrupted)
+        throw InputError(fmt::format("interrupted during camera {}: progress is kept in {}; run the same command "
+                                     "again to continue", camera, CheckpointPath(outcome.output).string()));
+      report.total_detections += static_cast<int>(outcome.result.detections.NumDetections());
+      if (o.write_mot) {
+        const std::string out = outcome.output.string();
+        outcome.mot_path = out.substr(0, out.size() - 5) + ".mot.txt";
+        WriteFileAtomically(outcome.mot_path, [&](std::ostream& s) { WriteMotDetections(s, outcome.result.detections); });
+      }
+      if (outcome.result.broken_at_frame >= 0) broken += fmt::format("\n  {}: {}", camera, outcome.result.broken_reason);
     }
-    Detector detector(CreateOpenCvDnnBackend(model_path), model, options);
-    video_options.progress_label = "detect " + camera;
-    const VideoDetectionResult r = DetectVideo(video, out, detector, video_options);
-    total += static_cast<int>(r.detections.NumDetections());
-    if (r.broken_at_frame >= 0) broken += fmt::format("\n  {}: {}", camera, r.broken_reason);
+    if (o.on_camera) o.on_camera(outcome);
+    report.cameras.push_back(std::move(outcome));
   }
   if (!broken.empty()) throw DataError("broken videos (the frames before each break are written):" + broken);
+  return report;
+}
+
+}  // namespace
+
+DetectTrialReport DetectTrial(const RigConfig& config, const fs::path& trial_dir, const DetectTrialOptions& options) {
+  const TrialFiles trial = DiscoverTrial(trial_dir);
+  if (trial.videos.empty()) throw DataError(fmt::format("{}: no video.<camera>.data.mp4 files", trial_dir.string()));
+  return DetectCameras(config, trial, options);
+}
+
+int DetectTrialFolder(const RigConfig& config, const TrialFiles& trial, const fs::path& model_path,
+                      const fs::path& names_path) {
+  RemoveStageSummary(trial.dir, "detect");
+  const Timer timer;
+  DetectTrialOptions options;
+  options.model_path = model_path;
+  options.names_path = names_path;
+  const int total = DetectCameras(config, trial, options).total_detections;
   WriteStageSummary(trial.dir, "detect",
                     {{"detections", std::to_string(total)}, {"seconds", fmt::format("{:.3f}", timer.ElapsedSeconds())}});
   return total;

@@ -17,16 +17,30 @@
 #include "mvtrack/io/trial.h"
 #include "mvtrack/plotting/plot_options.h"
 #include "mvtrack/tracking/tracker.h"
+#include "mvtrack/util/error.h"
 
 namespace mvtrack {
 
 // `<trial>/sSSStTT.<suffix>` for the stage reports and pictures.
 std::filesystem::path TrialOutputPath(const TrialFiles& trial, const std::string& suffix);
 
+// A calibration whose RMS is above calibration.max_rms_px: the reports are written, the
+// poses are not. Carries the report's text so the CLI can show it before the error.
+class CalibrationRejectedError : public DataError {
+ public:
+  CalibrationRejectedError(const std::string& message, std::string report_text)
+      : DataError(message), report_text_(std::move(report_text)) {}
+  const std::string& report_text() const { return report_text_; }
+
+ private:
+  std::string report_text_;
+};
+
 // Calibrates from `*.imageannotations.yaml`: writes `*.calibration.report.{txt,yaml}`, the
 // per-camera pictures (when `write_images`; on the video's median background when a video
 // exists) and, when the result is accepted, `*.cameraposes.yaml`. Throws FileError without
-// annotations and DataError (after writing the reports) when the calibration is rejected.
+// annotations and CalibrationRejectedError (after writing the reports) when the calibration
+// is rejected.
 CalibrationResult CalibrateTrialFolder(const RigConfig& config, const TrialFiles& trial,
                                        const CalibrationOptions& options, bool write_images);
 

@@ -1,5 +1,6 @@
 #include "mvtrack/ui/annotate_server.h"
 
+#include <optional>
 #include <string>
 
 namespace mvtrack {
@@ -15,6 +16,31 @@ void AddAnnotateRoutes(WebServer& server, AnnotateSession& session) {
                     [&session](const HttpRequest&, const Json& body) { return session.SetCameraSkipped(body); });
   server.AddJsonPost("/api/save", [&session](const HttpRequest&, const Json&) { return session.Save(); });
   server.AddJsonPost("/api/solve", [&session](const HttpRequest&, const Json&) { return session.Solve(); });
+}
+
+AnnotateServeReport ServeAnnotate(const RigConfig& config, const std::filesystem::path& trial_dir,
+                                  const std::filesystem::path& from_dir, const AnnotateOptions& options,
+                                  const AnnotateServeCallbacks& callbacks) {
+  options.Check();
+  AnnotateSessionOptions session_options;
+  session_options.calibration = config.Read<CalibrationOptions>();
+  session_options.transfer = options.transfer;
+  std::optional<TrialFiles> from;
+  if (!from_dir.empty()) from = DiscoverTrial(from_dir);
+  AnnotateSession session(config, DiscoverTrial(trial_dir), session_options, from);
+  if (from && callbacks.on_transfer) {
+    const Json state = session.StateJson();
+    for (const Json& camera : state["cameras"])
+      if (!camera["transfer"].is_null())
+        callbacks.on_transfer(camera["name"].get<std::string>(), camera["transfer"]["detail"].get<std::string>());
+  }
+  WebServer server(options.server);
+  AddAnnotateRoutes(server, session);
+  server.Bind();
+  if (callbacks.on_listening) callbacks.on_listening(server.Url(kAnnotatePagePath));
+  server.Run();
+  return {static_cast<int>(session.CurrentAnnotations().cameras.size()),
+          session.StateJson()["annotations_path"].get<std::string>()};
 }
 
 }  // namespace mvtrack

@@ -89,4 +89,16 @@ void ViewerApp::AddRoutes(WebServer& server) {
   });
 }
 
+void ServeViewer(const RigConfig& config, const std::filesystem::path& trial_dir, const ViewerOptions& options,
+                 const std::function<void(const std::string& url)>& on_listening) {
+  options.Check();
+  ViewerApp app(config, DiscoverTrial(trial_dir), options);
+  WebServer server(options.server);
+  app.AddRoutes(server);
+  server.Bind();
+  if (on_listening) on_listening(server.Url("/view/"));
+  MVTRACK_LOG_INFO("view: serving {} (Ctrl-C to stop)", server.Url("/view/"));
+  server.Run();
+}
+
 }  // namespace mvtrack

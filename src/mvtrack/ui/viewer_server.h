@@ -12,6 +12,8 @@
 // frames and ranges are validated (400 for malformed numbers, 404 for unknown cameras or
 // frames outside the video).
 
+#include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -47,6 +49,11 @@ class ViewerApp {
   std::vector<std::unique_ptr<FrameSource>> sources_;  // aligned with camera_names_
   std::unique_ptr<ViewerData> data_;
 };
+
+// `mvtrack view DIR`: reads the trial folder, serves the viewer (at /view/) with `options`,
+// calls `on_listening(url)` once the server is bound, and serves until SIGINT/SIGTERM.
+void ServeViewer(const RigConfig& config, const std::filesystem::path& trial_dir, const ViewerOptions& options,
+                 const std::function<void(const std::string& url)>& on_listening);
 
 // A decimal integer query parameter; throws InputError when it is missing or malformed.
 int QueryInt(const HttpRequest& request, const std::string& name);

@@ -1,0 +1,38 @@
+# -v/--verbose, -q/--quiet and -c/--config work before and after the subcommand (the README
+# says every command takes them): `mvtrack track DIR --quiet` logs nothing below warnings.
+include(${CMAKE_CURRENT_LIST_DIR}/run_checked.cmake)
+
+set(W ${OUT_DIR}/global_flags)
+file(REMOVE_RECURSE ${W})
+run_checked(${MVTRACK} simulate ${W} --duration 2 --objects 3 --seed 4 --quiet)
+if(LAST_ERR MATCHES "\\[info\\]")
+  message(FATAL_ERROR "simulate --quiet logged info lines:\n${LAST_ERR}")
+endif()
+# Track with the true poses as if they were solved.
+file(COPY_FILE ${W}/s900t01.mocap.objecttracking.cameraposes.groundtruth.yaml
+     ${W}/s900t01.mocap.objecttracking.cameraposes.yaml)
+run_checked(${MVTRACK} track ${W} --quiet)
+if(LAST_ERR MATCHES "\\[info\\]" OR NOT LAST_OUT MATCHES "tracklets")
+  message(FATAL_ERROR "track DIR --quiet:\n${LAST_OUT}\n${LAST_ERR}")
+endif()
+run_checked(${MVTRACK} track ${W} -v)
+if(NOT LAST_ERR MATCHES "\\[debug\\]")
+  message(FATAL_ERROR "track DIR -v logged no debug lines:\n${LAST_ERR}")
+endif()
+run_checked(${MVTRACK} -q track ${W})
+if(LAST_ERR MATCHES "\\[info\\]")
+  message(FATAL_ERROR "-q track DIR logged info lines:\n${LAST_ERR}")
+endif()
+# --config before and after the subcommand, and inside a nested subcommand.
+run_checked(${MVTRACK} -c ${CONFIG} config check)
+if(NOT LAST_OUT MATCHES "tsd.yaml: ok")
+  message(FATAL_ERROR "-c FILE config check:\n${LAST_OUT}")
+endif()
+run_checked(${MVTRACK} config check --quiet --config ${CONFIG})
+if(NOT LAST_OUT MATCHES "tsd.yaml: ok")
+  message(FATAL_ERROR "config check --quiet --config FILE:\n${LAST_OUT}")
+endif()
+execute_process(COMMAND ${MVTRACK} track ${W} --config ${W}/missing.yaml RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "missing.yaml")
+  message(FATAL_ERROR "track DIR --config missing.yaml: expected exit 1 naming the file, got ${rc}: ${err}")
+endif()
