@@ -19,6 +19,9 @@
 namespace mvtrack {
 namespace {
 
+using test::SimulatedRig;
+using test::SimulateRig;
+
 constexpr double kNoisePx = 1.0;
 constexpr int kSeeds = 100;
 constexpr int kSamplesPerCamera = 400;

@@ -14,6 +14,9 @@
 namespace mvtrack {
 namespace {
 
+using test::SimulatedRig;
+using test::SimulateRig;
+
 TEST(CalibrateSimulated, RecoversPosesOverManySeeds) {
   const SceneConfig scene = BuiltinTsdConfig().scene;
   CalibrationOptions options;

@@ -9,6 +9,7 @@
 #include "mvtrack/calibration/calibrate.h"
 #include "mvtrack/calibration/cost_functions.h"
 #include "mvtrack/calibration/observations.h"
+#include "mvtrack/calibration/solver_setup.h"
 #include "mvtrack/camera/camera.h"
 #include "mvtrack/util/error.h"
 #include "mvtrack/util/logging.h"
@@ -51,12 +52,6 @@ struct JointResult {
   std::vector<std::optional<std::array<double, 6>>> sigma;      // per scene camera, free ones
 };
 
-ceres::LossFunction* MakeLoss(const CalibrationOptions& options) {
-  if (options.robust_loss == "huber") return new ceres::HuberLoss(options.robust_loss_scale_px);
-  if (options.robust_loss == "cauchy") return new ceres::CauchyLoss(options.robust_loss_scale_px);
-  return nullptr;
-}
-
 // 1-sigma of [fx, fy, cx, cy, k1, k2] from the ambient covariance of a block (fy = f · aspect).
 std::array<double, 6> SigmaFromCovariance(const Eigen::Matrix<double, 6, 6>& cov, const IntrinsicsBlock& b,
                                           double variance_scale) {
@@ -94,7 +89,7 @@ JointResult SolveJointIntrinsics(const SceneConfig& scene, const std::vector<Tri
         group_used[obs.group_index] = true;
         problem.AddResidualBlock(
             IntrinsicsLandmarkCost::Create(scene.cameras[cam].intrinsics, obs.pixel, obs.nominal_point_in_world),
-            MakeLoss(options), q, c, t.offsets_m[obs.group_index].data(), r.intrinsics[cam].data());
+            MakeRobustLoss(options), q, c, t.offsets_m[obs.group_index].data(), r.intrinsics[cam].data());
       }
       problem.SetManifold(q, new ceres::EigenQuaternionManifold);
       num_parameters += 6;
@@ -128,14 +123,9 @@ JointResult SolveJointIntrinsics(const SceneConfig& scene, const std::vector<Tri
     num_parameters += kNumIntrinsics - static_cast<int>(held_fixed.size());
   }
 
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = options.function_tolerance;
-  solver_options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &problem, &summary);
-  r.usable = summary.IsSolutionUsable() && std::isfinite(summary.final_cost);
+  r.usable = SolveCalibrationProblem(CalibrationSolverOptions(options, ceres::SPARSE_NORMAL_CHOLESKY), &problem,
+                                     &summary);
   if (!r.usable) return r;
   size_t k = 0;
   for (TrialState& t : r.trials)

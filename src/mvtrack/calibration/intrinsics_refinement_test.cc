@@ -15,6 +15,8 @@
 namespace mvtrack {
 namespace {
 
+using test::SimulateRig;
+
 constexpr double kNoisePx = 1.0;
 
 std::vector<TrialAnnotations> SimulatedTrials(const SceneConfig& truth, int num_trials, int first_seed) {

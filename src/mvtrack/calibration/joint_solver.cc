@@ -6,18 +6,13 @@
 #include <ceres/ceres.h>
 
 #include "mvtrack/calibration/cost_functions.h"
+#include "mvtrack/calibration/solver_setup.h"
 #include "mvtrack/camera/camera.h"
 #include "mvtrack/util/error.h"
 #include "mvtrack/util/logging.h"
 
 namespace mvtrack {
 namespace {
-
-ceres::LossFunction* MakeLoss(const CalibrationOptions& options) {
-  if (options.robust_loss == "huber") return new ceres::HuberLoss(options.robust_loss_scale_px);
-  if (options.robust_loss == "cauchy") return new ceres::CauchyLoss(options.robust_loss_scale_px);
-  return nullptr;
-}
 
 struct Blocks {
   std::vector<Eigen::Vector4d> rotation_xyzw;  // Eigen quaternion coefficient order
@@ -110,10 +105,10 @@ JointSolution SolveJoint(const SceneConfig& scene, const std::vector<CameraObser
       if (obs.movable) {
         group_used[obs.group_index] = true;
         problem.AddResidualBlock(MovableLandmarkCost::Create(intrinsics, obs.pixel, obs.nominal_point_in_world),
-                                 MakeLoss(options), q, c, blocks.offset[obs.group_index].data());
+                                 MakeRobustLoss(options), q, c, blocks.offset[obs.group_index].data());
       } else {
         problem.AddResidualBlock(FixedLandmarkCost::Create(intrinsics, obs.pixel, obs.nominal_point_in_world),
-                                 MakeLoss(options), q, c);
+                                 MakeRobustLoss(options), q, c);
       }
     }
     problem.SetManifold(q, new ceres::EigenQuaternionManifold);
@@ -124,18 +119,12 @@ JointSolution SolveJoint(const SceneConfig& scene, const std::vector<CameraObser
           OffsetPriorCost::Create(scene.landmarks[g].offset_prior_sigma_m, options.annotation_sigma_px), nullptr,
           blocks.offset[g].data());
 
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = options.function_tolerance;
+  ceres::Solver::Options solver_options = CalibrationSolverOptions(options, ceres::DENSE_QR);
   solver_options.gradient_tolerance = 1e-14;
   solver_options.parameter_tolerance = 1e-12;
-  solver_options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &problem, &summary);
-
   JointSolution solution;
-  solution.usable = summary.IsSolutionUsable() && std::isfinite(summary.final_cost);
+  solution.usable = SolveCalibrationProblem(solver_options, &problem, &summary);
   solution.converged = solution.usable && summary.termination_type == ceres::CONVERGENCE;
   solution.final_cost = summary.final_cost;
   solution.iterations = static_cast<int>(summary.iterations.size());

@@ -8,6 +8,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "mvtrack/calibration/cost_functions.h"
+#include "mvtrack/calibration/solver_setup.h"
 #include "mvtrack/camera/camera.h"
 #include "mvtrack/camera/pose_conversions.h"
 #include "mvtrack/util/logging.h"
@@ -64,14 +65,8 @@ bool RefineSingleCamera(const Intrinsics& intrinsics, const std::vector<Landmark
     problem.AddResidualBlock(FixedLandmarkCost::Create(intrinsics, p.pixel, p.nominal_point_in_world), nullptr,
                              q.coeffs().data(), centre.data());
   problem.SetManifold(q.coeffs().data(), new ceres::EigenQuaternionManifold);
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = options.function_tolerance;
-  solver_options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &problem, &summary);
-  if (!summary.IsSolutionUsable() || !std::isfinite(summary.final_cost)) return false;
+  if (!SolveCalibrationProblem(CalibrationSolverOptions(options, ceres::DENSE_QR), &problem, &summary)) return false;
   *world_from_cam = Rigid3d(q, centre);
   *rms_px = std::sqrt(2.0 * summary.final_cost / static_cast<double>(points.size()));
   return true;

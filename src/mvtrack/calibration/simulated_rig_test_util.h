@@ -9,7 +9,7 @@
 #include "mvtrack/io/annotations.h"
 #include "mvtrack/io/scene_config.h"
 
-namespace mvtrack {
+namespace mvtrack::test {
 
 struct SimulatedRig {
   std::vector<Rigid3d> world_from_cam;  // per scene camera
@@ -67,4 +67,4 @@ inline SimulatedRig SimulateRig(const SceneConfig& scene, int seed, double noise
   return rig;
 }
 
-}  // namespace mvtrack
+}  // namespace mvtrack::test

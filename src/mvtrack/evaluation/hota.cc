@@ -12,15 +12,6 @@ namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-std::map<int, Eigen::Index> IndexIds(const EvalSequence& sequence, bool truth) {
-  std::map<int, Eigen::Index> index;
-  for (const EvalFrame& f : sequence.frames)
-    for (const EvalItem& item : truth ? f.truth : f.tracks) index.emplace(item.id, 0);
-  Eigen::Index k = 0;
-  for (auto& [id, i] : index) i = k++;
-  return index;
-}
-
 Eigen::MatrixXd Similarity(const EvalFrame& frame, double threshold_m) {
   const Eigen::MatrixXd d = DistanceMatrix(frame);
   // Infinite distance (other class) gives 1 - inf = -inf, clamped to 0.

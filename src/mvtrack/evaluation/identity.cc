@@ -5,19 +5,6 @@
 #include "mvtrack/util/assignment.h"
 
 namespace mvtrack {
-namespace {
-
-// Dense indices for the ids seen in the sequence, in increasing id order.
-std::map<int, Eigen::Index> IndexIds(const EvalSequence& sequence, bool truth) {
-  std::map<int, Eigen::Index> index;
-  for (const EvalFrame& f : sequence.frames)
-    for (const EvalItem& item : truth ? f.truth : f.tracks) index.emplace(item.id, 0);
-  Eigen::Index k = 0;
-  for (auto& [id, i] : index) i = k++;
-  return index;
-}
-
-}  // namespace
 
 IdentityResult ComputeIdentity(const EvalSequence& sequence, double threshold_m) {
   IdentityResult result;

@@ -14,9 +14,11 @@ struct PositionErrorMetrics {
   double rms_moving_cm = 0.0;
   int num_resting_matches = 0;
   int num_moving_matches = 0;
-  // Objects whose position in their last truth frame is within final_position_radius_m of the
-  // point, in that frame, of the track the identity matching gave them. An object without a
-  // matched track, or whose track has no point in that frame, is not within.
+  // "Ends within r" (the project's one definition of it; the final-positions plot only draws
+  // distances): objects whose position in their last truth frame is within
+  // final_position_radius_m of the point, in that frame, of the track the identity (IDF1)
+  // matching gave them. An object without a matched track, or whose track has no point in
+  // that frame, is not within.
   int num_final_within = 0;
   int num_objects = 0;
   double final_within_share = 0.0;  // NaN without objects

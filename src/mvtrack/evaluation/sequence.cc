@@ -121,6 +121,15 @@ int CountTruthPoints(const EvalSequence& sequence) {
   return static_cast<int>(n);
 }
 
+std::map<int, Eigen::Index> IndexIds(const EvalSequence& sequence, bool truth) {
+  std::map<int, Eigen::Index> index;
+  for (const EvalFrame& f : sequence.frames)
+    for (const EvalItem& item : truth ? f.truth : f.tracks) index.emplace(item.id, 0);
+  Eigen::Index k = 0;
+  for (auto& [id, i] : index) i = k++;
+  return index;
+}
+
 int CountTrackPoints(const EvalSequence& sequence) {
   size_t n = 0;
   for (const EvalFrame& f : sequence.frames) n += f.tracks.size();

@@ -4,6 +4,7 @@
 // and never on the file structs.
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,10 @@ EvalSequence FilterClass(const EvalSequence& sequence, int class_index);
 // Truth x tracks matrix of 3D distances (metres); +infinity for pairs of different classes,
 // which never match.
 Eigen::MatrixXd DistanceMatrix(const EvalFrame& frame);
+
+// Dense indices 0..n-1 for the truth ids (`truth`) or the track ids seen in the sequence, in
+// increasing id order: rows and columns of the per-id matrices of IDF1 and HOTA.
+std::map<int, Eigen::Index> IndexIds(const EvalSequence& sequence, bool truth);
 
 // Number of truth points and track points over all frames.
 int CountTruthPoints(const EvalSequence& sequence);

@@ -42,7 +42,7 @@ Eigen::Vector2d NearestOnBox(const PlotRect& box, double x, double y) {
 }  // namespace
 
 FinalErrors ComputeFinalErrors(const std::vector<FinalPosition>& finals, const std::vector<GroundTruthRow>& truth,
-                               const SceneConfig& scene, const PlotOptions& options) {
+                               const SceneConfig& scene) {
   FinalErrors errors;
   std::map<int, const GroundTruthRow*> last_row;
   for (const auto& row : truth) {
@@ -73,7 +73,6 @@ FinalErrors ComputeFinalErrors(const std::vector<FinalPosition>& finals, const s
     truth_used[p.truth_index] = final_used[p.final_index] = true;
     errors.matches.push_back({p.final_index, errors.true_final_in_world[p.truth_index], p.distance_m});
     distances.push_back(p.distance_m);
-    if (p.distance_m <= options.final_error_threshold_m) ++errors.num_within;
   }
   if (!distances.empty()) {
     std::sort(distances.begin(), distances.end());
@@ -93,7 +92,7 @@ void PlotFinalPositions(const SceneConfig& scene, const std::vector<Camera>& cam
   const std::map<std::string, int> styles = ClassStyles(scene, tracklets);
   const std::vector<FinalPosition> finals = FinalPositions(tracklets, options);
   const bool show_truth = options.show_truth && truth && !truth->empty();
-  const FinalErrors errors = show_truth ? ComputeFinalErrors(finals, *truth, scene, options) : FinalErrors{};
+  const FinalErrors errors = show_truth ? ComputeFinalErrors(finals, *truth, scene) : FinalErrors{};
   int num_alive = 0;
   for (const auto& f : finals) num_alive += f.alive ? 1 : 0;
   const int last_frame = LastFrame(tracklets);

@@ -89,16 +89,13 @@ Legend BuildLegend(const PlotScene& input, const PlotOptions& options, PlotKind 
     if (options.ellipse_sigmas > 0.0)
       legend.entries.push_back({Kind::kText, fmt::format("ellipses: {:g}σ of x-y covariance", options.ellipse_sigmas)});
     if (truth) {
-      const FinalErrors errors = ComputeFinalErrors(finals, *input.truth, input.scene, options);
+      const FinalErrors errors = ComputeFinalErrors(finals, *input.truth, input.scene);
       const size_t n_true = errors.true_final_in_world.size();
       legend.entries.push_back({Kind::kHeading, "final position error"});
       legend.entries.push_back({Kind::kText, fmt::format("matched {} of {} true objects", errors.matches.size(), n_true)});
       if (!errors.matches.empty()) {
         legend.entries.push_back({Kind::kText, fmt::format("median {:.1f} cm, max {:.1f} cm", 100.0 * errors.median_m,
                                                            100.0 * errors.max_m)});
-        legend.entries.push_back({Kind::kText, fmt::format("within {:.0f} cm: {} of {} ({:.0f}%)",
-                                                           100.0 * options.final_error_threshold_m, errors.num_within,
-                                                           n_true, n_true ? 100.0 * errors.num_within / n_true : 0.0)});
       }
     }
   }

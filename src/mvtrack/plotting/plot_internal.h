@@ -99,8 +99,12 @@ TextStyle BodyText(const PlotOptions& options, double factor = 1.0, bool bold = 
 
 namespace mvtrack {
 
-// Final positions against the truth: each true object's last position matched to the
-// nearest alive final position of its class (greedy on distance, one to one).
+// Final positions against the truth, for the picture: each true object's last position
+// matched to the nearest alive final position of its class (greedy on distance, one to one),
+// drawn as a line with the median and largest distance in the legend. Whether an object
+// "ends within r of its true final position" is a metric with one definition, the
+// evaluation's (identity matching; evaluation/position_errors.h), which `mvtrack evaluate`
+// and the demo report; the plot does not count it again.
 struct FinalMatch {
   size_t final_index = 0;  // into FinalPositions()
   Eigen::Vector3d truth_in_world = Eigen::Vector3d::Zero();
@@ -110,11 +114,10 @@ struct FinalErrors {
   std::vector<FinalMatch> matches;
   std::vector<Eigen::Vector3d> true_final_in_world;  // every true object's last position
   std::vector<std::string> true_final_class;
-  int num_within = 0;  // matches within PlotOptions::final_error_threshold_m
   double median_m = 0.0;
   double max_m = 0.0;
 };
 FinalErrors ComputeFinalErrors(const std::vector<FinalPosition>& finals, const std::vector<GroundTruthRow>& truth,
-                               const SceneConfig& scene, const PlotOptions& options);
+                               const SceneConfig& scene);
 
 }  // namespace mvtrack

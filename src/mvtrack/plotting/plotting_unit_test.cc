@@ -1,13 +1,36 @@
 #include <cairo.h>
 
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 #include "mvtrack/io/scene_config.h"
 #include "mvtrack/plotting/palette.h"
 #include "mvtrack/plotting/plot_internal.h"
+#include "mvtrack/plotting/plot_options.h"
 
 namespace mvtrack {
 namespace {
+
+// Every range check of PlotOptions names its key under the section it is read from, so the
+// error points at the key's line in the rig config.
+TEST(PlotOptions, OutOfRangeOptionNamesItsYamlLine) {
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"width_px", "10"},      {"height_px", "10"},         {"scale", "0"},
+      {"margin_pt", "-1"},     {"font_size_pt", "0.5"},     {"line_width_pt", "0"},
+      {"sigma_faint_m", "0.01"}, {"min_alpha", "2"},        {"extent_margin_m", "-1"},
+      {"alive_tolerance_frames", "-1"}, {"ellipse_sigmas", "-1"}};
+  for (const auto& [key, value] : bad) {
+    std::istringstream in("cameras: [{name: a}]\nplotting:\n  show_truth: true\n  " + key + ": " + value + "\n");
+    const RigConfig config = ReadRigConfig(in, "rig.yaml");
+    try {
+      config.Read<PlotOptions>();
+      ADD_FAILURE() << key << ": no error";
+    } catch (const OptionError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("rig.yaml:4: plotting." + key, 0), 0u) << e.what();
+    }
+  }
+}
 
 TEST(Palette, DistinctColoursForEveryTsdClass) {
   for (int i = 0; i < kPaletteSize; ++i)
@@ -57,10 +80,10 @@ TEST(FinalErrors, GreedyPerClassMatching) {
       {100, 12, "bread", Eigen::Vector3d(5.0, 5.0, 0.75), 3},  // no bread tracked
   };
   const FinalErrors errors =
-      ComputeFinalErrors(FinalPositions(tracklets, options), truth, BuiltinTsdConfig().scene, options);
+      ComputeFinalErrors(FinalPositions(tracklets, options), truth, BuiltinTsdConfig().scene);
   ASSERT_EQ(errors.matches.size(), 2u);
   EXPECT_EQ(errors.true_final_in_world.size(), 3u);
-  EXPECT_EQ(errors.num_within, 1);  // 2 cm yes, 10 cm no
+  EXPECT_NEAR(errors.matches[0].error_m, 0.02, 1e-9);  // nearest pair first
   EXPECT_NEAR(errors.median_m, 0.06, 1e-9);
   EXPECT_NEAR(errors.max_m, 0.10, 1e-9);
 }
@@ -85,9 +108,9 @@ TEST(FinalErrors, TrueClassesMatchMergedTrackClasses) {
   const std::vector<GroundTruthRow> truth = {{100, 1, "salt", Eigen::Vector3d(1.01, 0, 0.75), 3},
                                              {100, 2, "sugar", Eigen::Vector3d(0.0, 1.03, 0.75), 3}};
   const FinalErrors errors =
-      ComputeFinalErrors(FinalPositions(tracklets, options), truth, BuiltinTsdConfig().scene, options);
+      ComputeFinalErrors(FinalPositions(tracklets, options), truth, BuiltinTsdConfig().scene);
   ASSERT_EQ(errors.matches.size(), 2u);
-  EXPECT_EQ(errors.num_within, 2);
+  EXPECT_NEAR(errors.max_m, 0.03, 1e-9);
 }
 
 TEST(ResidualChart, WritesPngAndSvgWithCameraNames) {

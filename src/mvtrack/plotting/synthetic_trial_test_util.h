@@ -15,7 +15,7 @@
 #include "mvtrack/io/scene_config.h"
 #include "mvtrack/io/trajectories.h"
 
-namespace mvtrack::testing_util {
+namespace mvtrack::test {
 
 struct SyntheticTrial {
   std::vector<Tracklet> tracklets;
@@ -67,4 +67,4 @@ inline SyntheticTrial MakeSyntheticTrial(const SceneConfig& scene, int num_objec
   return trial;
 }
 
-}  // namespace mvtrack::testing_util
+}  // namespace mvtrack::test

@@ -70,7 +70,7 @@ class PlotTest : public ::testing::Test {
  protected:
   void SetUp() override {
     config_ = BuiltinTsdConfig();
-    cameras_ = testing_util::CamerasFromInitialPoses(config_.scene);
+    cameras_ = test::CamerasFromInitialPoses(config_.scene);
     dir_ = fs::path(::testing::TempDir()) / ("mvtrack_plot_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
@@ -213,7 +213,7 @@ TEST_F(PlotTest, OffsetsShiftLandmarks) {
 }
 
 TEST_F(PlotTest, SvgIsXmlWithClassNamesAsText) {
-  testing_util::SyntheticTrial trial = testing_util::MakeSyntheticTrial(config_.scene, 6, 400, 3);
+  test::SyntheticTrial trial = test::MakeSyntheticTrial(config_.scene, 6, 400, 3);
   const fs::path svg = dir_ / "t.svg";
   PlotTrajectories(config_.scene, cameras_, nullptr, trial.tracklets, &trial.truth, options_, svg);
   const std::string text = ReadFileToString(svg);
@@ -228,7 +228,7 @@ TEST_F(PlotTest, SvgIsXmlWithClassNamesAsText) {
 }
 
 TEST_F(PlotTest, FinalPositionsMarkEndsAndSummariseErrors) {
-  testing_util::SyntheticTrial trial = testing_util::MakeSyntheticTrial(config_.scene, 10, 900, 5);
+  test::SyntheticTrial trial = test::MakeSyntheticTrial(config_.scene, 10, 900, 5);
   const fs::path png = dir_ / "final.png";
   PlotFinalPositions(config_.scene, cameras_, nullptr, trial.tracklets, &trial.truth, options_, png);
   PngImage image(png);
@@ -260,7 +260,7 @@ TEST_F(PlotTest, BadOptionsAreRejected) {
 TEST_F(PlotTest, ExampleTrial) {
   const char* env = std::getenv("MVTRACK_PLOT_EXAMPLE_DIR");
   const fs::path out = env ? fs::path(env) : dir_;
-  testing_util::SyntheticTrial trial = testing_util::MakeSyntheticTrial(config_.scene, 20, 5400, 11);
+  test::SyntheticTrial trial = test::MakeSyntheticTrial(config_.scene, 20, 5400, 11);
   PlotOptions options;
   options.trial_name = "simulated s001t01";
   PlotTrajectories(config_.scene, cameras_, nullptr, trial.tracklets, &trial.truth, options,

@@ -15,7 +15,7 @@ Gaussian6 At(const Eigen::Vector3d& p, double sigma_m) {
 }
 
 TEST(AssociateGlobal, NeverAssignsOneDetectionTwice) {
-  const Camera cam = testing::RingCameras(4)[0];
+  const Camera cam = test::RingCameras(4)[0];
   const Eigen::Vector3d p(0.8, -0.8, 0.8);
   // Two tracks 1 cm apart, one detection between them.
   const std::vector<Gaussian6> tracks = {At(p, 0.02), At(p + Eigen::Vector3d(0.01, 0, 0), 0.02)};
@@ -26,7 +26,7 @@ TEST(AssociateGlobal, NeverAssignsOneDetectionTwice) {
 }
 
 TEST(AssociateGlobal, GlobalOptimumBeatsGreedyAndGatesOutliers) {
-  const Camera cam = testing::RingCameras(4)[0];
+  const Camera cam = test::RingCameras(4)[0];
   const Eigen::Vector3d a(0.8, -0.8, 0.8), b(0.8, -0.8, 0.85);
   const std::vector<Gaussian6> tracks = {At(a, 0.01), At(b, 0.01), At(Eigen::Vector3d(0.2, -1.5, 0.8), 0.01)};
   // Detections listed in the opposite order, plus one far from every track.
@@ -38,7 +38,7 @@ TEST(AssociateGlobal, GlobalOptimumBeatsGreedyAndGatesOutliers) {
 }
 
 TEST(AssociateGlobal, TracksBehindTheCameraAreNeverAssigned) {
-  const Camera cam = testing::RingCameras(4)[0];
+  const Camera cam = test::RingCameras(4)[0];
   const Eigen::Vector3d behind = cam.centre_in_world() + (cam.centre_in_world() - Eigen::Vector3d(0.8, -0.8, 0.75));
   const auto match = AssociateGlobal(cam, {At(behind, 1.0)}, {{Eigen::Vector2d(640, 360), 50.0}}, 13.8);
   EXPECT_EQ(match, (std::vector<int>{-1}));

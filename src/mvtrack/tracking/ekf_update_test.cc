@@ -14,7 +14,7 @@ TEST(MeasurementSigma, FollowsThePaper) {
 }
 
 TEST(LinearisePixel, JacobianMatchesNumericDifferencesWithDistortion) {
-  const Camera cam = testing::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
+  const Camera cam = test::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
   ASSERT_NE(cam.intrinsics().k1, 0.0);
   // Points near the centre and near the image corner, where distortion matters most.
   for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.8, -0.8, 0.75), Eigen::Vector3d(0.9, 0.2, 1.3),
@@ -38,7 +38,7 @@ TEST(LinearisePixel, JacobianMatchesNumericDifferencesWithDistortion) {
 }
 
 TEST(EkfPixelUpdate, MovesTowardTheMeasurementAndShrinksCovariance) {
-  const Camera cam = testing::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
+  const Camera cam = test::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
   Gaussian6 g;
   g.mean.head<3>() = Eigen::Vector3d(0.8, -0.8, 0.75);
   g.cov = 0.01 * Matrix6d::Identity();
@@ -79,7 +79,7 @@ TEST(EkfPixelUpdate, RepeatedTightUpdatesStayPositiveDefinite) {
   // tracker uses (0.35 px, confidence 1) and the resting model's tiny process noise: the
   // covariance shrinks by orders of magnitude and must stay symmetric positive definite and
   // agree with the Joseph form.
-  const std::vector<Camera> cams = testing::RingCameras(5);
+  const std::vector<Camera> cams = test::RingCameras(5);
   const MotionModels models = MakeMotionModels(TrackerOptions(), 1.0 / 30.0);
   const MotionModel& rest = models.models[kRestModel];
   const Eigen::Vector3d truth(0.8, -0.8, 0.75);
@@ -114,7 +114,7 @@ TEST(EkfPixelUpdate, RepeatedTightUpdatesStayPositiveDefinite) {
 }
 
 TEST(EkfPixelUpdate, BehindTheCameraLeavesTheStateUntouched) {
-  const Camera cam = testing::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
+  const Camera cam = test::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
   Gaussian6 g;
   g.mean.head<3>() = Eigen::Vector3d(5, -1.2, 2.5);
   const Gaussian6 before = g;
@@ -127,7 +127,7 @@ TEST(EkfPixelUpdate, BehindTheCameraLeavesTheStateUntouched) {
 }
 
 TEST(EkfPixelUpdate, SharedLinearisationEqualsTheCamerasAtItsPointAndNearlyNearby) {
-  const Camera cam = testing::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
+  const Camera cam = test::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
   Gaussian6 g;
   g.mean.head<3>() = Eigen::Vector3d(0.8, -0.8, 0.75);
   g.cov = 1e-4 * Matrix6d::Identity();
@@ -150,7 +150,7 @@ TEST(EkfPixelUpdate, SharedLinearisationEqualsTheCamerasAtItsPointAndNearlyNearb
 }
 
 TEST(ImmPixelUpdate, SharedLinearisationReweightsModelsLikeTheCameraUpdate) {
-  const Camera cam = testing::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
+  const Camera cam = test::LookAtCamera("c", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75));
   ImmState s;
   s.models[0].mean.head<3>() = Eigen::Vector3d(0.8, -0.8, 0.75);
   s.models[1].mean.head<3>() = Eigen::Vector3d(0.8, -0.798, 0.75);

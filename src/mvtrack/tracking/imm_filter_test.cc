@@ -59,7 +59,7 @@ struct RunOutput {
 
 // Filters a rest→move→rest trajectory seen by 4 cameras with known association.
 RunOutput FilterTrajectory(const TrackerOptions& options, const std::vector<Eigen::Vector3d>& truth) {
-  const std::vector<Camera> cams = testing::RingCameras(4);
+  const std::vector<Camera> cams = test::RingCameras(4);
   const MotionModels models = MakeMotionModels(options, 1.0 / 30.0);
   std::mt19937 rng(7);
   std::normal_distribution<double> noise(0.0, 1.0);
@@ -95,7 +95,7 @@ double RmsError(const std::vector<Gaussian3>& estimates, const std::vector<Eigen
 
 TEST(Imm, RestMoveRestSwitchesModelsAndRtsReducesError) {
   // Rest 3 s, carried 1.2 m at 1 m/s, rest 3 s.
-  const auto truth = testing::RestMoveRest(Eigen::Vector3d(0.5, -1.2, 0.8), Eigen::Vector3d(1.0, -0.1, 0.8), 90, 126, 216);
+  const auto truth = test::RestMoveRest(Eigen::Vector3d(0.5, -1.2, 0.8), Eigen::Vector3d(1.0, -0.1, 0.8), 90, 126, 216);
   TrackerOptions options;
   RunOutput imm = FilterTrajectory(options, truth);
   EXPECT_LT(imm.move_probability[80], 0.1);

@@ -24,7 +24,7 @@ TEST(Triangulation, ClosestApproachOfSkewLines) {
 }
 
 TEST(Triangulation, RefinementRecoversThePointFromNoisyPixels) {
-  const auto cams = testing::RingCameras(3);
+  const auto cams = test::RingCameras(3);
   const Eigen::Vector3d truth(0.7, -0.9, 0.9);
   std::vector<Ray> rays;
   std::vector<PixelObservation> obs;
@@ -57,7 +57,7 @@ std::vector<InitiationRay> RaysOf(const std::vector<Camera>& cams, const std::ve
 }
 
 TEST(Initiation, UniqueClassesNeedTwoCamerasOthersThree) {
-  const auto cams = testing::RingCameras(4);
+  const auto cams = test::RingCameras(4);
   const Eigen::Vector3d object(0.8, -0.7, 0.8);
   const TrackerOptions options;
   const auto two = RaysOf(cams, {0, 1}, object);
@@ -75,9 +75,9 @@ TEST(Initiation, UniqueClassesNeedTwoCamerasOthersThree) {
 TEST(Initiation, NearlyParallelRaysCountAsOneCamera) {
   // Two cameras 20 cm apart see the object at an angle far below pi/8.
   std::vector<Camera> cams = {
-      testing::LookAtCamera("a", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75)),
-      testing::LookAtCamera("b", Eigen::Vector3d(3, -0.8, 2), Eigen::Vector3d(0.8, -0.8, 0.75)),
-      testing::LookAtCamera("c", Eigen::Vector3d(0.8, 2.0, 2.5), Eigen::Vector3d(0.8, -0.8, 0.75))};
+      test::LookAtCamera("a", Eigen::Vector3d(3, -1, 2), Eigen::Vector3d(0.8, -0.8, 0.75)),
+      test::LookAtCamera("b", Eigen::Vector3d(3, -0.8, 2), Eigen::Vector3d(0.8, -0.8, 0.75)),
+      test::LookAtCamera("c", Eigen::Vector3d(0.8, 2.0, 2.5), Eigen::Vector3d(0.8, -0.8, 0.75))};
   const Eigen::Vector3d object(0.8, -0.8, 0.8);
   const TrackerOptions options;
   const auto ab = RaysOf(cams, {0, 1}, object);
@@ -92,7 +92,7 @@ TEST(Initiation, NearlyParallelRaysCountAsOneCamera) {
 }
 
 TEST(Initiation, NoNewObjectNearAnExistingTrackAndTwoObjectsApart) {
-  const auto cams = testing::RingCameras(4);
+  const auto cams = test::RingCameras(4);
   const Eigen::Vector3d a(0.6, -0.6, 0.8), b(1.0, -1.1, 0.8);
   std::vector<InitiationRay> rays = RaysOf(cams, {0, 1, 2, 3}, a);
   for (const auto& r : RaysOf(cams, {0, 1, 2, 3}, b)) rays.push_back(r);
@@ -112,7 +112,7 @@ TEST(Initiation, NoNewObjectNearAnExistingTrackAndTwoObjectsApart) {
 }
 
 TEST(Initiation, RaysThatMissEachOtherStartNothing) {
-  const auto cams = testing::RingCameras(3);
+  const auto cams = test::RingCameras(3);
   std::vector<InitiationRay> rays = RaysOf(cams, {0}, Eigen::Vector3d(0.6, -0.6, 0.8));
   for (const auto& r : RaysOf(cams, {1}, Eigen::Vector3d(1.1, -1.1, 0.8))) rays.push_back(r);
   for (const auto& r : RaysOf(cams, {2}, Eigen::Vector3d(0.2, -1.4, 0.8))) rays.push_back(r);

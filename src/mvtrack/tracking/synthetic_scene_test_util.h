@@ -13,7 +13,7 @@
 #include "mvtrack/io/detections.h"
 #include "mvtrack/io/scene_config.h"
 
-namespace mvtrack::testing {
+namespace mvtrack::test {
 
 // A TSD-intrinsics camera at `centre` looking at `target` (z up in the world).
 inline Camera LookAtCamera(const std::string& name, const Eigen::Vector3d& centre, const Eigen::Vector3d& target) {
@@ -97,4 +97,4 @@ inline std::vector<Eigen::Vector3d> RestMoveRest(const Eigen::Vector3d& a, const
   return p;
 }
 
-}  // namespace mvtrack::testing
+}  // namespace mvtrack::test

@@ -12,19 +12,19 @@ namespace {
 constexpr int kFrames = 300;
 
 struct Scene {
-  std::vector<Camera> cameras = testing::RingCameras(5);
-  SceneConfig config = testing::MakeScene({{"cereal", true}, {"plate", false}, {"cup", false}});
-  std::vector<testing::SyntheticObject> objects;
+  std::vector<Camera> cameras = test::RingCameras(5);
+  SceneConfig config = test::MakeScene({{"cereal", true}, {"plate", false}, {"cup", false}});
+  std::vector<test::SyntheticObject> objects;
   Scene() {
-    objects.push_back({"cereal", testing::RestMoveRest({0.5, -1.2, 0.8}, {1.0, -0.2, 0.8}, 100, 140, kFrames)});
-    objects.push_back({"plate", testing::RestMoveRest({0.6, -0.5, 0.75}, {0.6, -0.5, 0.75}, 0, 1, kFrames)});
-    objects.push_back({"plate", testing::RestMoveRest({1.0, -0.5, 0.75}, {1.0, -0.5, 0.75}, 0, 1, kFrames)});
-    objects.push_back({"cup", testing::RestMoveRest({0.9, -1.3, 0.8}, {0.9, -1.3, 0.8}, 0, 1, kFrames)});
+    objects.push_back({"cereal", test::RestMoveRest({0.5, -1.2, 0.8}, {1.0, -0.2, 0.8}, 100, 140, kFrames)});
+    objects.push_back({"plate", test::RestMoveRest({0.6, -0.5, 0.75}, {0.6, -0.5, 0.75}, 0, 1, kFrames)});
+    objects.push_back({"plate", test::RestMoveRest({1.0, -0.5, 0.75}, {1.0, -0.5, 0.75}, 0, 1, kFrames)});
+    objects.push_back({"cup", test::RestMoveRest({0.9, -1.3, 0.8}, {0.9, -1.3, 0.8}, 0, 1, kFrames)});
   }
 };
 
 // RMS distance of a tracklet to the nearest object of its class over frames [from, to).
-double RmsToObject(const Tracklet& t, const testing::SyntheticObject& o, int from, int to) {
+double RmsToObject(const Tracklet& t, const test::SyntheticObject& o, int from, int to) {
   double sum = 0;
   int n = 0;
   for (const TrajectoryPoint& p : t.points) {
@@ -35,8 +35,8 @@ double RmsToObject(const Tracklet& t, const testing::SyntheticObject& o, int fro
   return n ? std::sqrt(sum / n) : std::numeric_limits<double>::infinity();
 }
 
-const testing::SyntheticObject& Nearest(const Scene& s, const Tracklet& t) {
-  const testing::SyntheticObject* best = &s.objects[0];
+const test::SyntheticObject& Nearest(const Scene& s, const Tracklet& t) {
+  const test::SyntheticObject* best = &s.objects[0];
   double best_d = 1e9;
   for (const auto& o : s.objects) {
     if (o.class_name != t.class_name) continue;
@@ -48,7 +48,7 @@ const testing::SyntheticObject& Nearest(const Scene& s, const Tracklet& t) {
 
 TEST(Tracker, FindsAndFollowsEveryObject) {
   const Scene s;
-  const auto dets = testing::ProjectObjects(s.cameras, s.objects, kFrames, 1.0, 11);
+  const auto dets = test::ProjectObjects(s.cameras, s.objects, kFrames, 1.0, 11);
   const TrackerResult r = TrackObjects(s.cameras, dets, s.config, TrackerOptions());
   ASSERT_EQ(r.tracklets.size(), 4u);
   EXPECT_EQ(r.report.tracklets_per_class.at("plate"), 2);
@@ -76,7 +76,7 @@ TEST(Tracker, FindsAndFollowsEveryObject) {
 
 TEST(Tracker, SameInputGivesIdenticalOutput) {
   const Scene s;
-  const auto dets = testing::ProjectObjects(s.cameras, s.objects, kFrames, 1.5, 5);
+  const auto dets = test::ProjectObjects(s.cameras, s.objects, kFrames, 1.5, 5);
   const TrackerResult a = TrackObjects(s.cameras, dets, s.config, TrackerOptions());
   const TrackerResult b = TrackObjects(s.cameras, dets, s.config, TrackerOptions());
   ASSERT_EQ(a.tracklets.size(), b.tracklets.size());
@@ -92,7 +92,7 @@ TEST(Tracker, SameInputGivesIdenticalOutput) {
 
 TEST(Tracker, BadInputIsCountedAndSkipped) {
   Scene s;
-  auto dets = testing::ProjectObjects(s.cameras, s.objects, kFrames, 1.0, 3);
+  auto dets = test::ProjectObjects(s.cameras, s.objects, kFrames, 1.0, 3);
   const int frisbee = dets[0].InternClass("frisbee");
   for (int f = 0; f < kFrames; f += 10) {
     dets[0].frames[f].push_back({frisbee, 600, 300, 20, 20, 0.9});
@@ -101,9 +101,9 @@ TEST(Tracker, BadInputIsCountedAndSkipped) {
     dets[3].frames[f].push_back({0, 600, 300, 20, 20, 0.3});
   }
   // A camera without detections, and one placed inside the table that sees garbage.
-  s.cameras.push_back(testing::LookAtCamera("empty", {3, 2, 2}, {0.8, -0.8, 0.75}));
+  s.cameras.push_back(test::LookAtCamera("empty", {3, 2, 2}, {0.8, -0.8, 0.75}));
   dets.emplace_back();
-  s.cameras.push_back(testing::LookAtCamera("inside", {0.8, -0.8, 0.5}, {0.8, -0.8, 2.0}));
+  s.cameras.push_back(test::LookAtCamera("inside", {0.8, -0.8, 0.5}, {0.8, -0.8, 2.0}));
   CameraDetections inside;
   inside.frames.resize(kFrames);
   for (int f = 0; f < kFrames; ++f)
@@ -131,7 +131,7 @@ TEST(Tracker, EmptyInputGivesNoTracklets) {
 TEST(Tracker, ShortAndLostTracksFollowTheOptions) {
   Scene s;
   s.objects.resize(1);
-  auto dets = testing::ProjectObjects(s.cameras, s.objects, kFrames, 1.0, 9);
+  auto dets = test::ProjectObjects(s.cameras, s.objects, kFrames, 1.0, 9);
   // The object vanishes for 150 frames: its track ends after max_missed_frames and a new one starts.
   for (auto& cam : dets)
     for (int f = 100; f < 250; ++f) cam.frames[f].clear();
@@ -146,7 +146,7 @@ TEST(Tracker, ShortAndLostTracksFollowTheOptions) {
 
 TEST(Tracker, DefaultBeatsPaperModeOnTheCarriedObject) {
   const Scene s;
-  const auto dets = testing::ProjectObjects(s.cameras, s.objects, kFrames, 1.0, 13);
+  const auto dets = test::ProjectObjects(s.cameras, s.objects, kFrames, 1.0, 13);
   TrackerOptions paper;
   paper.paper_mode = true;
   const TrackerResult p = TrackObjects(s.cameras, dets, s.config, paper);
