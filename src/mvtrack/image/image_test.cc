@@ -59,8 +59,8 @@ TEST(Png, EncodesSizeAndWritesAtomically) {
   std::ifstream in(path, std::ios::binary);
   const std::vector<std::uint8_t> written((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(written, png);
+  EXPECT_THROW(WritePng(path / "x.png", image), FileError);  // a file is no folder
   std::filesystem::remove(path);
-  EXPECT_THROW(WritePng("/nonexistent/dir/x.png", image), FileError);
 }
 
 }  // namespace

@@ -31,13 +31,13 @@ fs::path TestFolder() {
   return root;
 }
 
-// A 3-second simulated trial with 4 objects (annotations, detections, ground truth).
+// A 3-second simulated trial with 4 objects (annotations, detections, ground truth), as found.
 TrialFiles SimulateSmallTrial(const RigConfig& config, const fs::path& dir, int session = 900) {
   SimulationOptions options = ReadSimulationOptions(config);
   options.duration_s = 3.0;
   options.num_objects = 4;
   options.seed = 7;
-  return SimulateTrialFolder(config, dir, options, {session, 1, false}).layout;
+  return DiscoverTrial(SimulateTrialFolder(config, dir, options, {session, 1, false}).layout.dir);
 }
 
 RunTrialOptions NoImages() {
@@ -108,7 +108,7 @@ TEST(RunTrial, AFailingStageLeavesEarlierOutputsIntact) {
 
   // One camera's detections become unreadable: tracking fails, the stages after it do not run.
   const fs::path broken = trial.detections.begin()->second;
-  std::ofstream(broken) << "'0': [[plate, [1, 2, 3], 0.9]]\n";
+  std::ofstream(broken) << "'0': 5\n";  // a frame's detections must be a list
   const RunTrialReport report = RunTrial(config, trial.dir, NoImages());
   EXPECT_FALSE(report.ok);
   EXPECT_EQ(Status(report, "calibrate"), StageStatus::kUpToDate);
@@ -135,7 +135,7 @@ TEST(DatasetBatch, SummaryOfAMixedDataset) {
   ASSERT_TRUE(done_report.ok) << done_report.ToText();
   SimulateSmallTrial(config, root / "s902" / "t01", 902);
   const TrialFiles failed = SimulateSmallTrial(config, root / "s903" / "t01", 903);
-  std::ofstream(failed.detections.begin()->second) << "not: [a detections file\n";
+  std::ofstream(failed.detections.begin()->second) << "'0': 5\n";
   EXPECT_FALSE(RunTrial(config, failed.dir, NoImages()).ok);
 
   DatasetBatchOptions options;
