@@ -22,7 +22,7 @@ rm -f "$W"/ref/*.yolodetections.yaml  # the simulator's own detections: detect m
 mkdir -p "$W/killed"
 cp "$W"/ref/*.video.*.data.mp4 "$W/killed/"
 # Checkpoint after every frame so a kill at any moment leaves a partial file to resume.
-"$MVTRACK" config show | sed 's/^detection: {}$/detection: {checkpoint_interval_s: 0}/' >"$W/rig.yaml"
+"$MVTRACK" config show | sed 's/^  checkpoint_interval_s: [0-9.e+-]*/  checkpoint_interval_s: 0.0/' >"$W/rig.yaml"
 grep -q 'checkpoint_interval_s: 0' "$W/rig.yaml" || fail "could not set detection.checkpoint_interval_s"
 DETECT=(detect --model "$MODEL" --config "$W/rig.yaml" --threads 1)
 
