@@ -1,5 +1,5 @@
 #pragma once
-// A TSD trial folder (SPEC §3): files prefixed `sSSStTT.`, found from the folder itself.
+// A TSD trial folder (docs/conventions.md §7): files prefixed `sSSStTT.`, found from the folder itself.
 
 #include <filesystem>
 #include <map>
@@ -22,6 +22,11 @@ struct TrialFiles {
   // Paths an output of this trial gets (whether or not the file exists yet).
   std::filesystem::path AnnotationsPath() const;
   std::filesystem::path CameraPosesPath() const;
+  // …cameraposes.groundtruth.yaml: the true poses of a simulated trial (kept apart so a
+  // calibration writing CameraPosesPath() does not overwrite them).
+  std::filesystem::path TrueCameraPosesPath() const;
+  // sSSStTT.mocap.motive.csv: a motion-capture reference (Motive CSV layout) for `mvtrack compare`.
+  std::filesystem::path MocapReferencePath() const;
   std::filesystem::path DetectionsPath(const std::string& camera) const;
   std::filesystem::path VideoPath(const std::string& camera) const;
   std::filesystem::path TrajectoriesPath() const;       // …3dtrajetories.yaml

@@ -25,7 +25,7 @@ CompareTrialResult CompareTrial(const RigConfig& config, const CompareTrialReque
   const TrialFiles trial = DiscoverTrial(request.trial_dir);
   CompareOptions options;
   config.ReadSection(CompareOptions::kSection, &options);
-  fs::path reference = request.reference.empty() ? MocapReferencePath(trial) : request.reference;
+  fs::path reference = request.reference.empty() ? trial.MocapReferencePath() : request.reference;
   if (!fs::exists(reference))
     throw FileError(fmt::format("{}: no reference file{}; give one with --reference", reference.string(),
                                 request.reference.empty() ? " (the trial's default name)" : ""));

@@ -11,7 +11,7 @@ mvtrack_add_library(NAME mvtrack_plotting
     plot_layout.cc
     reference_compare_plot.cc
     trajectory_plot.cc
-  PUBLIC_LINK mvtrack_io mvtrack_camera mvtrack_evaluation
+  PUBLIC_LINK mvtrack_io mvtrack_camera mvtrack_util mvtrack_evaluation
   PRIVATE_LINK PkgConfig::CAIRO)
 
 mvtrack_add_test(NAME plotting_test

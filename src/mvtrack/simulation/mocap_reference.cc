@@ -30,10 +30,6 @@ void MocapReferenceOptions::Check() const {
   frame.Check();
 }
 
-std::filesystem::path MocapReferencePath(const TrialFiles& layout) {
-  return layout.dir / (layout.prefix + ".mocap." + kMocapReferenceSuffix);
-}
-
 MotiveTake SimulateMocapReference(const SimulatedTrial& trial, const MocapReferenceOptions& options) {
   options.Check();
   const MotionPlan& motion = trial.motion;
@@ -95,7 +91,7 @@ std::string WriteMocapReference(const SimulatedTrial& trial, const TrialFiles& l
   const MocapReferenceOptions& options = trial.options.reference;
   if (options.objects.empty()) return "";
   const MotiveTake take = SimulateMocapReference(trial, options);
-  const std::filesystem::path path = MocapReferencePath(layout);
+  const std::filesystem::path path = layout.MocapReferencePath();
   WriteMotiveCsv(path, take, options.frame);
   size_t samples = 0, valid = 0;
   for (const auto& b : take.bodies) {

@@ -49,16 +49,13 @@ struct MocapReferenceOptions {
   void Check() const;
 };
 
-// Suffix of the reference file after `sSSStTT.mocap.`: `s900t01.mocap.motive.csv`.
-inline constexpr const char* kMocapReferenceSuffix = "motive.csv";
-std::filesystem::path MocapReferencePath(const TrialFiles& layout);
 
 // The take for `options.objects` (OptionError for a class the trial has no object of), seeded
 // stream "reference/<body>". Bodies are named by class ("cereal"; "plate 2" for the second
 // instance of a class), in object order.
 MotiveTake SimulateMocapReference(const SimulatedTrial& trial, const MocapReferenceOptions& options);
 
-// Simulates trial.options.reference and writes it to MocapReferencePath(layout) (atomically);
+// Simulates trial.options.reference and writes it to layout.MocapReferencePath() (atomically);
 // returns a line for people (bodies, samples, share lost). Nothing is written, and "" returned,
 // when no objects are chosen.
 std::string WriteMocapReference(const SimulatedTrial& trial, const TrialFiles& layout);
