@@ -9,7 +9,7 @@
 namespace mvtrack {
 
 std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussian6>& tracks,
-                                 const std::vector<PixelDetection>& detections, double gate_chi2) {
+                                 std::span<const PixelObservation> detections, double gate_chi2) {
   std::vector<LinearisedTrack> linearised(tracks.size());
   for (size_t t = 0; t < tracks.size(); ++t)
     linearised[t].visible = LinearisePixel(camera, tracks[t], &linearised[t].pixel);
@@ -19,7 +19,7 @@ std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussia
   return match;
 }
 
-void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, const std::vector<PixelDetection>& detections,
+void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const PixelObservation> detections,
                      double gate_chi2, AssociationScratch* scratch, std::vector<int>* match) {
   const int nt = static_cast<int>(tracks.size());
   const int nd = static_cast<int>(detections.size());

@@ -4,6 +4,7 @@
 // innovation, gated by a chi-square test. At most one detection per track, one track per
 // detection. The paper's greedy nearest-ray rule is here too, for paper_mode.
 
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -11,18 +12,14 @@
 #include "mvtrack/camera/camera.h"
 #include "mvtrack/tracking/ekf_update.h"
 #include "mvtrack/tracking/imm_filter.h"
+#include "mvtrack/tracking/pixel_observation.h"
 
 namespace mvtrack {
-
-struct PixelDetection {
-  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
-  double sigma_px = 1.0;
-};
 
 // For each track (row), the index of its detection or -1. Pairs with a squared Mahalanobis
 // distance above gate_chi2, and tracks the camera cannot see, are never assigned.
 std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussian6>& tracks,
-                                 const std::vector<PixelDetection>& detections, double gate_chi2);
+                                 std::span<const PixelObservation> detections, double gate_chi2);
 
 // Buffers AssociateGlobal reuses between calls, so the tracker's per-frame loop does not
 // allocate once they have grown.
@@ -40,7 +37,7 @@ struct LinearisedTrack {
 
 // Same on tracks already linearised in the camera, writing into *match (resized to the number
 // of tracks).
-void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, const std::vector<PixelDetection>& detections,
+void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const PixelObservation> detections,
                      double gate_chi2, AssociationScratch* scratch, std::vector<int>* match);
 
 // The paper's rule: each detection goes to the track whose position is nearest to its ray

@@ -19,7 +19,7 @@ TEST(AssociateGlobal, NeverAssignsOneDetectionTwice) {
   const Eigen::Vector3d p(0.8, -0.8, 0.8);
   // Two tracks 1 cm apart, one detection between them.
   const std::vector<Gaussian6> tracks = {At(p, 0.02), At(p + Eigen::Vector3d(0.01, 0, 0), 0.02)};
-  const std::vector<PixelDetection> dets = {{*cam.ProjectWorld(p + Eigen::Vector3d(0.004, 0, 0)), 1.0}};
+  const std::vector<PixelObservation> dets = {{0, 0, *cam.ProjectWorld(p + Eigen::Vector3d(0.004, 0, 0)), 1.0}};
   const auto match = AssociateGlobal(cam, tracks, dets, 13.8);
   ASSERT_EQ(match.size(), 2u);
   EXPECT_EQ((match[0] == 0) + (match[1] == 0), 1);
@@ -30,9 +30,9 @@ TEST(AssociateGlobal, GlobalOptimumBeatsGreedyAndGatesOutliers) {
   const Eigen::Vector3d a(0.8, -0.8, 0.8), b(0.8, -0.8, 0.85);
   const std::vector<Gaussian6> tracks = {At(a, 0.01), At(b, 0.01), At(Eigen::Vector3d(0.2, -1.5, 0.8), 0.01)};
   // Detections listed in the opposite order, plus one far from every track.
-  const std::vector<PixelDetection> dets = {{*cam.ProjectWorld(b), 1.0},
-                                            {*cam.ProjectWorld(a), 1.0},
-                                            {*cam.ProjectWorld(Eigen::Vector3d(1.5, 0.3, 0.8)), 1.0}};
+  const std::vector<PixelObservation> dets = {{0, 0, *cam.ProjectWorld(b), 1.0},
+                                              {0, 0, *cam.ProjectWorld(a), 1.0},
+                                              {0, 0, *cam.ProjectWorld(Eigen::Vector3d(1.5, 0.3, 0.8)), 1.0}};
   const auto match = AssociateGlobal(cam, tracks, dets, 13.8);
   EXPECT_EQ(match, (std::vector<int>{1, 0, -1}));
 }
@@ -40,7 +40,8 @@ TEST(AssociateGlobal, GlobalOptimumBeatsGreedyAndGatesOutliers) {
 TEST(AssociateGlobal, TracksBehindTheCameraAreNeverAssigned) {
   const Camera cam = testing::RingCameras(4)[0];
   const Eigen::Vector3d behind = cam.centre_in_world() + (cam.centre_in_world() - Eigen::Vector3d(0.8, -0.8, 0.75));
-  const auto match = AssociateGlobal(cam, {At(behind, 1.0)}, {{Eigen::Vector2d(640, 360), 50.0}}, 13.8);
+  const std::vector<PixelObservation> dets = {{0, 0, Eigen::Vector2d(640, 360), 50.0}};
+  const auto match = AssociateGlobal(cam, {At(behind, 1.0)}, dets, 13.8);
   EXPECT_EQ(match, (std::vector<int>{-1}));
 }
 

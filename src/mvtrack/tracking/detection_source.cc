@@ -29,8 +29,9 @@ DetectionSource::DetectionSource(const std::vector<Camera>& cameras, const std::
   }
 }
 
-void DetectionSource::Frame(int frame, std::vector<FrameObservation>* out, DetectionCounts* counts) const {
+void DetectionSource::Frame(int frame, std::vector<PixelObservation>* out, DetectionCounts* counts) const {
   out->clear();
+  const bool bottom = options_.measured_point == "bottom";
   for (size_t c = 0; c < cameras_.size(); ++c) {
     const auto& frames = detections_[c].frames;
     if (frame >= static_cast<int>(frames.size())) continue;
@@ -46,9 +47,11 @@ void DetectionSource::Frame(int frame, std::vector<FrameObservation>* out, Detec
         ++counts->unknown_class;
         continue;
       }
-      if (!std::isfinite(d.x_centre_px) || !std::isfinite(d.y_centre_px) || !std::isfinite(d.confidence) ||
-          d.x_centre_px < -margin_x || d.x_centre_px > intr.width_px + margin_x || d.y_centre_px < -margin_y ||
-          d.y_centre_px > intr.height_px + margin_y) {
+      const double x = d.x_centre_px;
+      const double y = bottom ? d.y_centre_px + 0.5 * d.height_px : d.y_centre_px;
+      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(d.confidence) || !std::isfinite(d.width_px) ||
+          !std::isfinite(d.height_px) || x < -margin_x || x > intr.width_px + margin_x || y < -margin_y ||
+          y > intr.height_px + margin_y) {
         ++counts->invalid;
         continue;
       }
@@ -56,17 +59,19 @@ void DetectionSource::Frame(int frame, std::vector<FrameObservation>* out, Detec
         ++counts->low_confidence;
         continue;
       }
-      FrameObservation o;
+      PixelObservation o;
       o.camera = static_cast<int>(c);
       o.class_index = class_index;
-      o.pixel = Eigen::Vector2d(d.x_centre_px, d.y_centre_px);
-      o.sigma_px = MeasurementSigmaPx(options_.sigma_px, std::clamp(d.confidence, 0.0, 1.0), options_.confidence_exponent);
+      o.pixel = Eigen::Vector2d(x, y);
+      const double box_px = std::sqrt(std::max(0.0, d.width_px) * std::max(0.0, d.height_px));
+      o.sigma_px = MeasurementSigmaPx(std::hypot(options_.sigma_px, options_.box_sigma_fraction * box_px),
+                                      std::clamp(d.confidence, 0.0, 1.0), options_.confidence_exponent);
       out->push_back(o);
     }
     // Stable insertion sort by class: a camera sees a few dozen detections per frame, and
     // std::stable_sort would allocate a buffer every call.
     for (size_t i = first + 1; i < out->size(); ++i) {
-      const FrameObservation o = (*out)[i];
+      const PixelObservation o = (*out)[i];
       size_t k = i;
       for (; k > first && (*out)[k - 1].class_index > o.class_index; --k) (*out)[k] = (*out)[k - 1];
       (*out)[k] = o;

@@ -1,7 +1,7 @@
 #pragma once
 // The tracker's view of the input detections: per frame, the valid detections of every
-// camera with their tracked class (after the config's merges) and measurement noise,
-// sorted by (camera, class, input order). Unknown classes are warned about once and skipped;
+// camera with their tracked class (after the config's merges), measured point (the box's
+// centre, or its bottom centre) and measurement noise, sorted by (camera, class, input order). Unknown classes are warned about once and skipped;
 // detections below the confidence threshold, with NaN values or far outside the image are
 // rejected and counted.
 
@@ -14,16 +14,10 @@
 #include "mvtrack/camera/camera.h"
 #include "mvtrack/io/detections.h"
 #include "mvtrack/io/scene_config.h"
+#include "mvtrack/tracking/pixel_observation.h"
 #include "mvtrack/tracking/tracker_options.h"
 
 namespace mvtrack {
-
-struct FrameObservation {
-  int camera = 0;       // index into the camera list
-  int class_index = 0;  // index into SceneConfig::TrackedClasses()
-  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
-  double sigma_px = 1.0;
-};
 
 struct DetectionCounts {
   int64_t total = 0;
@@ -44,7 +38,7 @@ class DetectionSource {
   const std::vector<std::string>& unknown_classes() const { return unknown_classes_; }
 
   // Valid observations of frame `frame` into *out (cleared first); counts what was rejected.
-  void Frame(int frame, std::vector<FrameObservation>* out, DetectionCounts* counts) const;
+  void Frame(int frame, std::vector<PixelObservation>* out, DetectionCounts* counts) const;
 
  private:
   const std::vector<Camera>& cameras_;

@@ -16,6 +16,11 @@ double MeasurementSigmaPx(double sigma_px, double confidence, double exponent) {
   return sigma_px * std::pow(2.0 - confidence, exponent);
 }
 
+double RobustSigmaPx(double sigma_px, double d2, double dof) {
+  if (!(dof > 0.0) || !(d2 > 2.0)) return sigma_px;
+  return sigma_px * std::sqrt((dof + d2) / (dof + 2.0));
+}
+
 namespace {
 bool LinearisePosition(const Camera& camera, const Eigen::Vector3d& position, const Eigen::Matrix3d& cov,
                        PixelInnovation* innovation) {

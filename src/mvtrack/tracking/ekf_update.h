@@ -14,6 +14,12 @@ namespace mvtrack {
 // The paper's noise: sigma · (2 − conf)^exponent, in pixels.
 double MeasurementSigmaPx(double sigma_px, double confidence, double exponent);
 
+// Student-t measurement noise by one reweighting step (a heavy-tailed update): for a
+// detection at squared Mahalanobis distance d2 (2 dof) under sigma_px, the noise
+// sigma · sqrt((dof + d2) / (dof + 2)) when d2 > 2, else sigma (no detection is trusted more
+// than its nominal noise). dof = 0 keeps sigma (the Gaussian update).
+double RobustSigmaPx(double sigma_px, double d2, double dof);
+
 struct PixelInnovation {
   Eigen::Vector2d predicted_px = Eigen::Vector2d::Zero();
   Eigen::Matrix<double, 2, 3> jacobian = Eigen::Matrix<double, 2, 3>::Zero();  // d(pixel)/d(position)

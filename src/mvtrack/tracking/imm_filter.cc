@@ -8,12 +8,9 @@ namespace {
 // Velocity variance the resting model keeps, so its covariance stays positive definite
 // and mixing into the moving model starts from "almost still".
 constexpr double kRestVelocitySigmaMPerS = 0.02;
-constexpr double kReferenceFps = 30.0;
 
-// Per-frame switching probability at 30 fps, converted to an interval dt_s.
-double ScaleProbability(double p_at_30fps, double dt_s) {
-  return 1.0 - std::pow(1.0 - p_at_30fps, kReferenceFps * dt_s);
-}
+// Probability of at least one switch in dt_s for a Poisson switching rate.
+double SwitchProbability(double rate_per_s, double dt_s) { return -std::expm1(-rate_per_s * dt_s); }
 
 }  // namespace
 
@@ -76,8 +73,8 @@ MotionModels MakeMotionModels(const TrackerOptions& options, double dt_s) {
   move.process_noise.bottomLeftCorner<3, 3>() = qa * dt_s * dt_s / 2.0 * i3;
   move.process_noise.bottomRightCorner<3, 3>() = qa * dt_s * i3;
 
-  const double p_rm = ScaleProbability(options.rest_to_move_probability, dt_s);
-  const double p_mr = ScaleProbability(options.move_to_rest_probability, dt_s);
+  const double p_rm = SwitchProbability(options.rest_to_move_rate_per_s, dt_s);
+  const double p_mr = SwitchProbability(options.move_to_rest_rate_per_s, dt_s);
   m.switch_probability << 1.0 - p_rm, p_rm, p_mr, 1.0 - p_mr;
   return m;
 }

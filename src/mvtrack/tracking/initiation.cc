@@ -46,7 +46,7 @@ std::vector<NewObject> FindNewObjects(const std::vector<Camera>& cameras, const 
   std::vector<RayPair> pairs;
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) {
-      if (rays[a].camera == rays[b].camera) continue;
+      if (rays[a].observation.camera == rays[b].observation.camera) continue;
       const RayApproach ap = ClosestApproach(rays[a].ray, rays[b].ray);
       if (ap.distance_m > eps || !InFront(ap.midpoint_in_world, rays[a].ray) || !InFront(ap.midpoint_in_world, rays[b].ray))
         continue;
@@ -64,8 +64,8 @@ std::vector<NewObject> FindNewObjects(const std::vector<Camera>& cameras, const 
     std::vector<double> best_dist(num_cameras, eps);
     std::vector<int> best_ray(num_cameras, -1);
     for (int r = 0; r < n; ++r) {
-      const int c = rays[r].camera;
-      if (used[r] || c == rays[pair.a].camera || c == rays[pair.b].camera) continue;
+      const int c = rays[r].observation.camera;
+      if (used[r] || c == rays[pair.a].observation.camera || c == rays[pair.b].observation.camera) continue;
       if (!InFront(pair.midpoint, rays[r].ray)) continue;
       const double d = PointRayDistance(pair.midpoint, rays[r].ray);
       if (d < best_dist[c]) {
@@ -83,8 +83,8 @@ std::vector<NewObject> FindNewObjects(const std::vector<Camera>& cameras, const 
     Eigen::Vector3d point = pair.midpoint;
     if (!IntersectRays(member_rays, &point)) continue;
     std::vector<PixelObservation> obs;
-    for (int m : members) obs.push_back({&cameras[rays[m].camera], rays[m].pixel, rays[m].sigma_px});
-    const double rms = RefineByReprojection(obs, options.init_refine_iterations, &point);
+    for (int m : members) obs.push_back(rays[m].observation);
+    const double rms = RefineByReprojection(cameras, obs, options.init_refine_iterations, &point);
     if (!(rms <= options.init_max_reprojection_px)) continue;
     bool near_existing = false;
     for (const Eigen::Vector3d& e : exclusion)

@@ -10,15 +10,14 @@
 #include <Eigen/Core>
 
 #include "mvtrack/camera/camera.h"
+#include "mvtrack/tracking/pixel_observation.h"
 #include "mvtrack/tracking/tracker_options.h"
 
 namespace mvtrack {
 
-// An unused detection of the class being initiated.
+// An unused detection of the class being initiated, with its ray.
 struct InitiationRay {
-  int camera = 0;  // index into the camera list
-  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
-  double sigma_px = 1.0;
+  PixelObservation observation;
   Ray ray;
 };
 

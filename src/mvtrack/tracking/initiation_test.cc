@@ -32,17 +32,17 @@ TEST(Triangulation, RefinementRecoversThePointFromNoisyPixels) {
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector2d px = *cams[i].ProjectWorld(truth) + offsets[i];
     rays.push_back(*cams[i].RayFromPixel(px));
-    obs.push_back({&cams[i], px, 1.0});
+    obs.push_back({i, 0, px, 1.0});
   }
   Eigen::Vector3d p;
   ASSERT_TRUE(IntersectRays(rays, &p));
   EXPECT_LT((p - truth).norm(), 0.01);
-  const double rms = RefineByReprojection(obs, 5, &p);
+  const double rms = RefineByReprojection(cams, obs, 5, &p);
   EXPECT_LT(rms, 0.6);
   EXPECT_LT((p - truth).norm(), 0.005);
   // Exact pixels give the exact point.
   for (int i = 0; i < 3; ++i) obs[i].pixel = *cams[i].ProjectWorld(truth);
-  EXPECT_LT(RefineByReprojection(obs, 5, &p), 1e-6);
+  EXPECT_LT(RefineByReprojection(cams, obs, 5, &p), 1e-6);
   EXPECT_LT((p - truth).norm(), 1e-7);
 }
 
@@ -51,7 +51,7 @@ std::vector<InitiationRay> RaysOf(const std::vector<Camera>& cams, const std::ve
   std::vector<InitiationRay> rays;
   for (int c : which) {
     const Eigen::Vector2d px = *cams[c].ProjectWorld(point);
-    rays.push_back({c, px, 1.0, *cams[c].RayFromPixel(px)});
+    rays.push_back({{c, 0, px, 1.0}, *cams[c].RayFromPixel(px)});
   }
   return rays;
 }

@@ -1,6 +1,9 @@
 #include "mvtrack/tracking/tracker.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <span>
 
 #include "mvtrack/tracking/association.h"
 #include "mvtrack/tracking/ekf_update.h"
@@ -18,27 +21,53 @@ struct Track {
   int id = 0;
   int class_index = 0;
   int birth_frame = 0;
-  int last_measurement_frame = 0;
-  int num_measurements = 0;  // frames with at least one update
+  int last_measurement_frame = 0;    // last frame any camera updated it
+  int last_multi_camera_frame = 0;   // last frame two or more cameras did
+  int num_measurements = 0;          // frames with at least one update
+  int num_multi_camera_frames = 0;   // frames with updates from two or more cameras
+  // >= 0 once the track has ended: the last frame of its good part (what is written).
+  int keep_until_frame = -1;
+  // The track of its class it has stayed within the duplicate distance of, and since when.
+  int close_to_id = -1;
+  int close_since_frame = 0;
+  // The models' means before this frame's first update, and that update's camera: a frame
+  // with one camera moves the track only across that camera's ray (HoldDepth).
+  std::array<Vector6d, kMaxModels> mean_before_update;
+  int first_update_camera = -1;
   ImmState state;
   ChunkedVector<FilterStep> steps;  // one per frame since birth
+
+  bool ended() const { return keep_until_frame >= 0; }
 };
+
+// Whole frames in a duration (at least one).
+int FramesIn(double seconds, double fps) { return std::max(1, static_cast<int>(std::lround(seconds * fps))); }
 
 class Tracker {
  public:
   Tracker(const std::vector<Camera>& cameras, const SceneConfig& scene, const TrackerOptions& options)
       : cameras_(cameras), options_(options), classes_(scene.TrackedClasses()),
-        models_(MakeMotionModels(options, 1.0 / scene.fps)) {}
+        models_(MakeMotionModels(options, 1.0 / scene.fps)),
+        volume_(options.paper_mode ? TrackingVolume() : TrackingVolume::FromOptions(options.volume, scene, cameras)),
+        max_missed_frames_(FramesIn(options.max_missed_s, scene.fps)),
+        max_single_camera_frames_(FramesIn(options.max_single_camera_s, scene.fps)),
+        min_measured_frames_(FramesIn(options.min_measured_s, scene.fps)),
+        relax_every_frames_(FramesIn(options.relax_every_s, scene.fps)),
+        young_track_frames_(FramesIn(options.young_track_s, scene.fps)),
+        merge_after_frames_(FramesIn(options.merge_after_s, scene.fps)) {}
 
-  void ProcessFrame(int frame, const std::vector<FrameObservation>& observations);
+  void ProcessFrame(int frame, const std::vector<PixelObservation>& observations);
   void FinishAll();
   TrackerResult TakeResult();
 
  private:
   void Predict(int frame);
-  void Associate(const std::vector<FrameObservation>& obs, std::vector<char>* used);
-  void Initiate(int frame, const std::vector<FrameObservation>& obs, const std::vector<char>& used);
-  void DeleteYoungDuplicates(int frame);
+  void Associate(const std::vector<PixelObservation>& obs, std::vector<char>* used);
+  void Update(const Camera& cam, const PixelInnovation& linearised, const PixelObservation& o, Track* t);
+  void HoldDepth(Track* t) const;
+  void EndInvalidTracks(int frame);
+  void Initiate(int frame, const std::vector<PixelObservation>& obs, const std::vector<char>& used);
+  void MergeDuplicates(int frame);
   void EndLostTracks(int frame);
   void Finish(Track&& track);
 
@@ -46,6 +75,9 @@ class Tracker {
   TrackerOptions options_;
   std::vector<ClassConfig> classes_;
   MotionModels models_;
+  TrackingVolume volume_;
+  int max_missed_frames_, max_single_camera_frames_, min_measured_frames_, relax_every_frames_, young_track_frames_,
+      merge_after_frames_;
   std::vector<Track> alive_;  // in order of birth
   std::vector<Track> finished_;
   int next_id_ = 0;
@@ -55,7 +87,6 @@ class Tracker {
   std::vector<char> used_;
   std::vector<int> members_;
   std::vector<LinearisedTrack> linearised_;
-  std::vector<PixelDetection> dets_;
   std::vector<int> match_;
   AssociationScratch association_scratch_;
   std::vector<Ray> rays_;
@@ -77,7 +108,7 @@ void Tracker::Predict(int frame) {
 
 // Ranges [begin, end) of one (camera, class) in the sorted observations.
 template <typename F>
-void ForEachCameraClassRun(const std::vector<FrameObservation>& obs, F&& f) {
+void ForEachCameraClassRun(const std::vector<PixelObservation>& obs, F&& f) {
   size_t begin = 0;
   while (begin < obs.size()) {
     size_t end = begin + 1;
@@ -88,10 +119,9 @@ void ForEachCameraClassRun(const std::vector<FrameObservation>& obs, F&& f) {
   }
 }
 
-void Tracker::Associate(const std::vector<FrameObservation>& obs, std::vector<char>* used) {
+void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<char>* used) {
   std::vector<int>& members = members_;
   std::vector<LinearisedTrack>& linearised = linearised_;
-  std::vector<PixelDetection>& dets = dets_;
   std::vector<Ray>& rays = rays_;
   std::vector<int>& ray_obs = ray_obs_;
   std::vector<Eigen::Vector3d>& positions = positions_;
@@ -130,22 +160,62 @@ void Tracker::Associate(const std::vector<FrameObservation>& obs, std::vector<ch
     linearised.resize(members.size());
     for (size_t m = 0; m < members.size(); ++m)
       linearised[m].visible = LinearisePixel(cam, alive_[members[m]].state.CombinedPosition(), &linearised[m].pixel);
-    dets.clear();
-    for (size_t o = begin; o < end; ++o) dets.push_back({obs[o].pixel, obs[o].sigma_px});
-    AssociateGlobal(linearised, dets, options_.gate_chi2, &association_scratch_, &match_);
+    AssociateGlobal(linearised, std::span<const PixelObservation>(obs.data() + begin, end - begin), options_.gate_chi2,
+                    &association_scratch_, &match_);
     for (size_t m = 0; m < members.size(); ++m) {
       if (match_[m] < 0) continue;
       const size_t o = begin + match_[m];
-      Track& t = alive_[members[m]];
-      ImmPixelUpdate(linearised[m].pixel, obs[o].pixel, obs[o].sigma_px, &t.state);
+      Update(cam, linearised[m].pixel, obs[o], &alive_[members[m]]);
       (*used)[o] = 1;
-      ++t.steps.back().num_cameras;
     }
   });
 }
 
-void Tracker::Initiate(int frame, const std::vector<FrameObservation>& obs, const std::vector<char>& used) {
-  const bool relaxed = frame % options_.relax_every_frames == 0;
+void Tracker::Update(const Camera& cam, const PixelInnovation& linearised, const PixelObservation& o, Track* t) {
+  if (t->steps.back().num_cameras == 0) {
+    for (int j = 0; j < t->state.num_models; ++j) t->mean_before_update[j] = t->state.models[j].mean;
+    t->first_update_camera = o.camera;
+  }
+  double d2 = 0.0, log_det = 0.0;
+  PixelMahalanobis(linearised, o.pixel, o.sigma_px, &d2, &log_det);
+  ImmPixelUpdate(linearised, o.pixel, RobustSigmaPx(o.sigma_px, d2, options_.robust_dof), &t->state);
+  ++t->steps.back().num_cameras;
+  // A camera measuring a point behind itself: the update pulled the track through the
+  // camera's centre (a depth the pixel cannot tell). Its good part ends before this frame.
+  const Eigen::Vector3d p = t->state.probability(0) * t->state.models[0].mean.head<3>() +
+                            t->state.probability(1) * t->state.models[1].mean.head<3>();
+  if (t->state.num_models == 2 && cam.Depth(p) <= 0.0) t->keep_until_frame = std::max(0, t->steps.back().frame - 1);
+}
+
+// One camera cannot observe depth along its ray: the update's change of each model's
+// position and velocity along the ray through the track (from that camera's centre) is
+// undone, so a track seen by one camera holds its depth instead of sliding along the ray.
+void Tracker::HoldDepth(Track* t) const {
+  const Eigen::Vector3d centre = cameras_[t->first_update_camera].centre_in_world();
+  const Eigen::Vector3d p = t->state.CombinedPosition().mean;
+  const Eigen::Vector3d ray = (p - centre).normalized();
+  if (!ray.allFinite()) return;
+  for (int j = 0; j < t->state.num_models; ++j) {
+    Vector6d& mean = t->state.models[j].mean;
+    const Vector6d delta = mean - t->mean_before_update[j];
+    mean.head<3>() -= ray * ray.dot(delta.head<3>());
+    mean.tail<3>() -= ray * ray.dot(delta.tail<3>());
+  }
+}
+
+// Tracks that left the volume, whose position is no longer determined, or that a camera
+// measured behind itself, end; their good part runs to the frame before.
+void Tracker::EndInvalidTracks(int frame) {
+  const double max_var = options_.max_position_sigma_m * options_.max_position_sigma_m;
+  for (Track& t : alive_) {
+    if (t.ended()) continue;
+    const Gaussian3 g = t.state.CombinedPosition();
+    if (!volume_.Contains(g.mean) || !(g.cov.trace() <= max_var)) t.keep_until_frame = std::max(0, frame - 1);
+  }
+}
+
+void Tracker::Initiate(int frame, const std::vector<PixelObservation>& obs, const std::vector<char>& used) {
+  const bool relaxed = frame % relax_every_frames_ == 0;
   const double min_distance = relaxed ? options_.new_track_relaxed_distance_m : options_.new_track_min_distance_m;
   // Bucket the unused detections by class (the observations are sorted by camera, class).
   std::vector<std::vector<int>>& by_class = unused_by_class_;
@@ -154,38 +224,42 @@ void Tracker::Initiate(int frame, const std::vector<FrameObservation>& obs, cons
   for (size_t o = 0; o < obs.size(); ++o)
     if (!used[o]) by_class[obs[o].class_index].push_back(static_cast<int>(o));
   std::vector<InitiationRay>& rays = initiation_rays_;
-  std::vector<int>& ray_obs = ray_obs_;
   std::vector<Eigen::Vector3d>& existing = positions_;
   for (size_t cls = 0; cls < classes_.size(); ++cls) {
     if (by_class[cls].size() < 2) continue;
     rays.clear();
-    ray_obs.clear();
     for (int o : by_class[cls]) {
       const auto ray = cameras_[obs[o].camera].RayFromPixel(obs[o].pixel);
       if (!ray) {
         ++report_.detections.invalid;
         continue;
       }
-      rays.push_back({obs[o].camera, obs[o].pixel, obs[o].sigma_px, *ray});
-      ray_obs.push_back(o);
+      // A ray that never enters the volume cannot see an object.
+      if (!volume_.RayMeets(*ray)) {
+        ++report_.detections_outside_volume;
+        continue;
+      }
+      rays.push_back({obs[o], *ray});
     }
     existing.clear();
     for (const Track& t : alive_)
-      if (t.class_index == static_cast<int>(cls)) existing.push_back(t.state.CombinedPosition().mean);
+      if (t.class_index == static_cast<int>(cls) && !t.ended()) existing.push_back(t.state.CombinedPosition().mean);
     const int min_cameras = classes_[cls].unique ? options_.unique_class_min_cameras : options_.multi_class_min_cameras;
     const std::vector<NewObject> found = FindNewObjects(cameras_, rays, min_cameras, existing, min_distance, options_);
     for (const NewObject& n : found) {
+      if (!volume_.Contains(n.position_in_world)) continue;
       Track t;
       t.id = next_id_++;
       t.class_index = static_cast<int>(cls);
       t.birth_frame = frame;
-      t.last_measurement_frame = frame;
-      t.num_measurements = 1;
+      t.last_measurement_frame = t.last_multi_camera_frame = frame;
+      t.num_measurements = t.num_multi_camera_frames = 1;
       const double s = options_.initial_position_sigma_m;
       t.state = MakeInitialState(models_, options_, n.position_in_world, s * s * Eigen::Matrix3d::Identity());
       FilterStep step;
       step.frame = frame;
       step.num_cameras = static_cast<int>(n.rays.size());
+      step.filtered = PackedGaussian6::Pack(t.state.Combined());
       t.steps.push_back(step);
       report_.detections_used += static_cast<int64_t>(n.rays.size());
       alive_.push_back(std::move(t));
@@ -194,18 +268,47 @@ void Tracker::Initiate(int frame, const std::vector<FrameObservation>& obs, cons
   }
 }
 
-void Tracker::DeleteYoungDuplicates(int frame) {
+// Two tracks of one class closer than the class's duplicate distance: a young one (born
+// within young_track_s) is deleted at once; tracks of any age that stay that close for
+// merge_after_s are one object, and the one measured by two cameras in fewer frames ends,
+// keeping its part before they met.
+void Tracker::MergeDuplicates(int frame) {
+  std::vector<Eigen::Vector3d>& positions = positions_;
+  positions.clear();
+  for (const Track& t : alive_) positions.push_back(t.state.CombinedPosition().mean);
   std::vector<char>& remove = remove_;
   remove.assign(alive_.size(), 0);
   for (size_t i = 0; i < alive_.size(); ++i) {
-    const Track& young = alive_[i];
-    if (frame - young.birth_frame >= options_.young_track_frames) continue;
-    const Eigen::Vector3d p = young.state.CombinedPosition().mean;
-    for (size_t j = 0; j < i && !remove[i]; ++j) {
-      // alive_ is in birth order: j < i is older (or born in the same frame, found earlier).
-      if (remove[j] || alive_[j].class_index != young.class_index) continue;
-      if ((alive_[j].state.CombinedPosition().mean - p).norm() < options_.merge_distance_m) remove[i] = 1;
+    Track& a = alive_[i];
+    if (a.ended()) continue;
+    const double limit = classes_[a.class_index].unique ? options_.unique_merge_distance_m : options_.merge_distance_m;
+    int nearest = -1;
+    double nearest_m = limit;
+    // alive_ is in birth order: j < i is older (or born in the same frame, found earlier).
+    for (size_t j = 0; j < alive_.size(); ++j) {
+      if (j == i || remove[j] || alive_[j].ended() || alive_[j].class_index != a.class_index) continue;
+      const double d = (positions[j] - positions[i]).norm();
+      if (d < nearest_m) nearest_m = d, nearest = static_cast<int>(j);
     }
+    if (nearest < 0) {
+      a.close_to_id = -1;
+      continue;
+    }
+    Track& b = alive_[nearest];
+    if (nearest < static_cast<int>(i) && frame - a.birth_frame < young_track_frames_) {
+      remove[i] = 1;
+      continue;
+    }
+    if (a.close_to_id != b.id) {
+      a.close_to_id = b.id;
+      a.close_since_frame = frame;
+      continue;
+    }
+    if (frame - a.close_since_frame < merge_after_frames_) continue;
+    Track& loser = (a.num_multi_camera_frames < b.num_multi_camera_frames ||
+                    (a.num_multi_camera_frames == b.num_multi_camera_frames && a.id > b.id)) ? a : b;
+    loser.keep_until_frame = std::max(loser.birth_frame, a.close_since_frame - 1);
+    ++report_.tracks_merged;
   }
   size_t keep = 0;
   for (size_t i = 0; i < alive_.size(); ++i) {
@@ -222,8 +325,14 @@ void Tracker::DeleteYoungDuplicates(int frame) {
 void Tracker::EndLostTracks(int frame) {
   size_t keep = 0;
   for (size_t i = 0; i < alive_.size(); ++i) {
-    if (frame - alive_[i].last_measurement_frame >= options_.max_missed_frames) {
-      Finish(std::move(alive_[i]));
+    Track& t = alive_[i];
+    if (!t.ended() && frame - t.last_measurement_frame >= max_missed_frames_) t.keep_until_frame = t.last_measurement_frame;
+    // Depth is observed only by two cameras: a track one camera has kept alive this long
+    // has no position along that camera's ray any more.
+    if (!t.ended() && !options_.paper_mode && frame - t.last_multi_camera_frame >= max_single_camera_frames_)
+      t.keep_until_frame = t.last_measurement_frame;
+    if (t.ended()) {
+      Finish(std::move(t));
       continue;
     }
     if (keep != i) alive_[keep] = std::move(alive_[i]);
@@ -232,7 +341,7 @@ void Tracker::EndLostTracks(int frame) {
   alive_.resize(keep);
 }
 
-void Tracker::ProcessFrame(int frame, const std::vector<FrameObservation>& obs) {
+void Tracker::ProcessFrame(int frame, const std::vector<PixelObservation>& obs) {
   Predict(frame);
   std::vector<char>& used = used_;
   used.assign(obs.size(), 0);
@@ -240,32 +349,42 @@ void Tracker::ProcessFrame(int frame, const std::vector<FrameObservation>& obs) 
   for (size_t o = 0; o < obs.size(); ++o) report_.detections_used += used[o];
   for (Track& t : alive_) {
     FilterStep& step = t.steps.back();
+    if (step.num_cameras == 1 && options_.hold_depth_with_one_camera && !options_.paper_mode) HoldDepth(&t);
     step.filtered = PackedGaussian6::Pack(t.state.Combined());
-    if (t.birth_frame < frame) {
-      step.model = MostProbableModel(t.state);
-      step.start = PackedGaussian6::Pack(t.state.last_start[step.model]);
-    }
+    step.model = MostProbableModel(t.state);
+    step.start = PackedGaussian6::Pack(t.state.last_start[step.model]);
     if (step.num_cameras > 0) {
       t.last_measurement_frame = frame;
       ++t.num_measurements;
     }
+    if (step.num_cameras > 1) {
+      t.last_multi_camera_frame = frame;
+      ++t.num_multi_camera_frames;
+    }
   }
+  if (!options_.paper_mode) EndInvalidTracks(frame);
   Initiate(frame, obs, used);
-  for (Track& t : alive_)
-    if (t.birth_frame == frame) t.steps.back().filtered = PackedGaussian6::Pack(t.state.Combined());
-  DeleteYoungDuplicates(frame);
+  if (!options_.paper_mode) MergeDuplicates(frame);
   EndLostTracks(frame);
 }
 
 void Tracker::Finish(Track&& track) {
-  if (track.num_measurements < options_.min_measurements) {
+  // Paper mode counts every measured frame, as the paper did; otherwise only the frames in
+  // which two or more cameras fixed the track's depth.
+  const int measured = options_.paper_mode ? track.num_measurements : track.num_multi_camera_frames;
+  if (measured < min_measured_frames_) {
     ++report_.tracks_too_short;
     return;
   }
-  // Frames after the last measurement are extrapolation only: not written.
-  while (!track.steps.empty() && track.steps.back().frame > track.last_measurement_frame) track.steps.pop_back();
+  // Frames after the last measurement are extrapolation only, frames after an ended track's
+  // good part are not trusted: neither is written.
+  const int last = track.ended() ? std::min(track.keep_until_frame, track.last_measurement_frame)
+                                 : track.last_measurement_frame;
+  while (!track.steps.empty() && track.steps.back().frame > last) track.steps.pop_back();
+  if (track.steps.empty()) return;
   finished_.push_back(std::move(track));
 }
+
 
 void Tracker::FinishAll() {
   for (Track& t : alive_) Finish(std::move(t));
@@ -325,7 +444,7 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   const DetectionSource source(model_cameras, detections, scene, options);
   Tracker tracker(model_cameras, scene, options);
   DetectionCounts counts;
-  std::vector<FrameObservation> obs;
+  std::vector<PixelObservation> obs;
   for (int f = 0; f < source.num_frames(); ++f) {
     source.Frame(f, &obs, &counts);
     tracker.ProcessFrame(f, obs);

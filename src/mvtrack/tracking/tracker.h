@@ -6,8 +6,12 @@
 // by class, the predicted tracks and that camera's detections are matched by a gated global
 // assignment (association.h) and each match updates its track (ekf_update.h); the detections
 // no track took start new objects (initiation.h); young tracks that merge into older ones
-// are deleted; tracks without a measurement for max_missed_frames end. Finished tracks with
-// enough measurements are smoothed (rts_smoother.h) and returned.
+// are deleted and lasting duplicates of any age merged; tracks end when they have no
+// measurement for max_missed_s, no second camera for max_single_camera_s, or leave the
+// tracking volume (tracking_volume.h), are measured behind a camera or lose their position
+// (covariance bound), keeping their good part. A frame measured by one camera moves a track
+// only across that camera's ray. Finished tracks measured by two cameras long enough are
+// smoothed (rts_smoother.h) and returned.
 //
 // Deterministic: cameras, classes, tracks and detections are visited in fixed orders, no
 // threads; the same input gives the same output, bit for bit.
@@ -34,8 +38,10 @@ struct TrackerReport {
   int64_t detections_used = 0;          // updated a track or started one
   std::vector<std::string> unknown_classes;
   int tracks_started = 0;
-  int tracks_deleted_as_duplicates = 0; // merged into an older track soon after birth
-  int tracks_too_short = 0;             // fewer than min_measurements
+  int64_t detections_outside_volume = 0;  // unused detections whose ray misses the tracking volume
+  int tracks_deleted_as_duplicates = 0; // near an older track of the class soon after birth
+  int tracks_merged = 0;                // ended as the duplicate of another track
+  int tracks_too_short = 0;             // measured by two cameras for less than min_measured_s
   std::map<std::string, int> tracklets_per_class;
   double seconds_total = 0.0;
   double seconds_smoothing = 0.0;

@@ -3,25 +3,35 @@
 // paper's §4.4–4.5 lives here; `paper_mode` switches to the paper's own configuration
 // (position-only random walk, greedy nearest ray, no smoothing, rays without distortion) so
 // the improvements of SPEC §5 can be measured against it on the same detections.
+// Durations are in seconds, so one config serves a 4 fps and a 60 fps rig alike.
+
+#include <string>
+
+#include "mvtrack/tracking/tracking_volume.h"
 
 namespace mvtrack {
 
 struct TrackerOptions {
   // Input filtering.
   double min_confidence = 0.5;
-  // A detection centre further than this fraction of the image size outside the image is
-  // rejected (boxes of objects cut by the border may lie a little outside).
   double max_outside_fraction = 0.25;
+  std::string measured_point = "centre";
 
-  // Measurement model: sigma' = sigma_px · (2 − conf)^confidence_exponent (paper §4.5).
+  // Measurement model: sigma = hypot(sigma_px, box_sigma_fraction · sqrt(w h)) · (2 − conf)^
+  // confidence_exponent (the paper's §4.5 confidence factor on a box-size dependent noise).
   double sigma_px = 0.35;
+  double box_sigma_fraction = 0.0;
   double confidence_exponent = 10.0;
+  // Heavy-tailed (Student-t) update: a detection with a large innovation has its noise
+  // inflated by (dof + d²) / (dof + 2). 0 = plain Gaussian update.
+  double robust_dof = 4.0;
 
   // Motion (IMM of a resting and a constant-velocity model), SI units.
-  double rest_position_noise_m_per_sqrt_s = 0.002;     // random walk density of a resting object
-  double move_acceleration_noise_m_per_s2 = 3.0;       // white acceleration of a carried object
-  double rest_to_move_probability = 0.01;              // per frame at 30 fps, scaled with dt
-  double move_to_rest_probability = 0.02;
+  double rest_position_noise_m_per_sqrt_s = 0.002;
+  double move_acceleration_noise_m_per_s2 = 3.0;
+  // Model switching rates: the 30 fps per-frame probabilities 0.01 and 0.02 as rates.
+  double rest_to_move_rate_per_s = 0.30150;
+  double move_to_rest_rate_per_s = 0.60607;
   double initial_position_sigma_m = 0.03;
   double initial_velocity_sigma_m_per_s = 0.3;
   double initial_move_probability = 0.1;
@@ -29,62 +39,78 @@ struct TrackerOptions {
   // Association: chi-square gate on the pixel innovation (2 dof; 13.8 = 99.9 %).
   double gate_chi2 = 13.8;
 
+  // Depth only from geometry that observes it.
+  bool hold_depth_with_one_camera = true;
+  double max_single_camera_s = 5.0;
+  double max_position_sigma_m = 0.5;
+  TrackingVolumeOptions volume;
+
   // Initiation.
-  double init_ray_distance_m = 0.04;           // epsilon: closest approach of two rays
-  double parallel_angle_rad = 0.39269908169872414;  // pi/8: nearly parallel rays count once
+  double init_ray_distance_m = 0.04;
+  double parallel_angle_rad = 0.39269908169872414;
   int unique_class_min_cameras = 2;
   int multi_class_min_cameras = 3;
-  double init_max_reprojection_px = 15.0;      // after Gauss-Newton refinement, per ray
+  double init_max_reprojection_px = 15.0;
   int init_refine_iterations = 5;
-  double new_track_min_distance_m = 0.25;      // no birth this close to a track of its class
-  double new_track_relaxed_distance_m = 0.04;  // ... except every relax_every_frames frames
-  int relax_every_frames = 100;
-  // A track younger than this that comes within merge_distance_m of an older track of its
-  // class is deleted; older tracks may stack.
-  int young_track_frames = 60;
+  double new_track_min_distance_m = 0.25;
+  double new_track_relaxed_distance_m = 0.04;
+  double relax_every_s = 3.3333333333333335;
+
+  // Duplicates.
+  double young_track_s = 2.0;
   double merge_distance_m = 0.05;
+  double unique_merge_distance_m = 0.3;
+  double merge_after_s = 1.0;
 
   // Track management.
-  int max_missed_frames = 100;
-  int min_measurements = 30;
+  double max_missed_s = 3.3333333333333335;
+  double min_measured_s = 1.0;
 
   bool smooth = true;
   bool paper_mode = false;
-  // Paper mode: random walk variance per frame (m²) and the greedy ray-distance threshold.
   double paper_position_variance_m2 = 0.1;
   double paper_association_distance_m = 0.1;
 
   template <typename V>
   void VisitFields(V& v) {
-    v("min_confidence", min_confidence);
-    v("max_outside_fraction", max_outside_fraction);
-    v("sigma_px", sigma_px);
-    v("confidence_exponent", confidence_exponent);
-    v("rest_position_noise_m_per_sqrt_s", rest_position_noise_m_per_sqrt_s);
-    v("move_acceleration_noise_m_per_s2", move_acceleration_noise_m_per_s2);
-    v("rest_to_move_probability", rest_to_move_probability);
-    v("move_to_rest_probability", move_to_rest_probability);
-    v("initial_position_sigma_m", initial_position_sigma_m);
-    v("initial_velocity_sigma_m_per_s", initial_velocity_sigma_m_per_s);
-    v("initial_move_probability", initial_move_probability);
-    v("gate_chi2", gate_chi2);
-    v("init_ray_distance_m", init_ray_distance_m);
-    v("parallel_angle_rad", parallel_angle_rad);
-    v("unique_class_min_cameras", unique_class_min_cameras);
-    v("multi_class_min_cameras", multi_class_min_cameras);
-    v("init_max_reprojection_px", init_max_reprojection_px);
-    v("init_refine_iterations", init_refine_iterations);
-    v("new_track_min_distance_m", new_track_min_distance_m);
-    v("new_track_relaxed_distance_m", new_track_relaxed_distance_m);
-    v("relax_every_frames", relax_every_frames);
-    v("young_track_frames", young_track_frames);
-    v("merge_distance_m", merge_distance_m);
-    v("max_missed_frames", max_missed_frames);
-    v("min_measurements", min_measurements);
-    v("smooth", smooth);
-    v("paper_mode", paper_mode);
-    v("paper_position_variance_m2", paper_position_variance_m2);
-    v("paper_association_distance_m", paper_association_distance_m);
+    v("min_confidence", min_confidence, "detections below this confidence are ignored [0..1]");
+    v("max_outside_fraction", max_outside_fraction, "a measured point further outside the image than this fraction of its size is rejected");
+    v("measured_point", measured_point, "pixel of a box that is tracked: centre, or bottom (its bottom centre, e.g. feet on the floor)");
+    v("sigma_px", sigma_px, "box-centre noise of a confident detection, size-independent part [px]");
+    v("box_sigma_fraction", box_sigma_fraction, "box-centre noise per box size sqrt(w h), added in quadrature to sigma_px [px/px]");
+    v("confidence_exponent", confidence_exponent, "noise grows as (2 - confidence)^this (paper 4.5)");
+    v("robust_dof", robust_dof, "Student-t degrees of freedom of the update: outlying boxes pull less (0: Gaussian)");
+    v("rest_position_noise_m_per_sqrt_s", rest_position_noise_m_per_sqrt_s, "random-walk density of a resting object [m/sqrt(s)]");
+    v("move_acceleration_noise_m_per_s2", move_acceleration_noise_m_per_s2, "white acceleration of a moving object [m/s^2]");
+    v("rest_to_move_rate_per_s", rest_to_move_rate_per_s, "rate of switching from resting to moving [1/s]");
+    v("move_to_rest_rate_per_s", move_to_rest_rate_per_s, "rate of switching from moving to resting [1/s]");
+    v("initial_position_sigma_m", initial_position_sigma_m, "position uncertainty of a new track [m]");
+    v("initial_velocity_sigma_m_per_s", initial_velocity_sigma_m_per_s, "velocity uncertainty of a new track [m/s]");
+    v("initial_move_probability", initial_move_probability, "probability that a new track is moving [0..1]");
+    v("gate_chi2", gate_chi2, "chi-square gate on the pixel innovation (2 dof; 13.8 = 99.9 %)");
+    v("hold_depth_with_one_camera", hold_depth_with_one_camera, "a frame with one camera moves a track only across that camera's ray, never along it");
+    v("max_single_camera_s", max_single_camera_s, "a track without two cameras measuring it in one frame for this long ends [s]");
+    v("max_position_sigma_m", max_position_sigma_m, "a track whose position sigma (sqrt of the covariance trace) exceeds this ends [m]");
+    v("volume", volume, "the part of the world where objects can be");
+    v("init_ray_distance_m", init_ray_distance_m, "new objects: rays of two cameras must pass this close [m]");
+    v("parallel_angle_rad", parallel_angle_rad, "rays closer in angle than this count as one camera [rad]");
+    v("unique_class_min_cameras", unique_class_min_cameras, "cameras needed to start a track of a unique class");
+    v("multi_class_min_cameras", multi_class_min_cameras, "cameras needed to start a track of a class with several instances");
+    v("init_max_reprojection_px", init_max_reprojection_px, "new objects: largest RMS reprojection error after refinement [px]");
+    v("init_refine_iterations", init_refine_iterations, "Gauss-Newton iterations refining a new object's position");
+    v("new_track_min_distance_m", new_track_min_distance_m, "no new track this close to a track of its class [m]");
+    v("new_track_relaxed_distance_m", new_track_relaxed_distance_m, "... except every relax_every_s, when this distance applies [m]");
+    v("relax_every_s", relax_every_s, "period of the relaxed birth distance (stacked objects) [s]");
+    v("young_track_s", young_track_s, "a track younger than this near an older one of its class is deleted [s]");
+    v("merge_distance_m", merge_distance_m, "tracks of a class with several instances this close are duplicates [m]");
+    v("unique_merge_distance_m", unique_merge_distance_m, "tracks of a unique class this close are duplicates [m]");
+    v("merge_after_s", merge_after_s, "duplicates of any age that stay close this long are merged into the better-supported one [s]");
+    v("max_missed_s", max_missed_s, "a track without any measurement for this long ends [s]");
+    v("min_measured_s", min_measured_s, "tracks measured by two or more cameras for less than this in total are dropped [s]");
+    v("smooth", smooth, "run the RTS smoother over finished tracks");
+    v("paper_mode", paper_mode, "the paper's configuration (random walk, greedy nearest ray, no smoothing, no distortion)");
+    v("paper_position_variance_m2", paper_position_variance_m2, "paper mode: random-walk variance per frame [m^2]");
+    v("paper_association_distance_m", paper_association_distance_m, "paper mode: greedy ray-distance threshold [m]");
   }
 
   // Throws OptionError for values out of range.

@@ -140,7 +140,7 @@ TEST(Tracker, ShortAndLostTracksFollowTheOptions) {
   ASSERT_EQ(r.tracklets.size(), 2u);
   EXPECT_EQ(r.tracklets[0].points.back().frame, 99);
   EXPECT_EQ(r.tracklets[1].points.front().frame, 250);
-  o.min_measurements = 60;  // the second track has only 50 measured frames
+  o.min_measured_s = 2.0;  // the second track has only 50 measured frames (1.7 s)
   EXPECT_EQ(TrackObjects(s.cameras, dets, s.config, o).tracklets.size(), 1u);
 }
 

@@ -58,13 +58,14 @@ bool IntersectRays(const std::vector<Ray>& rays, Eigen::Vector3d* point_in_world
   return true;
 }
 
-double RefineByReprojection(const std::vector<PixelObservation>& observations, int iterations,
+double RefineByReprojection(const std::vector<Camera>& cameras, const std::vector<PixelObservation>& observations,
+                            int iterations,
                             Eigen::Vector3d* point_in_world) {
   const auto rms = [&](const Eigen::Vector3d& x) {
     double sum = 0.0;
     for (const PixelObservation& obs : observations) {
-      const auto pixel = obs.camera->ProjectWorld(x);
-      if (!pixel || obs.camera->Depth(x) <= 0.0) return std::numeric_limits<double>::infinity();
+      const auto pixel = cameras[obs.camera].ProjectWorld(x);
+      if (!pixel || cameras[obs.camera].Depth(x) <= 0.0) return std::numeric_limits<double>::infinity();
       sum += (*pixel - obs.pixel).squaredNorm();
     }
     return std::sqrt(sum / std::max<size_t>(1, observations.size()));
@@ -75,7 +76,7 @@ double RefineByReprojection(const std::vector<PixelObservation>& observations, i
     Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
     for (const PixelObservation& obs : observations) {
       Eigen::Matrix<double, 2, 3> jac;
-      const auto pixel = obs.camera->ProjectWorld(*point_in_world, &jac);
+      const auto pixel = cameras[obs.camera].ProjectWorld(*point_in_world, &jac);
       if (!pixel) return std::numeric_limits<double>::infinity();
       const double w = 1.0 / (obs.sigma_px * obs.sigma_px);
       jtj += w * jac.transpose() * jac;

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "mvtrack/camera/camera.h"
+#include "mvtrack/tracking/pixel_observation.h"
 
 namespace mvtrack {
 
@@ -30,16 +31,12 @@ double PointRayDistance(const Eigen::Vector3d& point_in_world, const Ray& ray);
 // Returns false when the rays are (numerically) all parallel.
 bool IntersectRays(const std::vector<Ray>& rays, Eigen::Vector3d* point_in_world);
 
-struct PixelObservation {
-  const Camera* camera = nullptr;
-  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
-  double sigma_px = 1.0;
-};
-
-// Gauss-Newton on the weighted pixel reprojection error, starting at *point_in_world.
+// Gauss-Newton on the weighted pixel reprojection error, starting at *point_in_world;
+// observation.camera indexes `cameras`.
 // Returns the RMS reprojection error (px) at the result, or +infinity when a camera cannot
 // project the point (behind it / beyond the distortion fold).
-double RefineByReprojection(const std::vector<PixelObservation>& observations, int iterations,
+double RefineByReprojection(const std::vector<Camera>& cameras, const std::vector<PixelObservation>& observations,
+                            int iterations,
                             Eigen::Vector3d* point_in_world);
 
 }  // namespace mvtrack
