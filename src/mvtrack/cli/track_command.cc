@@ -39,6 +39,11 @@ void RunTrackCommand(const TrackCommandOptions& options) {
   std::cout << fmt::format("{} tracklets ({} started, {} duplicates deleted, {} too short) in {:.2f} s ({:.0f} frames/s)\n",
                            result.tracklets.size(), r.tracks_started, r.tracks_deleted_as_duplicates,
                            r.tracks_too_short, r.seconds_total, r.num_frames / std::max(1e-9, r.seconds_total));
+  std::cout << fmt::format("ended early: {} missed, {} single camera, {} left the volume, {} uncertain, {} behind a "
+                           "camera, {} merged into a duplicate; {} unused detections' rays missed the volume\n",
+                           r.tracks_ended_missed, r.tracks_ended_single_camera, r.tracks_ended_outside_volume,
+                           r.tracks_ended_uncertain, r.tracks_ended_behind_camera, r.tracks_merged,
+                           r.detections_outside_volume);
   for (const auto& [name, count] : r.tracklets_per_class) std::cout << fmt::format("  {}: {}\n", name, count);
   std::cout << "wrote " << trial.TrajectoriesPath().string() << "\n      " << trial.TrajectoriesCsvPath().string() << "\n";
 

@@ -73,6 +73,19 @@ void CsvReader::ExpectHeader(const std::vector<std::string>& columns) {
   header_ = columns;
 }
 
+size_t CsvReader::ExpectHeaderOneOf(const std::vector<std::vector<std::string>>& alternatives) {
+  MVTRACK_CHECK(!alternatives.empty());
+  std::string expected;
+  for (const auto& c : alternatives.front()) expected += (expected.empty() ? "" : ",") + c;
+  if (!Next()) throw ParseError(source_name_, 0, "empty file: expected the header " + expected);
+  for (size_t i = 0; i < alternatives.size(); ++i) {
+    if (fields_ != alternatives[i]) continue;
+    header_ = alternatives[i];
+    return i;
+  }
+  throw ParseError(source_name_, record_line_, "expected the header " + expected);
+}
+
 void CsvReader::CheckFieldCount() const {
   if (fields_.size() != header_.size())
     throw ParseError(source_name_, record_line_,

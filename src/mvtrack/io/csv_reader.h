@@ -22,6 +22,9 @@ class CsvReader {
 
   // Reads the header record and requires exactly `columns`. An empty input is a ParseError.
   void ExpectHeader(const std::vector<std::string>& columns);
+  // Same, accepting any of several namings of the same columns (the first is named in errors);
+  // returns the index of the one found.
+  size_t ExpectHeaderOneOf(const std::vector<std::vector<std::string>>& alternatives);
   // Requires the current record to have as many fields as the header.
   void CheckFieldCount() const;
 

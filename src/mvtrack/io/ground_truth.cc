@@ -14,6 +14,12 @@ const std::vector<std::string>& GroundTruthColumns() {
   static const std::vector<std::string> kColumns = {"frame", "object_id", "class", "x_m", "y_m", "z_m", "num_cameras"};
   return kColumns;
 }
+// The same columns as the independent TSD-like simulator (../shared/data/independent-sim)
+// names them: metres, 0-based frames.
+const std::vector<std::string>& ShortGroundTruthColumns() {
+  static const std::vector<std::string> kColumns = {"frame", "object_id", "class", "x", "y", "z", "n_cams_visible"};
+  return kColumns;
+}
 enum Column { kFrame, kObjectId, kClass, kX, kY, kZ, kNumCameras };
 
 int NonNegativeInt(const CsvReader& csv, size_t column) {
@@ -26,7 +32,7 @@ int NonNegativeInt(const CsvReader& csv, size_t column) {
 
 std::vector<GroundTruthRow> ReadGroundTruth(std::istream& in, const std::string& source_name) {
   CsvReader csv(in, source_name);
-  csv.ExpectHeader(GroundTruthColumns());
+  csv.ExpectHeaderOneOf({GroundTruthColumns(), ShortGroundTruthColumns()});
   std::vector<GroundTruthRow> rows;
   while (csv.Next()) {
     csv.CheckFieldCount();

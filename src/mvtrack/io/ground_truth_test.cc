@@ -37,6 +37,17 @@ TEST(GroundTruth, RoundTripQuotesClassNames) {
   std::filesystem::remove_all(path.parent_path());
 }
 
+TEST(GroundTruth, ReadsTheIndependentSimulatorsColumnNames) {
+  std::istringstream in("frame,object_id,class,x,y,z,n_cams_visible\n0,3,glass--wine,-1.4329,-0.2428,0.84,5\n");
+  const auto rows = ReadGroundTruth(in, "gt.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].object_id, 3);
+  EXPECT_EQ(rows[0].position_in_world, Eigen::Vector3d(-1.4329, -0.2428, 0.84));
+  EXPECT_EQ(rows[0].num_cameras, 5);
+  std::istringstream other("frame,id,class,x,y,z,n\n");
+  EXPECT_THROW(ReadGroundTruth(other, "gt.csv"), ParseError);
+}
+
 TEST(GroundTruth, AcceptsCrLfAndNoTrailingNewline) {
   std::istringstream in("frame,object_id,class,x_m,y_m,z_m,num_cameras\r\n3,1,cup,1,2,3,2\r\n4,1,cup,1,2,3.5,1");
   const auto rows = ReadGroundTruth(in, "gt.csv");

@@ -15,7 +15,7 @@ mvtrack_add_library(NAME mvtrack_tracking
 
 mvtrack_add_test(NAME tracking_test
   SRCS association_test.cc ekf_update_test.cc imm_filter_test.cc initiation_test.cc rts_smoother_test.cc tracker_test.cc
-       tracking_volume_test.cc
+       tracker_rules_test.cc tracking_volume_test.cc
   LINK mvtrack_tracking)
 
 # The accuracy bars on a simulated 3-minute paper-preset trial (simulation + evaluation are

@@ -32,6 +32,8 @@ DetectionSource::DetectionSource(const std::vector<Camera>& cameras, const std::
 void DetectionSource::Frame(int frame, std::vector<PixelObservation>* out, DetectionCounts* counts) const {
   out->clear();
   const bool bottom = options_.measured_point == "bottom";
+  // Paper mode keeps the paper's size-independent noise.
+  const double box_fraction = options_.paper_mode ? 0.0 : options_.box_sigma_fraction;
   for (size_t c = 0; c < cameras_.size(); ++c) {
     const auto& frames = detections_[c].frames;
     if (frame >= static_cast<int>(frames.size())) continue;
@@ -64,7 +66,7 @@ void DetectionSource::Frame(int frame, std::vector<PixelObservation>* out, Detec
       o.class_index = class_index;
       o.pixel = Eigen::Vector2d(x, y);
       const double box_px = std::sqrt(std::max(0.0, d.width_px) * std::max(0.0, d.height_px));
-      o.sigma_px = MeasurementSigmaPx(std::hypot(options_.sigma_px, options_.box_sigma_fraction * box_px),
+      o.sigma_px = MeasurementSigmaPx(std::hypot(options_.sigma_px, box_fraction * box_px),
                                       std::clamp(d.confidence, 0.0, 1.0), options_.confidence_exponent);
       out->push_back(o);
     }

@@ -184,7 +184,10 @@ void Tracker::Update(const Camera& cam, const PixelInnovation& linearised, const
   // camera's centre (a depth the pixel cannot tell). Its good part ends before this frame.
   const Eigen::Vector3d p = t->state.probability(0) * t->state.models[0].mean.head<3>() +
                             t->state.probability(1) * t->state.models[1].mean.head<3>();
-  if (t->state.num_models == 2 && cam.Depth(p) <= 0.0) t->keep_until_frame = std::max(0, t->steps.back().frame - 1);
+  if (t->state.num_models == 2 && cam.Depth(p) <= 0.0 && !t->ended()) {
+    t->keep_until_frame = std::max(0, t->steps.back().frame - 1);
+    ++report_.tracks_ended_behind_camera;
+  }
 }
 
 // One camera cannot observe depth along its ray: the update's change of each model's
@@ -210,7 +213,11 @@ void Tracker::EndInvalidTracks(int frame) {
   for (Track& t : alive_) {
     if (t.ended()) continue;
     const Gaussian3 g = t.state.CombinedPosition();
-    if (!volume_.Contains(g.mean) || !(g.cov.trace() <= max_var)) t.keep_until_frame = std::max(0, frame - 1);
+    const bool outside = !volume_.Contains(g.mean);
+    const bool uncertain = !(g.cov.trace() <= max_var);
+    if (!outside && !uncertain) continue;
+    t.keep_until_frame = std::max(0, frame - 1);
+    ++(outside ? report_.tracks_ended_outside_volume : report_.tracks_ended_uncertain);
   }
 }
 
@@ -326,11 +333,16 @@ void Tracker::EndLostTracks(int frame) {
   size_t keep = 0;
   for (size_t i = 0; i < alive_.size(); ++i) {
     Track& t = alive_[i];
-    if (!t.ended() && frame - t.last_measurement_frame >= max_missed_frames_) t.keep_until_frame = t.last_measurement_frame;
+    if (!t.ended() && frame - t.last_measurement_frame >= max_missed_frames_) {
+      t.keep_until_frame = t.last_measurement_frame;
+      ++report_.tracks_ended_missed;
+    }
     // Depth is observed only by two cameras: a track one camera has kept alive this long
     // has no position along that camera's ray any more.
-    if (!t.ended() && !options_.paper_mode && frame - t.last_multi_camera_frame >= max_single_camera_frames_)
+    if (!t.ended() && !options_.paper_mode && frame - t.last_multi_camera_frame >= max_single_camera_frames_) {
       t.keep_until_frame = t.last_measurement_frame;
+      ++report_.tracks_ended_single_camera;
+    }
     if (t.ended()) {
       Finish(std::move(t));
       continue;

@@ -41,6 +41,12 @@ struct TrackerReport {
   int64_t detections_outside_volume = 0;  // unused detections whose ray misses the tracking volume
   int tracks_deleted_as_duplicates = 0; // near an older track of the class soon after birth
   int tracks_merged = 0;                // ended as the duplicate of another track
+  // Why tracks ended (before the end of the input).
+  int tracks_ended_missed = 0;          // no measurement for max_missed_s
+  int tracks_ended_single_camera = 0;   // no second camera for max_single_camera_s
+  int tracks_ended_outside_volume = 0;  // left the tracking volume
+  int tracks_ended_uncertain = 0;       // position sigma above max_position_sigma_m
+  int tracks_ended_behind_camera = 0;   // measured behind a camera
   int tracks_too_short = 0;             // measured by two cameras for less than min_measured_s
   std::map<std::string, int> tracklets_per_class;
   double seconds_total = 0.0;

@@ -41,8 +41,8 @@ struct TrackerOptions {
 
   // Depth only from geometry that observes it.
   bool hold_depth_with_one_camera = true;
-  double max_single_camera_s = 5.0;
-  double max_position_sigma_m = 0.5;
+  double max_single_camera_s = 2.0;
+  double max_position_sigma_m = 1.5;
   TrackingVolumeOptions volume;
 
   // Initiation.

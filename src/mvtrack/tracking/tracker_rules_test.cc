@@ -1,0 +1,110 @@
+// The tracker's rules for data it did not simulate itself (issue 14): depth only from two
+// cameras, the tracking volume, class-aware duplicates, births that need two cameras, and the
+// heavy-tailed update.
+
+#include <gtest/gtest.h>
+
+#include "mvtrack/tracking/ekf_update.h"
+#include "mvtrack/tracking/synthetic_scene_test_util.h"
+#include "mvtrack/tracking/tracker.h"
+
+namespace mvtrack {
+namespace {
+
+constexpr int kFrames = 300;
+
+SceneConfig Classes() { return testing::MakeScene({{"cereal", true}, {"plate", false}}); }
+
+std::vector<Eigen::Vector3d> Still(const Eigen::Vector3d& p) { return std::vector<Eigen::Vector3d>(kFrames, p); }
+
+TEST(RobustSigma, InflatesOnlyOutlyingDetections) {
+  EXPECT_DOUBLE_EQ(RobustSigmaPx(2.0, 1.5, 4.0), 2.0);
+  EXPECT_DOUBLE_EQ(RobustSigmaPx(2.0, 10.0, 4.0), 2.0 * std::sqrt(14.0 / 6.0));
+  EXPECT_DOUBLE_EQ(RobustSigmaPx(2.0, 10.0, 0.0), 2.0);  // dof 0: Gaussian
+  EXPECT_GT(RobustSigmaPx(1.0, 13.0, 4.0), RobustSigmaPx(1.0, 6.0, 4.0));
+}
+
+TEST(TrackerRules, OneCameraHoldsDepthAndEndsTheTrack) {
+  const auto cameras = testing::RingCameras(5);
+  const Eigen::Vector3d truth(0.8, -0.8, 0.8);
+  auto dets = testing::ProjectObjects(cameras, {{"cereal", Still(truth)}}, kFrames, 0.5, 21);
+  // From frame 100 only camera 0 sees it, and its boxes drift by 0.1 px per frame.
+  for (size_t c = 1; c < cameras.size(); ++c)
+    for (int f = 100; f < kFrames; ++f) dets[c].frames[f].clear();
+  for (int f = 100; f < kFrames; ++f)
+    for (Detection& d : dets[0].frames[f]) d.x_centre_px += 0.1 * (f - 100);
+  TrackerOptions options;
+  const TrackerResult r = TrackObjects(cameras, dets, Classes(), options);
+  ASSERT_EQ(r.tracklets.size(), 1u);
+  const Tracklet& t = r.tracklets[0];
+  // Ended after max_single_camera_s (2 s = 60 frames) without a second camera.
+  EXPECT_LE(t.points.back().frame, 100 + 60);
+  EXPECT_EQ(r.report.tracks_ended_single_camera, 1);
+  // Along camera 0's ray the track kept its depth (within 2 cm) while one camera measured it.
+  const Eigen::Vector3d centre = cameras[0].centre_in_world();
+  const double true_depth = (truth - centre).norm();
+  for (const TrajectoryPoint& p : t.points) EXPECT_NEAR((p.position_in_world - centre).norm(), true_depth, 0.02) << p.frame;
+}
+
+TEST(TrackerRules, TracksEndWhereTheVolumeEndsAndKeepTheirPartInside) {
+  const auto cameras = testing::RingCameras(5);
+  // Carried from the table through x = 1.5 m, where the configured volume ends.
+  const auto path = testing::RestMoveRest({0.8, -0.8, 0.8}, {2.5, -0.8, 0.8}, 100, 200, kFrames);
+  const auto dets = testing::ProjectObjects(cameras, {{"cereal", path}}, kFrames, 0.5, 5);
+  TrackerOptions options;
+  options.volume.min_m = {-1.0, -2.0, 0.0};
+  options.volume.max_m = {1.5, 1.0, 2.0};
+  const TrackerResult r = TrackObjects(cameras, dets, Classes(), options);
+  ASSERT_GE(r.tracklets.size(), 1u);
+  EXPECT_GE(r.report.tracks_ended_outside_volume, 1);
+  for (const Tracklet& t : r.tracklets)
+    for (const TrajectoryPoint& p : t.points) EXPECT_LE(p.position_in_world.x(), 1.5) << p.frame;
+  EXPECT_EQ(r.tracklets[0].points.front().frame, 0);
+}
+
+TEST(TrackerRules, DuplicateDistanceDependsOnTheClass) {
+  const auto cameras = testing::RingCameras(5);
+  // Two objects 0.28 m apart: two plates are two objects, two boxes of a unique class are one.
+  const Eigen::Vector3d a(0.7, -0.8, 0.8), b(0.98, -0.8, 0.8);
+  const auto plates = testing::ProjectObjects(cameras, {{"plate", Still(a)}, {"plate", Still(b)}}, kFrames, 0.5, 3);
+  EXPECT_EQ(TrackObjects(cameras, plates, Classes(), TrackerOptions()).tracklets.size(), 2u);
+  const auto cereal = testing::ProjectObjects(cameras, {{"cereal", Still(a)}, {"cereal", Still(b)}}, kFrames, 0.5, 3);
+  const TrackerResult r = TrackObjects(cameras, cereal, Classes(), TrackerOptions());
+  EXPECT_EQ(r.tracklets.size(), 1u);
+}
+
+TEST(TrackerRules, AOneCameraGhostNeverBecomesATrack) {
+  const auto cameras = testing::RingCameras(5);
+  auto dets = testing::ProjectObjects(cameras, {{"cereal", Still({0.8, -0.8, 0.8})}}, kFrames, 0.5, 8);
+  // A persistent false "plate" at one image place of camera 2, and one of camera 3 elsewhere.
+  const int plate2 = dets[2].InternClass("plate"), plate3 = dets[3].InternClass("plate");
+  for (int f = 0; f < kFrames; ++f) {
+    dets[2].frames[f].push_back({plate2, 200.0, 150.0, 40, 40, 0.95});
+    dets[3].frames[f].push_back({plate3, 1000.0, 600.0, 40, 40, 0.95});
+  }
+  const TrackerResult r = TrackObjects(cameras, dets, Classes(), TrackerOptions());
+  ASSERT_EQ(r.tracklets.size(), 1u);
+  EXPECT_EQ(r.tracklets[0].class_name, "cereal");
+}
+
+TEST(TrackerRules, DurationsAreSecondsAtAnyFrameRate) {
+  // The same 10 s scene at 4 fps and at 60 fps: the object found at both, a 1.5 s gap bridged
+  // at both (max_missed_s), a 5 s gap not.
+  const auto cameras = testing::RingCameras(4);
+  for (const double fps : {4.0, 60.0}) {
+    const int n = static_cast<int>(10 * fps);
+    auto dets = testing::ProjectObjects(cameras, {{"cereal", std::vector<Eigen::Vector3d>(n, {0.8, -0.8, 0.8})}}, n,
+                                        0.5, 2);
+    for (auto& cam : dets)
+      for (int f = static_cast<int>(2 * fps); f < static_cast<int>(3.5 * fps); ++f) cam.frames[f].clear();
+    const TrackerResult bridged = TrackObjects(cameras, dets, testing::MakeScene({{"cereal", true}}, fps), TrackerOptions());
+    EXPECT_EQ(bridged.tracklets.size(), 1u) << fps;
+    for (auto& cam : dets)
+      for (int f = static_cast<int>(3.5 * fps); f < static_cast<int>(7 * fps); ++f) cam.frames[f].clear();
+    const TrackerResult split = TrackObjects(cameras, dets, testing::MakeScene({{"cereal", true}}, fps), TrackerOptions());
+    EXPECT_EQ(split.tracklets.size(), 2u) << fps;
+  }
+}
+
+}  // namespace
+}  // namespace mvtrack

@@ -1,0 +1,42 @@
+# Unpacks ${DATA_DIR}/independent-sim/${TRIAL}.tar.xz into ${WORK_DIR}, tracks it with the
+# built-in config, evaluates it against its gt.csv and asserts MOTA >= MIN_MOTA, IDF1 >=
+# MIN_IDF1, and that every tracklet point lies in the tracking volume (none was ended there
+# without its good part: the tracker writes only points inside; checked here on z).
+set(pack ${DATA_DIR}/independent-sim/${TRIAL}.tar.xz)
+if(NOT EXISTS ${pack})
+  message("SKIPPED: ${pack} is absent (configure with -DMVTRACK_EXTERNAL_DATA_DIR=<shared>/data)")
+  return()
+endif()
+set(dir ${WORK_DIR}/${TRIAL})
+file(REMOVE_RECURSE ${dir})
+file(ARCHIVE_EXTRACT INPUT ${pack} DESTINATION ${WORK_DIR})
+execute_process(COMMAND ${MVTRACK} --quiet track ${dir} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "track failed (${rc}): ${out} ${err}")
+endif()
+message("${out}")
+execute_process(COMMAND ${MVTRACK} evaluate ${dir} --truth ${dir}/gt.csv --json ${dir}/eval.json
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "evaluate failed (${rc}): ${out} ${err}")
+endif()
+message("${out}")
+file(READ ${dir}/eval.json json)
+string(JSON mota GET "${json}" overall clear mota)
+string(JSON idf1 GET "${json}" overall identity idf1)
+message("${TRIAL}: MOTA ${mota} (floor ${MIN_MOTA}), IDF1 ${idf1} (floor ${MIN_IDF1}) at 0.15 m")
+if(mota LESS MIN_MOTA OR idf1 LESS MIN_IDF1)
+  message(FATAL_ERROR "${TRIAL}: MOTA ${mota} / IDF1 ${idf1} below the floors ${MIN_MOTA} / ${MIN_IDF1}")
+endif()
+# The derived volume of the TSD rig on these poses spans x -2.2..2.6 m, y -2.8..2.8 m (the
+# landmarks and cameras plus 0.5 m) and z -0.5..5.4 m (the floor minus 0.5 m to 0.5 m above
+# the ceiling camera): no written point may lie beyond |x|, |y| >= 3 m, z < -0.5 m or z >= 5.4 m.
+set(lead "^[0-9]+,(\"[^\"]*\"|[^,]*),[0-9]+,[^,]*,")
+set(big "-?([3-9]|[1-9][0-9]+)\\.[0-9]*,")
+file(STRINGS ${dir}/${TRIAL}.mocap.objecttracking.3dtrajetories.csv outside
+     REGEX "${lead}(${big}|[^,]*,${big}|[^,]*,[^,]*,(-([1-9][0-9]*\\.|0\\.[5-9])[0-9]*|([6-9]|[1-9][0-9]+)\\.[0-9]*|5\\.[4-9][0-9]*),)")
+list(LENGTH outside n)
+if(n GREATER 0)
+  list(GET outside 0 first)
+  message(FATAL_ERROR "${TRIAL}: ${n} tracklet points outside the tracking volume, e.g. ${first}")
+endif()
