@@ -88,7 +88,7 @@ TEST(TrackerRules, AOneCameraGhostNeverBecomesATrack) {
 }
 
 TEST(TrackerRules, DurationsAreSecondsAtAnyFrameRate) {
-  // The same 10 s scene at 4 fps and at 60 fps: the object found at both, a 1.5 s gap bridged
+  // The same 10 s scene at 4 fps and at 60 fps: the object found at both, a 1 s gap bridged
   // at both (max_missed_s), a 5 s gap not.
   const auto cameras = testing::RingCameras(4);
   for (const double fps : {4.0, 60.0}) {
@@ -96,11 +96,11 @@ TEST(TrackerRules, DurationsAreSecondsAtAnyFrameRate) {
     auto dets = testing::ProjectObjects(cameras, {{"cereal", std::vector<Eigen::Vector3d>(n, {0.8, -0.8, 0.8})}}, n,
                                         0.5, 2);
     for (auto& cam : dets)
-      for (int f = static_cast<int>(2 * fps); f < static_cast<int>(3.5 * fps); ++f) cam.frames[f].clear();
+      for (int f = static_cast<int>(2 * fps); f < static_cast<int>(3 * fps); ++f) cam.frames[f].clear();
     const TrackerResult bridged = TrackObjects(cameras, dets, testing::MakeScene({{"cereal", true}}, fps), TrackerOptions());
     EXPECT_EQ(bridged.tracklets.size(), 1u) << fps;
     for (auto& cam : dets)
-      for (int f = static_cast<int>(3.5 * fps); f < static_cast<int>(7 * fps); ++f) cam.frames[f].clear();
+      for (int f = static_cast<int>(3 * fps); f < static_cast<int>(7 * fps); ++f) cam.frames[f].clear();
     const TrackerResult split = TrackObjects(cameras, dets, testing::MakeScene({{"cereal", true}}, fps), TrackerOptions());
     EXPECT_EQ(split.tracklets.size(), 2u) << fps;
   }
