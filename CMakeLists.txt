@@ -18,10 +18,24 @@ endif()
 option(MVTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MVTRACK_BUILD_TESTS "Build the unit tests" ON)
 option(MVTRACK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(MVTRACK_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang; tests and benchmarks off)" OFF)
 
 # Warnings: a deliberate subset. -Wconversion is left out because Eigen and OpenCV
 # headers drown real findings in int/double noise; -Wshadow catches the bugs we care about.
 set(MVTRACK_WARNINGS -Wall -Wextra -Wshadow -Wnon-virtual-dtor -Wpedantic)
+
+if(MVTRACK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MVTRACK_FUZZ needs clang (CXX=clang++), got ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  set(MVTRACK_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(MVTRACK_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
+  # As for MVTRACK_SANITIZE: our code is instrumented, the Debian libraries are not.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 if(MVTRACK_SANITIZE)
   # Under ASan, Eigen switches to its own aligned malloc (it tests __SANITIZE_ADDRESS__), while
@@ -37,6 +51,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d dnn)
 find_package(yaml-cpp REQUIRED)
+# ONNX's protobuf classes (libonnx-dev, target onnx_proto): the in-memory rewrite of
+# ultralytics exports before OpenCV imports them (detection/onnx_graph_rewrite.h).
+find_package(Protobuf REQUIRED)
+find_package(ONNX 1.12 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBYAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
@@ -68,10 +86,14 @@ set(MVTRACK_SHARED_DIR "${MVTRACK_SHARED_DEFAULT}" CACHE PATH "Folder holding da
 set(MVTRACK_SOURCE_DIR "${CMAKE_SOURCE_DIR}")
 
 add_subdirectory(src/mvtrack)
+if(MVTRACK_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(MVTRACK_BUILD_TESTS)
   add_subdirectory(tests/e2e)  # web apps in headless Chromium (node + playwright-core)
   add_subdirectory(tests/independent_sim)  # the tracker on an independent simulator's trials (issue 14)
   add_subdirectory(tests/real_data)  # CMC and WILDTRACK through the CLI (issue 14)
+  add_subdirectory(tests/reliability)  # bad-input corpus and injected faults
 endif()
 if(MVTRACK_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -4,6 +4,7 @@ mvtrack_add_library(NAME mvtrack_cli
     annotate_command.cc
     calibrate_command.cc
     calibrate_intrinsics_command.cc
+    compare_command.cc
     config_command.cc
     convert_command.cc
     convert_dataset_command.cc
@@ -47,6 +48,10 @@ if(MVTRACK_BUILD_TESTS)
   add_test(NAME cli.evaluate COMMAND ${CMAKE_COMMAND}
     -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/evaluate_test.cmake)
+  add_test(NAME cli.compare COMMAND ${CMAKE_COMMAND}
+    -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.cmake)
+  set_tests_properties(cli.compare PROPERTIES TIMEOUT 600)
   add_test(NAME cli.track_bad_input COMMAND ${CMAKE_COMMAND}
     -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/track_bad_input_test.cmake)
@@ -60,6 +65,8 @@ if(MVTRACK_BUILD_TESTS)
   add_test(NAME cli.detect_kill_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/detect_smoke_test.sh
     $<TARGET_FILE:mvtrack> ${MVTRACK_SOURCE_DIR}/tests/data/tiny_yolo_v8.onnx ${CMAKE_CURRENT_BINARY_DIR}/detect_smoke)
   set_tests_properties(cli.detect_kill_resume PROPERTIES TIMEOUT 600)
+  add_test(NAME cli.detect_layouts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/detect_layout_test.sh
+    $<TARGET_FILE:mvtrack> ${MVTRACK_SOURCE_DIR}/tests/data ${CMAKE_CURRENT_BINARY_DIR}/detect_layouts)
   add_test(NAME cli.workflow_matches_batch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow_smoke_test.sh
     $<TARGET_FILE:mvtrack> ${MVTRACK_SOURCE_DIR}/workflow/Snakefile ${CMAKE_CURRENT_BINARY_DIR}/workflow_smoke)
   set_tests_properties(cli.workflow_matches_batch PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)

@@ -16,6 +16,7 @@ void SetupConvertCommand(CLI::App& app);
 // `convert cmc|wildtrack`: called by SetupConvertCommand (convert_dataset_command.cc).
 void SetupConvertDatasetCommands(CLI::App* convert);
 void SetupDetectCommand(CLI::App& app);
+void SetupCompareCommand(CLI::App& app);
 void SetupEvaluateCommand(CLI::App& app);
 void SetupSimulateCommand(CLI::App& app);
 void SetupPlotCommand(CLI::App& app);
