@@ -95,6 +95,8 @@ if(MVTRACK_BUILD_TESTS)
   add_test(NAME layers.check COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/check_layers.py)
   add_test(NAME layers.check_catches_bad_links COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/check_layers_test.py)
   add_subdirectory(tests/e2e)  # web apps in headless Chromium (node + playwright-core)
+  add_subdirectory(tests/independent_sim)  # the tracker on an independent simulator's trials (issue 14)
+  add_subdirectory(tests/real_data)  # CMC and WILDTRACK through the CLI (issue 14)
   add_subdirectory(tests/reliability)  # bad-input corpus and injected faults
 endif()
 if(MVTRACK_BUILD_BENCHMARKS)

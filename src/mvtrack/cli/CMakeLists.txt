@@ -7,6 +7,7 @@ mvtrack_add_library(NAME mvtrack_cli
     compare_command.cc
     config_command.cc
     convert_command.cc
+    convert_dataset_command.cc
     detect_command.cc
     evaluate_command.cc
     global_options.cc

@@ -19,7 +19,6 @@ struct CompareCommandOptions {
   std::string trial_dir;
   std::string reference;
   std::string tracks;
-  std::string config_path;
   std::vector<std::string> matches;
   std::vector<std::string> measured;
   bool no_plots = false;
@@ -53,8 +52,7 @@ Eigen::Vector3d ParsePoint(const std::string& text, const char* flag) {
 }
 
 void RunCompareCommand(const CompareCommandOptions& cli) {
-  const RigConfig config = LoadRigConfigOrDefault(
-      cli.config_path.empty() ? std::nullopt : std::optional<std::filesystem::path>(cli.config_path));
+  const RigConfig config = LoadConfigOption();
   CompareTrialRequest request;
   request.trial_dir = cli.trial_dir;
   request.reference = cli.reference;
@@ -85,7 +83,7 @@ void SetupCompareCommand(CLI::App& app) {
   cmd->add_option("--match", options->matches, "BODY=CLASS: compare reference body BODY with tracklets of CLASS "
                                                "(repeatable; default: every body, matched by distance)");
   cmd->add_option("--measured", options->measured, "BODY=x,y,z: a manual final position in world metres (repeatable)");
-  cmd->add_option("--config,-c", options->config_path, "Rig config YAML (section compare:; default: built-in TSD)");
+  AddConfigOption(cmd);
   cmd->add_flag("--no-plots", options->no_plots, "Do not draw the PNG/SVG figure");
   cmd->callback([options] { RunCompareCommand(*options); });
 }

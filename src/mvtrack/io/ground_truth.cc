@@ -14,6 +14,12 @@ const std::vector<std::string>& GroundTruthColumns() {
   static const std::vector<std::string> kColumns = {"frame", "object_id", "class", "x_m", "y_m", "z_m", "num_cameras"};
   return kColumns;
 }
+// The same columns as the independent TSD-like simulator (../shared/data/independent-sim)
+// names them: metres, 0-based frames.
+const std::vector<std::string>& ShortGroundTruthColumns() {
+  static const std::vector<std::string> kColumns = {"frame", "object_id", "class", "x", "y", "z", "n_cams_visible"};
+  return kColumns;
+}
 enum Column { kFrame, kObjectId, kClass, kX, kY, kZ, kNumCameras };
 
 int NonNegativeInt(const CsvReader& csv, size_t column) {
@@ -26,7 +32,7 @@ int NonNegativeInt(const CsvReader& csv, size_t column) {
 
 std::vector<GroundTruthRow> ReadGroundTruth(std::istream& in, const std::string& source_name) {
   CsvReader csv(in, source_name);
-  csv.ExpectHeader(GroundTruthColumns());
+  csv.ExpectHeaderOneOf({GroundTruthColumns(), ShortGroundTruthColumns()});
   std::vector<GroundTruthRow> rows;
   while (csv.Next()) {
     csv.CheckFieldCount();
@@ -48,6 +54,12 @@ std::vector<GroundTruthRow> ReadGroundTruth(const std::filesystem::path& path) {
 }
 
 void WriteGroundTruth(std::ostream& out, const std::vector<GroundTruthRow>& rows) {
+  for (const GroundTruthRow& r : rows)
+    if (!r.position_in_world.allFinite())
+      throw DataError(fmt::format("ground truth object {} ({}), frame {}: non-finite position ({}, {}, {}); "
+                                  "refusing to write it",
+                                  r.object_id, r.class_name, r.frame, r.position_in_world.x(),
+                                  r.position_in_world.y(), r.position_in_world.z()));
   fmt::memory_buffer buf;
   auto it = std::back_inserter(buf);
   buf.append(std::string_view("frame,object_id,class,x_m,y_m,z_m,num_cameras\n"));
