@@ -36,6 +36,9 @@ detection: {}
 # people values (durations in seconds, tracking volume) go here too.
 tracking:
   min_confidence: 0.3
+  # The tracked pixel: the box centre (CMC's truth is the body's centroid); `bottom` tracks
+  # the box's bottom centre, the feet on the floor, for ground-plane work (WILDTRACK).
+  measured_point: centre
   sigma_px: 16.0
   gate_chi2: 20.0
   move_acceleration_noise_m_per_s2: 1.0

@@ -4,17 +4,20 @@ mvtrack_add_library(NAME mvtrack_cli
     annotate_command.cc
     calibrate_command.cc
     calibrate_intrinsics_command.cc
+    compare_command.cc
     config_command.cc
     convert_command.cc
     convert_dataset_command.cc
     detect_command.cc
     evaluate_command.cc
+    global_options.cc
     pipeline_commands.cc
     plot_command.cc
     simulate_command.cc
     track_command.cc
     view_command.cc
-  PUBLIC_LINK CLI11::CLI11 mvtrack_ui mvtrack_pipeline mvtrack_calibration mvtrack_detection mvtrack_evaluation mvtrack_io mvtrack_plotting mvtrack_simulation mvtrack_tracking mvtrack_util)
+  PUBLIC_LINK mvtrack_io CLI11::CLI11
+  PRIVATE_LINK mvtrack_ui mvtrack_pipeline mvtrack_calibration mvtrack_util)
 
 add_executable(mvtrack main.cc)
 target_compile_options(mvtrack PRIVATE ${MVTRACK_WARNINGS})
@@ -31,6 +34,9 @@ if(MVTRACK_BUILD_TESTS)
   add_test(NAME cli.config_roundtrip COMMAND ${CMAKE_COMMAND}
     -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/roundtrip.yaml
     -P ${CMAKE_CURRENT_SOURCE_DIR}/config_roundtrip_test.cmake)
+  add_test(NAME cli.global_flags COMMAND ${CMAKE_COMMAND}
+    -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR} -DCONFIG=${PROJECT_SOURCE_DIR}/configs/tsd.yaml
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/global_flags_test.cmake)
   add_test(NAME cli.unknown_subcommand COMMAND mvtrack frobnicate)
   set_tests_properties(cli.unknown_subcommand PROPERTIES WILL_FAIL TRUE)
   add_test(NAME cli.missing_config COMMAND mvtrack config check --config /nonexistent.yaml)
@@ -47,6 +53,10 @@ if(MVTRACK_BUILD_TESTS)
   add_test(NAME cli.evaluate COMMAND ${CMAKE_COMMAND}
     -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/evaluate_test.cmake)
+  add_test(NAME cli.compare COMMAND ${CMAKE_COMMAND}
+    -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.cmake)
+  set_tests_properties(cli.compare PROPERTIES TIMEOUT 600)
   add_test(NAME cli.track_bad_input COMMAND ${CMAKE_COMMAND}
     -DMVTRACK=$<TARGET_FILE:mvtrack> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/track_bad_input_test.cmake)
@@ -60,6 +70,8 @@ if(MVTRACK_BUILD_TESTS)
   add_test(NAME cli.detect_kill_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/detect_smoke_test.sh
     $<TARGET_FILE:mvtrack> ${MVTRACK_SOURCE_DIR}/tests/data/tiny_yolo_v8.onnx ${CMAKE_CURRENT_BINARY_DIR}/detect_smoke)
   set_tests_properties(cli.detect_kill_resume PROPERTIES TIMEOUT 600)
+  add_test(NAME cli.detect_layouts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/detect_layout_test.sh
+    $<TARGET_FILE:mvtrack> ${MVTRACK_SOURCE_DIR}/tests/data ${CMAKE_CURRENT_BINARY_DIR}/detect_layouts)
   add_test(NAME cli.workflow_matches_batch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow_smoke_test.sh
     $<TARGET_FILE:mvtrack> ${MVTRACK_SOURCE_DIR}/workflow/Snakefile ${CMAKE_CURRENT_BINARY_DIR}/workflow_smoke)
   set_tests_properties(cli.workflow_matches_batch PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)

@@ -8,6 +8,7 @@
 namespace mvtrack {
 
 struct DetectionOptions {
+  static constexpr const char* kSection = "detection";  // rig config section
   // Letterbox size in pixels (the paper ran YOLOv8 at 1280). A model with a static input
   // shape uses its own size instead.
   int imgsz = 1280;
@@ -23,15 +24,22 @@ struct DetectionOptions {
   // Seconds between flushes of the resumable checkpoint; an interrupted run loses at most
   // this much work.
   double checkpoint_interval_s = 2.0;
+  // Layout of the model's output: "auto" (from the graph, its metadata and the class count),
+  // or "v8" [1, 4+nc, N], "v8-dfl" [1, 64+nc, N], "v5" [1, N, 5+nc], "end2end" [1, K, 6]
+  // for a graph whose shape fits two of them.
+  std::string layout = "auto";
 
   template <typename V>
   void VisitFields(V& v) {
-    v("imgsz", imgsz);
-    v("confidence_threshold", confidence_threshold);
-    v("nms_iou_threshold", nms_iou_threshold);
-    v("max_detections", max_detections);
-    v("class_agnostic_nms", class_agnostic_nms);
-    v("checkpoint_interval_s", checkpoint_interval_s);
+    v("imgsz", imgsz, "letterbox size [px], a multiple of 32 (paper: 1280); a static model uses its own");
+    v("confidence_threshold", confidence_threshold,
+      "detections below this confidence are dropped (paper: 0.2)");
+    v("nms_iou_threshold", nms_iou_threshold, "IoU above which the weaker box of a class is suppressed");
+    v("max_detections", max_detections, "most detections kept per frame after NMS");
+    v("class_agnostic_nms", class_agnostic_nms, "suppress across classes too");
+    v("checkpoint_interval_s", checkpoint_interval_s,
+      "time between checkpoint flushes of a resumable run [s]");
+    v("layout", layout, "output layout: auto, or v8, v8-dfl, v5, end2end for a shape that fits two");
   }
 
   void Check() const {
@@ -48,6 +56,9 @@ struct DetectionOptions {
     MVTRACK_CHECK_OPTION(checkpoint_interval_s >= 0.0,
                          "detection.checkpoint_interval_s: expected >= 0, got {}",
                          checkpoint_interval_s);
+    MVTRACK_CHECK_OPTION(layout == "auto" || layout == "v8" || layout == "v8-dfl" || layout == "v5" ||
+                             layout == "end2end",
+                         "detection.layout: expected auto, v8, v8-dfl, v5 or end2end, got '{}'", layout);
   }
 };
 

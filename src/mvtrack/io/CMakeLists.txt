@@ -17,6 +17,7 @@ mvtrack_add_library(NAME mvtrack_io
     calibration_toml.cc
     calibration_util.cc
     camera_poses.cc
+    config_sections.cc
     cmc_import.cc
     csv_reader.cc
     detections.cc
@@ -24,6 +25,8 @@ mvtrack_add_library(NAME mvtrack_io
     ground_truth.cc
     imported_trial.cc
     mot.cc
+    motive_csv.cc
+    reference_trajectories.cc
     rig_cameras.cc
     scene_config.cc
     trajectories.cc
@@ -39,7 +42,7 @@ mvtrack_add_library(NAME mvtrack_io
 
 mvtrack_add_test(NAME io_test
   SRCS scene_config_test.cc trial_test.cc
-    annotations_test.cc camera_poses_test.cc detections_test.cc
+    annotations_test.cc camera_poses_test.cc detections_test.cc reference_trajectories_test.cc
     ground_truth_test.cc trajectories_test.cc
   LINK mvtrack_io)
 

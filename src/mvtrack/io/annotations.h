@@ -1,6 +1,6 @@
 #pragma once
 // Clicked image positions of landmarks, per camera: the TSD `*.imageannotations.yaml`
-// (SPEC §3): camera → group (table, counter, origin) → point (ul, ur, lr, ll) → [u, v] or null.
+// (conventions.md §7): camera → group (table, counter, origin) → point (ul, ur, lr, ll) → [u, v] or null.
 
 #include <filesystem>
 #include <iosfwd>
@@ -27,6 +27,7 @@ struct CameraAnnotations {
 
 struct ImageAnnotations {
   std::vector<CameraAnnotations> cameras;  // file order
+  std::string source;  // the file it was read from (for error messages), empty when built in memory
   const CameraAnnotations* Find(const std::string& camera) const;
   CameraAnnotations* Find(const std::string& camera);
 };

@@ -5,9 +5,9 @@
 #include <exception>
 #include <thread>
 
-#include "mvtrack/calibration/background.h"
 #include "mvtrack/calibration/calibration_image.h"
 #include "mvtrack/calibration/report.h"
+#include "mvtrack/image/image.h"
 #include "mvtrack/io/annotations.h"
 #include "mvtrack/io/detections.h"
 #include "mvtrack/io/ground_truth.h"
@@ -109,8 +109,10 @@ CalibrationResult CalibrateTrialFolder(const RigConfig& config, const TrialFiles
   WriteCalibrationReportYaml(TrialOutputPath(trial, "calibration.report.yaml"), result);
   if (write_images) WriteCalibrationPictures(trial, config.scene, result, annotations, options);
   if (!result.accepted)
-    throw DataError(fmt::format("calibration of {} rejected: {}; no camera poses written (report: {})", trial.prefix,
-                                result.rejection, TrialOutputPath(trial, "calibration.report.txt").string()));
+    throw CalibrationRejectedError(
+        fmt::format("calibration of {} rejected: {}; no camera poses written (report: {})", trial.prefix,
+                    result.rejection, TrialOutputPath(trial, "calibration.report.txt").string()),
+        text);
   WriteCameraPoses(trial.CameraPosesPath(), result.ToCameraPoses());
   MVTRACK_LOG_INFO("calibrate: {} of {} cameras, RMS {:.2f} px; wrote {}", result.NumSolved(), result.cameras.size(),
                    result.rms_px, trial.CameraPosesPath().string());
@@ -173,30 +175,35 @@ TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial,
 
 TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial, const TrackingInputs& in,
                                const TrackerOptions& options) {
-  RemoveStageSummary(trial.dir, "track");
   const Timer timer;
   int num_frames = 0;
   for (const CameraDetections& d : in.detections) num_frames = std::max(num_frames, static_cast<int>(d.frames.size()));
   ProgressReporter progress("track", num_frames);
   TrackerResult result = TrackObjects(in.cameras, in.detections, config.scene, options, &progress);
   progress.Finish();
-  // The two files are independent: the CSV is written on a second thread meanwhile.
+  // The CSV is written on a second thread meanwhile; both replace the old pair only when both
+  // were written (a full disk keeps the old YAML and CSV together, and their summary).
+  StagedFile yaml_file(trial.TrajectoriesPath());
+  StagedFile csv_file(trial.TrajectoriesCsvPath());
   std::exception_ptr csv_error;
   std::thread csv([&] {
     try {
-      WriteTrajectoriesCsv(trial.TrajectoriesCsvPath(), result.tracklets, config.scene.fps);
+      csv_file.Write([&](std::ostream& out) { WriteTrajectoriesCsv(out, result.tracklets, config.scene.fps); });
     } catch (...) {
       csv_error = std::current_exception();
     }
   });
   try {
-    WriteTsdTrajectories(trial.TrajectoriesPath(), result.tracklets);
+    yaml_file.Write([&](std::ostream& out) { WriteTsdTrajectories(out, result.tracklets); });
   } catch (...) {
     csv.join();
     throw;
   }
   csv.join();
   if (csv_error) std::rethrow_exception(csv_error);
+  RemoveStageSummary(trial.dir, "track");
+  yaml_file.Commit();
+  csv_file.Commit();
   MVTRACK_LOG_INFO("track: {} tracklets; wrote {}", result.tracklets.size(), trial.TrajectoriesPath().string());
   StageSummary summary = {{"tracklets", std::to_string(result.tracklets.size())},
                           {"frames", std::to_string(result.report.num_frames)},

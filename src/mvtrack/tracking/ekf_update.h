@@ -1,6 +1,6 @@
 #pragma once
 // The EKF measurement step from one detection's pixel in one camera (paper §4.5): the
-// measurement model is the camera's projection with its distortion (SPEC §5), linearised
+// measurement model is the camera's projection with its distortion (conventions.md §3), linearised
 // with the analytic Jacobian of Camera::ProjectWorld. One camera is enough to update a
 // track; the depth along that camera's ray stays uncertain.
 
@@ -13,6 +13,12 @@ namespace mvtrack {
 
 // The paper's noise: sigma · (2 − conf)^exponent, in pixels.
 double MeasurementSigmaPx(double sigma_px, double confidence, double exponent);
+
+// Student-t measurement noise by one reweighting step (a heavy-tailed update): for a
+// detection at squared Mahalanobis distance d2 (2 dof) under sigma_px, the noise
+// sigma · sqrt((dof + d2) / (dof + 2)) when d2 > 2, else sigma (no detection is trusted more
+// than its nominal noise). dof = 0 keeps sigma (the Gaussian update).
+double RobustSigmaPx(double sigma_px, double d2, double dof);
 
 struct PixelInnovation {
   Eigen::Vector2d predicted_px = Eigen::Vector2d::Zero();

@@ -1,13 +1,22 @@
 #pragma once
-// The 3D tracker (paper §4.4–4.5 with the improvements of SPEC §5): per-camera 2D detections
-// and calibrated cameras in, 3D tracklets with covariance out.
+// The 3D tracker (paper §4.4–4.5 with the improvements of docs/conventions.md §10): per-camera
+// 2D detections and calibrated cameras in, 3D tracklets with covariance out.
+//
+// World frame (conventions.md §2): right-handed, metres, z up, the floor at z = 0, axes and
+// origin those of the rig's landmarks (TSD: the tape marker between table and counter). Track
+// states, tracklet positions (m) and covariances (m²) are in that frame; cameras map it to
+// pixels with world_from_cam (conventions.md §3, §4).
 //
 // Per frame: every track is predicted (IMM, imm_filter.h); then, camera by camera and class
 // by class, the predicted tracks and that camera's detections are matched by a gated global
 // assignment (association.h) and each match updates its track (ekf_update.h); the detections
 // no track took start new objects (initiation.h); young tracks that merge into older ones
-// are deleted; tracks without a measurement for max_missed_frames end. Finished tracks with
-// enough measurements are smoothed (rts_smoother.h) and returned.
+// are deleted and lasting duplicates of any age merged; tracks end when they have no
+// measurement for max_missed_s, no second camera for max_single_camera_s, or leave the
+// tracking volume (tracking_volume.h), are measured behind a camera or lose their position
+// (covariance bound), keeping their good part. A frame measured by one camera moves a track
+// only across that camera's ray. Finished tracks measured by two cameras long enough are
+// smoothed (rts_smoother.h) and returned.
 //
 // Deterministic: cameras, classes, tracks and detections are visited in fixed orders, no
 // threads; the same input gives the same output, bit for bit.
@@ -34,8 +43,16 @@ struct TrackerReport {
   int64_t detections_used = 0;          // updated a track or started one
   std::vector<std::string> unknown_classes;
   int tracks_started = 0;
-  int tracks_deleted_as_duplicates = 0; // merged into an older track soon after birth
-  int tracks_too_short = 0;             // fewer than min_measurements
+  int64_t detections_outside_volume = 0;  // unused detections whose ray misses the tracking volume
+  int tracks_deleted_as_duplicates = 0; // near an older track of the class soon after birth
+  int tracks_merged = 0;                // ended as the duplicate of another track
+  // Why tracks ended (before the end of the input).
+  int tracks_ended_missed = 0;          // no measurement for max_missed_s
+  int tracks_ended_single_camera = 0;   // no second camera for max_single_camera_s
+  int tracks_ended_outside_volume = 0;  // left the tracking volume
+  int tracks_ended_uncertain = 0;       // position sigma above max_position_sigma_m
+  int tracks_ended_behind_camera = 0;   // measured behind a camera
+  int tracks_too_short = 0;             // measured by two cameras for less than min_measured_s
   std::map<std::string, int> tracklets_per_class;
   double seconds_total = 0.0;
   double seconds_smoothing = 0.0;

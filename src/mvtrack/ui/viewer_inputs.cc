@@ -4,8 +4,9 @@
 
 #include <fmt/format.h>
 
+#include "mvtrack/evaluation/reference_compare.h"
+#include "mvtrack/io/camera_poses.h"
 #include "mvtrack/io/rig_cameras.h"
-#include "mvtrack/simulation/simulator.h"
 #include "mvtrack/ui/viewer_data.h"
 #include "mvtrack/util/error.h"
 #include "mvtrack/util/logging.h"
@@ -18,7 +19,7 @@ CameraPoses ReadViewerPoses(const SceneConfig& scene, const TrialFiles& trial, s
     *source = trial.camera_poses->filename().string();
     return ReadCameraPoses(*trial.camera_poses);
   }
-  const std::filesystem::path truth = TrueCameraPosesPath(trial);
+  const std::filesystem::path truth = trial.TrueCameraPosesPath();
   if (std::filesystem::exists(truth)) {
     MVTRACK_LOG_WARN("view: no solved camera poses; showing the simulated true poses ({})", truth.filename().string());
     *source = truth.filename().string();
@@ -57,6 +58,12 @@ ViewerInputs LoadViewerInputs(const RigConfig& config, const TrialFiles& trial) 
     MVTRACK_LOG_WARN("view: {} has no trajectories yet (mvtrack track); showing detections only", trial.dir.string());
   }
   if (trial.ground_truth) in.truth = ReadGroundTruth(*trial.ground_truth);
+  if (std::filesystem::exists(trial.MocapReferencePath())) {
+    CompareOptions compare;
+    config.ReadSection(CompareOptions::kSection, &compare);
+    in.reference = ReadReferenceTrajectories(trial.MocapReferencePath(), compare.reference, config.scene.fps).bodies;
+    in.reference_source = trial.MocapReferencePath().filename().string();
+  }
   in.landmarks_in_world = config.scene.landmarks;
   for (LandmarkGroup& group : in.landmarks_in_world)
     if (const GroupOffset* o = poses.FindOffset(group.name))
