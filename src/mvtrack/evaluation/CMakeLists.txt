@@ -11,8 +11,7 @@ mvtrack_add_library(NAME mvtrack_evaluation
     reference_series.cc
     report_format.cc
     sequence.cc
-  PUBLIC_LINK mvtrack_io
-  PRIVATE_LINK mvtrack_util)
+  PUBLIC_LINK mvtrack_io mvtrack_util)
 
 mvtrack_add_test(NAME evaluation_test
   SRCS evaluate_test.cc metrics_test.cc reference_compare_test.cc

@@ -7,7 +7,7 @@ include(viewer_sources.cmake)    # MVTRACK_UI_VIEWER_SRCS, MVTRACK_UI_VIEWER_TES
 mvtrack_add_library(NAME mvtrack_ui
   SRCS app_config_sections.cc embedded_assets.cc ${MVTRACK_UI_ANNOTATE_SRCS} ${MVTRACK_UI_VIEWER_SRCS}
   PUBLIC_LINK mvtrack_calibration mvtrack_io mvtrack_image mvtrack_camera mvtrack_util nlohmann_json::nlohmann_json
-  PRIVATE_LINK mvtrack_plotting PkgConfig::CPPHTTPLIB ${OpenCV_LIBS})
+  PRIVATE_LINK mvtrack_evaluation mvtrack_plotting PkgConfig::CPPHTTPLIB ${OpenCV_LIBS})
 mvtrack_embed_assets(TARGET mvtrack_ui DIR ${PROJECT_SOURCE_DIR}/web)
 
 mvtrack_add_test(NAME ui_test
