@@ -13,7 +13,7 @@ namespace {
 
 constexpr int kFrames = 300;
 
-SceneConfig Classes() { return testing::MakeScene({{"cereal", true}, {"plate", false}}); }
+SceneConfig Classes() { return test::MakeScene({{"cereal", true}, {"plate", false}}); }
 
 std::vector<Eigen::Vector3d> Still(const Eigen::Vector3d& p) { return std::vector<Eigen::Vector3d>(kFrames, p); }
 
@@ -25,9 +25,9 @@ TEST(RobustSigma, InflatesOnlyOutlyingDetections) {
 }
 
 TEST(TrackerRules, OneCameraHoldsDepthAndEndsTheTrack) {
-  const auto cameras = testing::RingCameras(5);
+  const auto cameras = test::RingCameras(5);
   const Eigen::Vector3d truth(0.8, -0.8, 0.8);
-  auto dets = testing::ProjectObjects(cameras, {{"cereal", Still(truth)}}, kFrames, 0.5, 21);
+  auto dets = test::ProjectObjects(cameras, {{"cereal", Still(truth)}}, kFrames, 0.5, 21);
   // From frame 100 only camera 0 sees it, and its boxes drift by 0.1 px per frame.
   for (size_t c = 1; c < cameras.size(); ++c)
     for (int f = 100; f < kFrames; ++f) dets[c].frames[f].clear();
@@ -47,10 +47,10 @@ TEST(TrackerRules, OneCameraHoldsDepthAndEndsTheTrack) {
 }
 
 TEST(TrackerRules, TracksEndWhereTheVolumeEndsAndKeepTheirPartInside) {
-  const auto cameras = testing::RingCameras(5);
+  const auto cameras = test::RingCameras(5);
   // Carried from the table through x = 1.5 m, where the configured volume ends.
-  const auto path = testing::RestMoveRest({0.8, -0.8, 0.8}, {2.5, -0.8, 0.8}, 100, 200, kFrames);
-  const auto dets = testing::ProjectObjects(cameras, {{"cereal", path}}, kFrames, 0.5, 5);
+  const auto path = test::RestMoveRest({0.8, -0.8, 0.8}, {2.5, -0.8, 0.8}, 100, 200, kFrames);
+  const auto dets = test::ProjectObjects(cameras, {{"cereal", path}}, kFrames, 0.5, 5);
   TrackerOptions options;
   options.volume.min_m = {-1.0, -2.0, 0.0};
   options.volume.max_m = {1.5, 1.0, 2.0};
@@ -63,19 +63,19 @@ TEST(TrackerRules, TracksEndWhereTheVolumeEndsAndKeepTheirPartInside) {
 }
 
 TEST(TrackerRules, DuplicateDistanceDependsOnTheClass) {
-  const auto cameras = testing::RingCameras(5);
+  const auto cameras = test::RingCameras(5);
   // Two objects 0.28 m apart: two plates are two objects, two boxes of a unique class are one.
   const Eigen::Vector3d a(0.7, -0.8, 0.8), b(0.98, -0.8, 0.8);
-  const auto plates = testing::ProjectObjects(cameras, {{"plate", Still(a)}, {"plate", Still(b)}}, kFrames, 0.5, 3);
+  const auto plates = test::ProjectObjects(cameras, {{"plate", Still(a)}, {"plate", Still(b)}}, kFrames, 0.5, 3);
   EXPECT_EQ(TrackObjects(cameras, plates, Classes(), TrackerOptions()).tracklets.size(), 2u);
-  const auto cereal = testing::ProjectObjects(cameras, {{"cereal", Still(a)}, {"cereal", Still(b)}}, kFrames, 0.5, 3);
+  const auto cereal = test::ProjectObjects(cameras, {{"cereal", Still(a)}, {"cereal", Still(b)}}, kFrames, 0.5, 3);
   const TrackerResult r = TrackObjects(cameras, cereal, Classes(), TrackerOptions());
   EXPECT_EQ(r.tracklets.size(), 1u);
 }
 
 TEST(TrackerRules, AOneCameraGhostNeverBecomesATrack) {
-  const auto cameras = testing::RingCameras(5);
-  auto dets = testing::ProjectObjects(cameras, {{"cereal", Still({0.8, -0.8, 0.8})}}, kFrames, 0.5, 8);
+  const auto cameras = test::RingCameras(5);
+  auto dets = test::ProjectObjects(cameras, {{"cereal", Still({0.8, -0.8, 0.8})}}, kFrames, 0.5, 8);
   // A persistent false "plate" at one image place of camera 2, and one of camera 3 elsewhere.
   const int plate2 = dets[2].InternClass("plate"), plate3 = dets[3].InternClass("plate");
   for (int f = 0; f < kFrames; ++f) {
@@ -90,18 +90,18 @@ TEST(TrackerRules, AOneCameraGhostNeverBecomesATrack) {
 TEST(TrackerRules, DurationsAreSecondsAtAnyFrameRate) {
   // The same 10 s scene at 4 fps and at 60 fps: the object found at both, a 1 s gap bridged
   // at both (max_missed_s), a 5 s gap not.
-  const auto cameras = testing::RingCameras(4);
+  const auto cameras = test::RingCameras(4);
   for (const double fps : {4.0, 60.0}) {
     const int n = static_cast<int>(10 * fps);
-    auto dets = testing::ProjectObjects(cameras, {{"cereal", std::vector<Eigen::Vector3d>(n, {0.8, -0.8, 0.8})}}, n,
+    auto dets = test::ProjectObjects(cameras, {{"cereal", std::vector<Eigen::Vector3d>(n, {0.8, -0.8, 0.8})}}, n,
                                         0.5, 2);
     for (auto& cam : dets)
       for (int f = static_cast<int>(2 * fps); f < static_cast<int>(3 * fps); ++f) cam.frames[f].clear();
-    const TrackerResult bridged = TrackObjects(cameras, dets, testing::MakeScene({{"cereal", true}}, fps), TrackerOptions());
+    const TrackerResult bridged = TrackObjects(cameras, dets, test::MakeScene({{"cereal", true}}, fps), TrackerOptions());
     EXPECT_EQ(bridged.tracklets.size(), 1u) << fps;
     for (auto& cam : dets)
       for (int f = static_cast<int>(3 * fps); f < static_cast<int>(7 * fps); ++f) cam.frames[f].clear();
-    const TrackerResult split = TrackObjects(cameras, dets, testing::MakeScene({{"cereal", true}}, fps), TrackerOptions());
+    const TrackerResult split = TrackObjects(cameras, dets, test::MakeScene({{"cereal", true}}, fps), TrackerOptions());
     EXPECT_EQ(split.tracklets.size(), 2u) << fps;
   }
 }

@@ -12,7 +12,7 @@ Ray MakeRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d) { return Ray{o, 
 
 TEST(TrackingVolume, DerivedFromTheLandmarksAndCameras) {
   const RigConfig tsd = BuiltinTsdConfig();
-  const auto cameras = testing::RingCameras(4);  // centres on a 3 m circle around (0.8, -0.8), z 2.2
+  const auto cameras = test::RingCameras(4);  // centres on a 3 m circle around (0.8, -0.8), z 2.2
   const TrackingVolume v = TrackingVolume::FromOptions(TrackingVolumeOptions(), tsd.scene, cameras);
   ASSERT_TRUE(v.bounded());
   EXPECT_DOUBLE_EQ(v.min_z_m(), -0.5);  // floor at the origin marker, 0.5 m margin
