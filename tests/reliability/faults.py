@@ -13,6 +13,7 @@ Usage: faults.py MVTRACK WORK_DIR [KILLS]
 Prints one line per check and a closing 'N passed, N failed'.
 """
 import hashlib
+import re
 import os
 import random
 import resource
@@ -23,6 +24,7 @@ import sys
 import time
 
 RNG = random.Random(16)
+VOLATILE = r"(^|/)\.mvtrack/|mvtrack_batch_summary\."
 
 
 def sh(cmd, **kw):
@@ -79,7 +81,9 @@ def kill_scenario(checks, name, pristine, work, make_cmd, kills):
     fresh_copy(pristine, ref_b)
     sh(make_cmd(ref_b))
     a, b = tree_digest(ref_a), tree_digest(ref_b)
-    volatile = sorted(k for k in a if b.get(k) != a[k])
+    # Stage timings (summaries, stamps, logs, the batch table) differ from run to run, even when
+    # two clean runs happen to agree to the millisecond.
+    volatile = sorted(k for k in a if b.get(k) != a[k] or re.search(VOLATILE, k))
     if volatile:
         print(f"     {name}: compared by name only (they differ between two clean runs): {', '.join(volatile)}")
     for i in range(kills):

@@ -130,8 +130,9 @@ TEST(CalibrateBadInput, UnknownCameraIsAClearError) {
   annotations.cameras[0].camera = "kitchen";
   try {
     CalibrateTrial(BuiltinTsdConfig().scene, annotations, {});
-    FAIL() << "expected DataError";
-  } catch (const DataError& e) {
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {  // annotations read from a file: a ParseError naming it and the line
+    EXPECT_THAT(e.what(), ::testing::HasSubstr(".imageannotations.yaml:"));
     EXPECT_THAT(e.what(), ::testing::HasSubstr("camera 'kitchen'"));
     EXPECT_THAT(e.what(), ::testing::HasSubstr("known cameras: table-side"));
   }
@@ -144,12 +145,12 @@ TEST(CalibrateBadInput, NanPixelIsAClearError) {
       {
         try {
           CalibrateTrial(BuiltinTsdConfig().scene, annotations, {});
-        } catch (const DataError& e) {
+        } catch (const InputError& e) {
           EXPECT_THAT(e.what(), ::testing::HasSubstr("non-finite pixel"));
           throw;
         }
       },
-      DataError);
+      InputError);
   // The reader already rejects NaN in a file, naming the file, line and point.
   std::istringstream in("ceiling:\n  origin:\n    ul: [.nan, 3]\n");
   try {

@@ -105,14 +105,15 @@ TEST(MakeCameras, UsesConfigIntrinsicsAndPoseOrder) {
   EXPECT_NEAR(pixel->y(), 360.0, 1e-9);
 }
 
-TEST(MakeCameras, UnknownCameraIsDataErrorNamingIt) {
+TEST(MakeCameras, UnknownCameraNamesTheFileLineAndCamera) {
   const RigConfig config = BuiltinTsdConfig();
   std::istringstream in("kitchen-door:\n  x: 0\n  y: 0\n  z: 2\n  a_pan: 0\n  a_tilt: 0\n  a_roll: 0\n");
   const CameraPoses poses = ReadCameraPoses(in, "poses.yaml");
   try {
     MakeCameras(config.scene, poses);
     FAIL() << "no error";
-  } catch (const DataError& e) {
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("poses.yaml:1: "), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("'kitchen-door'"), std::string::npos) << e.what();
   }
 }

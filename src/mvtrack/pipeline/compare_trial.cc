@@ -23,8 +23,7 @@ fs::path CompareOutputPath(const fs::path& trial_dir, const std::string& prefix,
 
 CompareTrialResult CompareTrial(const RigConfig& config, const CompareTrialRequest& request) {
   const TrialFiles trial = DiscoverTrial(request.trial_dir);
-  CompareOptions options;
-  config.ReadSection(CompareOptions::kSection, &options);
+  CompareOptions options = config.Read<CompareOptions>();
   fs::path reference = request.reference.empty() ? trial.MocapReferencePath() : request.reference;
   if (!fs::exists(reference))
     throw FileError(fmt::format("{}: no reference file{}; give one with --reference", reference.string(),

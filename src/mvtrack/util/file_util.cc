@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <system_error>
+#include <signal.h>
 #include <unistd.h>
 
 #include "mvtrack/util/error.h"
@@ -20,6 +21,20 @@ std::string WriteFailure(const std::filesystem::path& path) {
                   : fmt::format("{}: write failed", path.string());
 }
 
+// A process killed between writing and renaming leaves `.name.tmp<pid>`: removed by the next
+// writer of the same file once no process of that pid is alive.
+void RemoveStaleTemporaries(const std::filesystem::path& folder, const std::string& stem) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= stem.size() || name.compare(0, stem.size(), stem) != 0) continue;
+    const std::string digits = name.substr(stem.size());
+    if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    if (pid != ::getpid() && ::kill(pid, 0) != 0 && errno == ESRCH) std::filesystem::remove(entry.path(), ec);
+  }
+}
+
 }  // namespace
 
 StagedFile::StagedFile(std::filesystem::path path) : path_(std::move(path)) {
@@ -29,7 +44,9 @@ StagedFile::StagedFile(std::filesystem::path path) : path_(std::move(path)) {
   fs::create_directories(parent, ec);
   if (ec) throw FileError(fmt::format("{}: cannot create folder: {}", parent.string(), ec.message()));
   // The pid makes concurrent writers (batch jobs) never share a temporary file.
-  tmp_ = parent / fmt::format(".{}.tmp{}", path_.filename().string(), ::getpid());
+  const std::string stem = fmt::format(".{}.tmp", path_.filename().string());
+  tmp_ = parent / fmt::format("{}{}", stem, ::getpid());
+  RemoveStaleTemporaries(parent, stem);
 }
 
 StagedFile::~StagedFile() {

@@ -85,6 +85,18 @@ TEST(StagedFile, PairChangesTogetherOrNotAtAll) {
   EXPECT_THROW(StagedFile(dir / "b.txt").Commit(), InternalError);
 }
 
+TEST(WriteFileAtomically, RemovesTheTemporaryOfAKilledWriter) {
+  const fs::path dir = TempDir();
+  const fs::path dead = dir / ".out.txt.tmp999999999";  // beyond any pid_max: no such process
+  const fs::path other = dir / ".other.txt.tmp999999999";
+  std::ofstream(dead) << "half";
+  std::ofstream(other) << "half";
+  WriteFileAtomically(dir / "out.txt", [](std::ostream& out) { out << "whole"; });
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_TRUE(fs::exists(other)) << "only the temporaries of the file being written are touched";
+  EXPECT_EQ(ReadFileToString(dir / "out.txt"), "whole");
+}
+
 TEST(OpenForReading, MissingFileNamesThePath) {
   try {
     OpenForReading("/nonexistent/dir/file.yaml");
