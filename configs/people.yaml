@@ -49,6 +49,12 @@ tracking:
   new_track_min_distance_m: 0.5
   new_track_relaxed_distance_m: 0.5
   merge_distance_m: 0.5
+  # The centre of a person's box is about half their height above the floor: held there with
+  # this sigma, one camera fixes a person's position (along its ray) and association is not
+  # left to the images alone. 0 switches it off.
+  height_prior_sigma_m: 0.1
+  # A person at the edge of the volume keeps the track until clearly (a body width) outside.
+  volume: {end_margin_m: 0.25}
 simulation: {}
 # Multi-view people tracking is scored at 0.5 m (CMC's CLEAR-MOT); WILDTRACK uses 1 m on the
 # ground plane (`mvtrack evaluate --ground-plane --threshold 1`).

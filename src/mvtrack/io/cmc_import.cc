@@ -24,6 +24,7 @@ constexpr long kMaxFrameNumber = 2'592'000;
 // The CMC room (gen_model.m) and the floor area the authors' gen_meas.m keeps, metres.
 constexpr double kRoomLengthM = 7.67;
 constexpr double kRoomWidthM = 3.41;
+constexpr double kRoomHeightM = 2.7;
 constexpr double kAreaMinXM = 2.03;
 constexpr double kAreaMaxXM = 6.3;
 // The class of CMC's ground truth (people), and sizes (width, depth, height) for the rig's
@@ -167,6 +168,20 @@ ImportedTrial ImportCmcTrial(const CmcImportOptions& options) {
   trial.rig.scene.fps = options.fps;
   trial.rig.scene.landmarks = {FloorRectangle("room", 0.0, 0.0, kRoomLengthM, kRoomWidthM),
                                FloorRectangle("measurement-area", kAreaMinXM, 0.0, kAreaMaxXM, kRoomWidthM)};
+  // The authors restrict measurements to the floor area of the measurement-area landmark
+  // (their gen_meas.m), where the ground truth is: the tracking volume, up to the ceiling.
+  // (Shortest round-trip text, so the file reads 2.03, not 2.0299999999999998.)
+  const auto corner = [](double x, double y, double z) {
+    YAML::Node n(YAML::NodeType::Sequence);
+    n.SetStyle(YAML::EmitterStyle::Flow);
+    for (double v : {x, y, z}) n.push_back(fmt::format("{}", v));
+    return n;
+  };
+  YAML::Node volume;
+  volume.SetStyle(YAML::EmitterStyle::Flow);
+  volume["min_m"] = corner(kAreaMinXM, 0.0, 0.0);
+  volume["max_m"] = corner(kAreaMaxXM, kRoomWidthM, kRoomHeightM);
+  trial.rig.sections["tracking"]["volume"] = volume;
   for (const std::string& name : trial.detections.begin()->second.class_names)
     trial.rig.scene.classes.push_back({name, false, name == kPersonClass ? kPersonSizeM : kOtherSizeM});
   FinishImportedTrial(&trial);

@@ -229,10 +229,15 @@ std::string PresetName(std::string name) {
   return name;
 }
 
-// The section `user` over the preset's: each key the user gives replaces the preset's.
+// The section `user` over the preset's: each key the user gives replaces the preset's; a
+// nested section (tracking: volume:) given in both is merged the same way, key by key.
 YAML::Node MergeSection(const YAML::Node& preset, const YAML::Node& user) {
   YAML::Node merged = YAML::Clone(preset);
-  for (const auto& kv : user) merged[kv.first.Scalar()] = kv.second;
+  for (const auto& kv : user) {
+    const std::string key = kv.first.Scalar();
+    const YAML::Node base = merged[key];
+    merged[key] = base && base.IsMap() && kv.second.IsMap() ? MergeSection(base, kv.second) : kv.second;
+  }
   return merged;
 }
 

@@ -163,6 +163,12 @@ TEST(BuiltinConfigs, PeoplePresetByNameAndAsPresetKey) {
   EXPECT_DOUBLE_EQ(tracking["min_confidence"].as<double>(),
                    people.sections.at("tracking")["min_confidence"].as<double>());
   EXPECT_DOUBLE_EQ(rig.sections.at("evaluation")["match_threshold_m"].as<double>(), 0.5);
+  // A nested section given in both merges key by key: the user's box, the preset's margin.
+  std::istringstream nested("preset: people\ncameras: [{name: a}]\ntracking: {volume: {min_m: [0, 0, 0], max_m: [4, 3, 2]}}\n");
+  const YAML::Node volume = ReadRigConfig(nested, "lab.yaml").sections.at("tracking")["volume"];
+  EXPECT_EQ(volume["max_m"][1].as<double>(), 3.0);
+  EXPECT_DOUBLE_EQ(volume["end_margin_m"].as<double>(),
+                   people.sections.at("tracking")["volume"]["end_margin_m"].as<double>());
   // Written and read back: the same config.
   std::stringstream written;
   WriteRigConfig(written, rig);

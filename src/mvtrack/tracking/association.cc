@@ -1,5 +1,7 @@
 #include "mvtrack/tracking/association.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "mvtrack/tracking/ekf_update.h"
@@ -63,7 +65,26 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
     result[rt] = static_cast<int>(rd);
     return;
   }
-  result = MinCostAssignment(cost);
+  // Global nearest neighbour: each track may also stay unassigned, at the cost of a detection
+  // on its gate (its own column beyond the detections'). Without that choice the assignment
+  // maximises the number of pairs first, and a track whose own detection is missing (an
+  // occluded person) takes its neighbour's, pushing the neighbour onto a third.
+  Eigen::MatrixXd& augmented = scratch->augmented;
+  augmented.setConstant(nt, nd + nt, kInf);
+  augmented.leftCols(nd) = cost;
+  for (int t = 0; t < nt; ++t) {
+    double min_log_det = kInf;
+    for (int d = 0; d < nd; ++d)
+      if (std::isfinite(cost(t, d))) {
+        double d2 = 0.0, log_det = 0.0;
+        PixelMahalanobis(tracks[t].pixel, detections[d].pixel, detections[d].sigma_px, &d2, &log_det);
+        min_log_det = std::min(min_log_det, log_det);
+      }
+    if (std::isfinite(min_log_det)) augmented(t, nd + t) = gate_chi2 + min_log_det;
+  }
+  result = MinCostAssignment(augmented);
+  for (int& r : result)
+    if (r >= nd) r = -1;
 }
 
 std::vector<int> AssociateNearestRay(const std::vector<Ray>& rays, const std::vector<Eigen::Vector3d>& track_positions,

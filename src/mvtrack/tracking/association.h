@@ -25,6 +25,7 @@ std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussia
 // allocate once they have grown.
 struct AssociationScratch {
   Eigen::MatrixXd cost;
+  Eigen::MatrixXd augmented;  // cost plus one "unassigned" column per track
   std::vector<int> candidates_per_detection;
 };
 

@@ -37,6 +37,23 @@ TEST(AssociateGlobal, GlobalOptimumBeatsGreedyAndGatesOutliers) {
   EXPECT_EQ(match, (std::vector<int>{1, 0, -1}));
 }
 
+TEST(AssociateGlobal, AMissingDetectionLeavesItsTrackUnassigned) {
+  // Track B's own detection is there, track A's is missing (occluded); a second detection
+  // lies on B's far side. Taking the most pairs would give A B's detection and push B onto
+  // the far one (4.8 + 10.2 in d²); global nearest neighbour keeps B on its own and leaves A
+  // unassigned (0 + the 13.8 gate).
+  const Camera cam = test::RingCameras(4)[0];
+  const Eigen::Vector3d a(0.8, -0.8, 0.8), b = a + Eigen::Vector3d(0.01, 0, 0);
+  const Eigen::Vector2d pa = *cam.ProjectWorld(a), pb = *cam.ProjectWorld(b);
+  const Eigen::Vector2d unit = (pb - pa).normalized();
+  const double sigma_px = (pb - pa).norm() / 2.2;
+  const std::vector<Gaussian6> tracks = {At(a, 1e-6), At(b, 1e-6)};
+  const std::vector<PixelObservation> dets = {{0, 0, pb, sigma_px}, {0, 0, pb + 3.2 * sigma_px * unit, sigma_px}};
+  EXPECT_EQ(AssociateGlobal(cam, tracks, dets, 13.8), (std::vector<int>{-1, 0}));
+  // With a wide gate, A's miss costs more than the pair: both are assigned.
+  EXPECT_EQ(AssociateGlobal(cam, tracks, dets, 30.0), (std::vector<int>{0, 1}));
+}
+
 TEST(AssociateGlobal, TracksBehindTheCameraAreNeverAssigned) {
   const Camera cam = test::RingCameras(4)[0];
   const Eigen::Vector3d behind = cam.centre_in_world() + (cam.centre_in_world() - Eigen::Vector3d(0.8, -0.8, 0.75));

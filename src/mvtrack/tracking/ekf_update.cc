@@ -135,4 +135,16 @@ void ImmPixelUpdate(const PixelInnovation& linearised, const Eigen::Vector2d& pi
   ReweightModels(log_lik, state);
 }
 
+void ImmHeightUpdate(double z_m, double sigma_m, ImmState* state) {
+  for (int j = 0; j < state->num_models; ++j) {
+    Gaussian6& g = state->models[j];
+    const double s = g.cov(2, 2) + sigma_m * sigma_m;
+    const Vector6d k = g.cov.col(2) / s;
+    g.mean += k * (z_m - g.mean(2));
+    // Joseph-free symmetric form P - K S Kᵀ, as the pixel update.
+    g.cov -= k * k.transpose() * s;
+    g.cov = 0.5 * (g.cov + g.cov.transpose()).eval();
+  }
+}
+
 }  // namespace mvtrack

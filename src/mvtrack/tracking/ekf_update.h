@@ -57,4 +57,10 @@ bool ImmPixelUpdate(const Camera& camera, const Eigen::Vector2d& pixel, double s
 void ImmPixelUpdate(const PixelInnovation& linearised, const Eigen::Vector2d& pixel, double sigma_px,
                     ImmState* state);
 
+// A height prior (people walking on a floor): every model's z is updated with the scalar
+// pseudo-measurement z_m ± sigma_m (H = [0 0 1 0 0 0]), the model probabilities untouched.
+// A detection then fixes a track's depth along its camera's ray by where the ray meets that
+// height, so one camera places a person and association is not left to the image alone.
+void ImmHeightUpdate(double z_m, double sigma_m, ImmState* state);
+
 }  // namespace mvtrack

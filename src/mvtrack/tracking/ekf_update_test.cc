@@ -1,6 +1,7 @@
 #include "mvtrack/tracking/ekf_update.h"
 
 #include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "mvtrack/tracking/synthetic_scene_test_util.h"
@@ -170,6 +171,34 @@ TEST(ImmPixelUpdate, SharedLinearisationReweightsModelsLikeTheCameraUpdate) {
   EXPECT_NEAR(shared.probability.sum(), 1.0, 1e-12);
   for (int j = 0; j < 2; ++j)
     EXPECT_LT((shared.models[j].mean.head<3>() - exact.models[j].mean.head<3>()).norm(), 2e-5) << j;
+}
+
+TEST(ImmHeightUpdate, IsTheScalarKalmanUpdateOfEveryModelsHeight) {
+  ImmState state;
+  state.num_models = 2;
+  for (int j = 0; j < 2; ++j) {
+    Gaussian6& g = state.models[j];
+    g.mean << 1.0, 2.0, 1.4 + 0.1 * j, 0.5, 0.0, 0.2;
+    g.cov = 0.01 * Matrix6d::Identity();
+    g.cov(2, 2) = 0.09;
+    g.cov(0, 2) = g.cov(2, 0) = 0.02;  // x and z correlated (a camera's ray)
+  }
+  const ImmState before = state;
+  ImmHeightUpdate(0.85, 0.1, &state);
+  for (int j = 0; j < 2; ++j) {
+    const Gaussian6& b = before.models[j];
+    const Gaussian6& g = state.models[j];
+    const double s = 0.09 + 0.01;
+    const double k_z = 0.09 / s, k_x = 0.02 / s;
+    EXPECT_NEAR(g.mean(2), b.mean(2) + k_z * (0.85 - b.mean(2)), 1e-12);
+    EXPECT_NEAR(g.mean(0), b.mean(0) + k_x * (0.85 - b.mean(2)), 1e-12);  // along the ray
+    EXPECT_DOUBLE_EQ(g.mean(1), b.mean(1));                                // uncorrelated
+    EXPECT_NEAR(g.cov(2, 2), 0.09 - 0.09 * 0.09 / s, 1e-12);
+    EXPECT_NEAR(g.cov(0, 0), 0.01 - 0.02 * 0.02 / s, 1e-12);
+    EXPECT_TRUE(g.cov.isApprox(g.cov.transpose(), 0.0));
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix6d>(g.cov).eigenvalues().minCoeff(), 0.0);
+  }
+  EXPECT_EQ(state.probability(0), before.probability(0));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "mvtrack/tracking/association.h"
 #include "mvtrack/tracking/ekf_update.h"
 #include "mvtrack/tracking/initiation.h"
+#include "mvtrack/tracking/multi_view_association.h"
 #include "mvtrack/tracking/rts_smoother.h"
 #include "mvtrack/util/chunked_vector.h"
 #include "mvtrack/util/error.h"
@@ -34,6 +35,7 @@ struct Track {
   // with one camera moves the track only across that camera's ray (HoldDepth).
   std::array<Vector6d, kMaxModels> mean_before_update;
   int first_update_camera = -1;
+  uint64_t cameras_this_frame = 0;  // bit c: camera c updated the track in this frame
   ImmState state;
   ChunkedVector<FilterStep> steps;  // one per frame since birth
 
@@ -54,7 +56,10 @@ class Tracker {
         min_measured_frames_(FramesIn(options.min_measured_s, scene.fps)),
         relax_every_frames_(FramesIn(options.relax_every_s, scene.fps)),
         young_track_frames_(FramesIn(options.young_track_s, scene.fps)),
-        merge_after_frames_(FramesIn(options.merge_after_s, scene.fps)) {}
+        merge_after_frames_(FramesIn(options.merge_after_s, scene.fps)) {
+    for (const ClassConfig& c : classes_)
+      prior_height_m_.push_back(options.measured_point == "bottom" ? 0.0 : 0.5 * c.size_m.z());
+  }
 
   void ProcessFrame(int frame, const std::vector<PixelObservation>& observations);
   void FinishAll();
@@ -63,6 +68,7 @@ class Tracker {
  private:
   void Predict(int frame);
   void Associate(const std::vector<PixelObservation>& obs, std::vector<char>* used);
+  void AssociateMultiView(const std::vector<PixelObservation>& obs, std::vector<char>* used);
   void Update(const Camera& cam, const PixelInnovation& linearised, const PixelObservation& o, Track* t);
   void HoldDepth(Track* t) const;
   void EndInvalidTracks(int frame);
@@ -78,6 +84,7 @@ class Tracker {
   TrackingVolume volume_;
   int max_missed_frames_, max_single_camera_frames_, min_measured_frames_, relax_every_frames_, young_track_frames_,
       merge_after_frames_;
+  std::vector<double> prior_height_m_;  // per class: the tracked point's usual height
   std::vector<Track> alive_;  // in order of birth
   std::vector<Track> finished_;
   int next_id_ = 0;
@@ -94,6 +101,8 @@ class Tracker {
   std::vector<Eigen::Vector3d> positions_;
   std::vector<std::vector<int>> unused_by_class_;
   std::vector<InitiationRay> initiation_rays_;
+  std::vector<PixelObservation> run_obs_;  // multi-view: a camera's detections the clusters left
+  std::vector<int> run_index_;
   std::vector<char> remove_;
 };
 
@@ -102,6 +111,7 @@ void Tracker::Predict(int frame) {
     FilterStep step;
     step.frame = frame;
     ImmPredict(models_, &t.state);
+    t.cameras_this_frame = 0;
     t.steps.push_back(step);
   }
 }
@@ -119,7 +129,44 @@ void ForEachCameraClassRun(const std::vector<PixelObservation>& obs, F&& f) {
   }
 }
 
+// Multi-view association (multi_view_association.h): per class, the frame's detections are
+// clustered across cameras and the clusters matched to the tracks in 3D; every member of a
+// matched cluster updates its track.
+void Tracker::AssociateMultiView(const std::vector<PixelObservation>& obs, std::vector<char>* used) {
+  std::vector<std::vector<int>>& by_class = unused_by_class_;
+  by_class.resize(classes_.size());
+  for (std::vector<int>& c : by_class) c.clear();
+  for (size_t o = 0; o < obs.size(); ++o) by_class[obs[o].class_index].push_back(static_cast<int>(o));
+  std::vector<Gaussian3> positions;
+  for (size_t cls = 0; cls < classes_.size(); ++cls) {
+    if (by_class[cls].size() < 2) continue;
+    members_.clear();
+    positions.clear();
+    for (int i = 0; i < static_cast<int>(alive_.size()); ++i) {
+      if (alive_[i].class_index != static_cast<int>(cls)) continue;
+      members_.push_back(i);
+      positions.push_back(alive_[i].state.CombinedPosition());
+    }
+    if (members_.empty()) continue;
+    const std::vector<ViewCluster> clusters = ClusterViews(cameras_, obs, by_class[cls], volume_, options_);
+    const std::vector<int> match = AssociateClusters(positions, clusters, options_.multi_view_gate_chi2);
+    for (size_t m = 0; m < members_.size(); ++m) {
+      if (match[m] < 0) continue;
+      Track& t = alive_[members_[m]];
+      for (int o : clusters[match[m]].observations) {
+        const Camera& cam = cameras_[obs[o].camera];
+        PixelInnovation linearised;
+        if (!LinearisePixel(cam, t.state.CombinedPosition(), &linearised)) continue;
+        Update(cam, linearised, obs[o], &t);
+        (*used)[o] = 1;
+      }
+    }
+  }
+}
+
 void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<char>* used) {
+  const bool multi_view = options_.association == "multi_view" && !options_.paper_mode;
+  if (multi_view) AssociateMultiView(obs, used);
   std::vector<int>& members = members_;
   std::vector<LinearisedTrack>& linearised = linearised_;
   std::vector<Ray>& rays = rays_;
@@ -129,8 +176,9 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
     const int camera = obs[begin].camera;
     const int cls = obs[begin].class_index;
     members.clear();
+    const uint64_t camera_bit = uint64_t{1} << camera;
     for (int i = 0; i < static_cast<int>(alive_.size()); ++i)
-      if (alive_[i].class_index == cls) members.push_back(i);
+      if (alive_[i].class_index == cls && !(alive_[i].cameras_this_frame & camera_bit)) members.push_back(i);
     if (members.empty()) return;
     const Camera& cam = cameras_[camera];
     if (options_.paper_mode) {
@@ -160,11 +208,23 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
     linearised.resize(members.size());
     for (size_t m = 0; m < members.size(); ++m)
       linearised[m].visible = LinearisePixel(cam, alive_[members[m]].state.CombinedPosition(), &linearised[m].pixel);
-    AssociateGlobal(linearised, std::span<const PixelObservation>(obs.data() + begin, end - begin), options_.gate_chi2,
-                    &association_scratch_, &match_);
+    // After the multi-view pass only the detections its clusters left are candidates.
+    std::span<const PixelObservation> candidates(obs.data() + begin, end - begin);
+    if (multi_view) {
+      run_obs_.clear();
+      run_index_.clear();
+      for (size_t o = begin; o < end; ++o) {
+        if ((*used)[o]) continue;
+        run_obs_.push_back(obs[o]);
+        run_index_.push_back(static_cast<int>(o));
+      }
+      if (run_obs_.empty()) return;
+      candidates = std::span<const PixelObservation>(run_obs_);
+    }
+    AssociateGlobal(linearised, candidates, options_.gate_chi2, &association_scratch_, &match_);
     for (size_t m = 0; m < members.size(); ++m) {
       if (match_[m] < 0) continue;
-      const size_t o = begin + match_[m];
+      const size_t o = multi_view ? run_index_[match_[m]] : begin + match_[m];
       Update(cam, linearised[m].pixel, obs[o], &alive_[members[m]]);
       (*used)[o] = 1;
     }
@@ -180,6 +240,7 @@ void Tracker::Update(const Camera& cam, const PixelInnovation& linearised, const
   PixelMahalanobis(linearised, o.pixel, o.sigma_px, &d2, &log_det);
   ImmPixelUpdate(linearised, o.pixel, RobustSigmaPx(o.sigma_px, d2, options_.robust_dof), &t->state);
   ++t->steps.back().num_cameras;
+  if (o.camera < 64) t->cameras_this_frame |= uint64_t{1} << o.camera;
   // A camera measuring a point behind itself: the update pulled the track through the
   // camera's centre (a depth the pixel cannot tell). Its good part ends before this frame.
   const Eigen::Vector3d p = t->state.probability(0) * t->state.models[0].mean.head<3>() +
@@ -213,7 +274,7 @@ void Tracker::EndInvalidTracks(int frame) {
   for (Track& t : alive_) {
     if (t.ended()) continue;
     const Gaussian3 g = t.state.CombinedPosition();
-    const bool outside = !volume_.Contains(g.mean);
+    const bool outside = volume_.DistanceOutside(g.mean) > options_.volume.end_margin_m;
     const bool uncertain = !(g.cov.trace() <= max_var);
     if (!outside && !uncertain) continue;
     t.keep_until_frame = std::max(0, frame - 1);
@@ -361,7 +422,11 @@ void Tracker::ProcessFrame(int frame, const std::vector<PixelObservation>& obs) 
   for (size_t o = 0; o < obs.size(); ++o) report_.detections_used += used[o];
   for (Track& t : alive_) {
     FilterStep& step = t.steps.back();
-    if (step.num_cameras == 1 && options_.hold_depth_with_one_camera && !options_.paper_mode) HoldDepth(&t);
+    if (step.num_cameras == 1 && options_.hold_depth_with_one_camera && !options_.paper_mode &&
+        options_.height_prior_sigma_m == 0.0)
+      HoldDepth(&t);
+    if (options_.height_prior_sigma_m > 0.0 && !options_.paper_mode)
+      ImmHeightUpdate(prior_height_m_[t.class_index], options_.height_prior_sigma_m, &t.state);
     step.filtered = PackedGaussian6::Pack(t.state.Combined());
     step.model = MostProbableModel(t.state);
     step.start = PackedGaussian6::Pack(t.state.last_start[step.model]);
@@ -451,6 +516,8 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
                            const SceneConfig& scene, const TrackerOptions& options, ProgressReporter* progress) {
   options.Check();
   MVTRACK_CHECK_OPTION(scene.fps > 0.0, "scene fps must be > 0, got {}", scene.fps);
+  MVTRACK_CHECK_OPTION(options.association != "multi_view" || cameras.size() <= 64,
+                       "tracking.association: multi_view supports up to 64 cameras, the rig has {}", cameras.size());
   Timer total;
   const std::vector<Camera> model_cameras = options.paper_mode ? WithoutDistortion(cameras) : cameras;
   const DetectionSource source(model_cameras, detections, scene, options);

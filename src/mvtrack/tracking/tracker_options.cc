@@ -20,6 +20,12 @@ void TrackerOptions::Check() const {
   MVTRACK_CHECK_OPTION(initial_position_sigma_m > 0.0 && initial_velocity_sigma_m_per_s > 0.0, "tracking initial sigmas must be > 0");
   MVTRACK_CHECK_OPTION(initial_move_probability > 0.0 && initial_move_probability < 1.0, "tracking.initial_move_probability must be in (0, 1)");
   MVTRACK_CHECK_OPTION(gate_chi2 > 0.0, "tracking.gate_chi2 must be > 0, got {}", gate_chi2);
+  MVTRACK_CHECK_OPTION(association == "per_camera" || association == "multi_view",
+                       "tracking.association must be 'per_camera' or 'multi_view', got '{}'", association);
+  MVTRACK_CHECK_OPTION(height_prior_sigma_m >= 0.0, "tracking.height_prior_sigma_m must be >= 0, got {}",
+                       height_prior_sigma_m);
+  MVTRACK_CHECK_OPTION(multi_view_gate_chi2 > 0.0, "tracking.multi_view_gate_chi2 must be > 0, got {}",
+                       multi_view_gate_chi2);
   MVTRACK_CHECK_OPTION(max_single_camera_s > 0.0, "tracking.max_single_camera_s must be > 0, got {}", max_single_camera_s);
   MVTRACK_CHECK_OPTION(max_position_sigma_m > 0.0, "tracking.max_position_sigma_m must be > 0, got {}", max_position_sigma_m);
   volume.Check();

@@ -39,12 +39,21 @@ struct TrackerOptions {
 
   // Association: chi-square gate on the pixel innovation (2 dof; 13.8 = 99.9 %).
   double gate_chi2 = 13.8;
+  // per_camera: each camera's detections matched to the tracks in the image; multi_view:
+  // detections first clustered across cameras and matched in 3D (crowds of one class), the
+  // rest per camera. Gate on the 3D distance (3 dof; 16.3 = 99.9 %).
+  std::string association = "per_camera";
+  double multi_view_gate_chi2 = 16.3;
 
   // Depth only from geometry that observes it.
   bool hold_depth_with_one_camera = true;
   double max_single_camera_s = 2.0;
   double max_position_sigma_m = 1.5;
   TrackingVolumeOptions volume;
+  // Height prior (people on a floor): 0 = off; else each frame every track's height is pulled
+  // to its class's (half its size_m height for measured_point centre, the floor for bottom)
+  // with this sigma.
+  double height_prior_sigma_m = 0.0;
 
   // Initiation.
   double init_ray_distance_m = 0.04;
@@ -89,10 +98,13 @@ struct TrackerOptions {
     v("initial_velocity_sigma_m_per_s", initial_velocity_sigma_m_per_s, "velocity uncertainty of a new track [m/s]");
     v("initial_move_probability", initial_move_probability, "probability that a new track is moving [0..1]");
     v("gate_chi2", gate_chi2, "chi-square gate on the pixel innovation (2 dof; 13.8 = 99.9 %)");
+    v("association", association, "per_camera (each camera's detections in the image) or multi_view (clustered across cameras, matched in 3D, then per camera)");
+    v("multi_view_gate_chi2", multi_view_gate_chi2, "multi_view: chi-square gate on the 3D track-cluster distance (3 dof; 16.3 = 99.9 %)");
     v("hold_depth_with_one_camera", hold_depth_with_one_camera, "a frame with one camera moves a track only across that camera's ray, never along it");
     v("max_single_camera_s", max_single_camera_s, "a track without two cameras measuring it in one frame for this long ends [s]");
     v("max_position_sigma_m", max_position_sigma_m, "a track whose position sigma (sqrt of the covariance trace) exceeds this ends [m]");
     v("volume", volume, "the part of the world where objects can be");
+    v("height_prior_sigma_m", height_prior_sigma_m, "0: off; else tracks' heights are held near their class's (half its height for centre, the floor for bottom) with this sigma [m]");
     v("init_ray_distance_m", init_ray_distance_m, "new objects: rays of two cameras must pass this close [m]");
     v("parallel_angle_rad", parallel_angle_rad, "rays closer in angle than this count as one camera [rad]");
     v("unique_class_min_cameras", unique_class_min_cameras, "cameras needed to start a track of a unique class");

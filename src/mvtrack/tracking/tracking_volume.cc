@@ -21,6 +21,7 @@ void TrackingVolumeOptions::Check() const {
   MVTRACK_CHECK_OPTION(floor_polygon_m.empty() || (floor_polygon_m.size() % 2 == 0 && floor_polygon_m.size() >= 6),
                        "tracking.volume.floor_polygon_m must list >= 3 x, y corners, got {} numbers", floor_polygon_m.size());
   MVTRACK_CHECK_OPTION(margin_m >= 0.0, "tracking.volume.margin_m must be >= 0, got {}", margin_m);
+  MVTRACK_CHECK_OPTION(end_margin_m >= 0.0, "tracking.volume.end_margin_m must be >= 0, got {}", end_margin_m);
   MVTRACK_CHECK_OPTION(ceiling_above_cameras_m >= 0.0, "tracking.volume.ceiling_above_cameras_m must be >= 0, got {}", ceiling_above_cameras_m);
 }
 
@@ -85,6 +86,22 @@ bool TrackingVolume::ContainsXy(const Eigen::Vector2d& xy) const {
 bool TrackingVolume::Contains(const Eigen::Vector3d& p) const {
   if (!bounded()) return p.allFinite();
   return p.z() >= min_z_ && p.z() <= max_z_ && ContainsXy(p.head<2>());
+}
+
+double TrackingVolume::DistanceOutside(const Eigen::Vector3d& p) const {
+  if (!p.allFinite()) return std::numeric_limits<double>::infinity();
+  if (!bounded()) return 0.0;
+  const double dz = std::max({0.0, min_z_ - p.z(), p.z() - max_z_});
+  double dxy = 0.0;
+  if (!ContainsXy(p.head<2>())) {
+    dxy = std::numeric_limits<double>::infinity();
+    for (size_t i = 0, j = polygon_.size() - 1; i < polygon_.size(); j = i++) {
+      const Eigen::Vector2d e = polygon_[i] - polygon_[j];
+      const double s = std::clamp((p.head<2>() - polygon_[j]).dot(e) / e.squaredNorm(), 0.0, 1.0);
+      dxy = std::min(dxy, (p.head<2>() - (polygon_[j] + s * e)).norm());
+    }
+  }
+  return std::hypot(dxy, dz);
 }
 
 std::optional<std::pair<double, double>> TrackingVolume::RayInterval(const Ray& ray) const {

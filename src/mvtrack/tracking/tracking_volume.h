@@ -28,6 +28,10 @@ struct TrackingVolumeOptions {
   // highest camera.
   double margin_m = 0.5;
   double ceiling_above_cameras_m = 0.5;
+  // A track ends once its position is further than this outside the volume: the volume says
+  // where objects are born; an object measured at its edge keeps its track until it has
+  // clearly left (0: at the boundary).
+  double end_margin_m = 0.0;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -37,6 +41,7 @@ struct TrackingVolumeOptions {
     v("floor_polygon_m", floor_polygon_m, "floor outline x0, y0, x1, y1, ... replacing the box's x, y (empty: none) [m]");
     v("margin_m", margin_m, "derived volume: margin around the landmarks and camera centres [m]");
     v("ceiling_above_cameras_m", ceiling_above_cameras_m, "derived volume: ceiling above the highest camera [m]");
+    v("end_margin_m", end_margin_m, "a track ends once it is further than this outside the volume (0: at its boundary) [m]");
   }
   void Check() const;
 };
@@ -54,6 +59,9 @@ class TrackingVolume {
 
   bool bounded() const { return !polygon_.empty(); }
   bool Contains(const Eigen::Vector3d& point_in_world) const;
+  // How far the point is outside: 0 inside, else its distance to the volume's surface (to
+  // the floor polygon's edges, the floor or the ceiling) [m]. +infinity for a non-finite point.
+  double DistanceOutside(const Eigen::Vector3d& point_in_world) const;
   // The ray's parameter range [t_enter, t_exit] (metres, t > 0: in front of its origin)
   // inside the volume, or nullopt when it never enters it. Convex or not, the range spans
   // the first entry to the last exit.

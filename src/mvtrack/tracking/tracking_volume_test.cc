@@ -1,5 +1,7 @@
 #include "mvtrack/tracking/tracking_volume.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "mvtrack/io/scene_config.h"
@@ -43,6 +45,24 @@ TEST(TrackingVolume, ExplicitBoxAndPolygon) {
   EXPECT_THROW(o.Check(), OptionError);
   EXPECT_FALSE(TrackingVolume().bounded());
   EXPECT_TRUE(TrackingVolume().Contains({1e6, 0, 0}));
+}
+
+TEST(TrackingVolume, DistanceOutsideIsToTheNearestFaceEdgeOrCorner) {
+  TrackingVolumeOptions o;
+  o.min_m = {0, 0, 0};
+  o.max_m = {4, 3, 2.5};
+  const TrackingVolume box = TrackingVolume::FromOptions(o, SceneConfig(), {});
+  EXPECT_DOUBLE_EQ(box.DistanceOutside({3.9, 2.9, 2.4}), 0.0);
+  EXPECT_NEAR(box.DistanceOutside({5, 1, 1}), 1.0, 1e-12);              // beyond a wall
+  EXPECT_NEAR(box.DistanceOutside({5, 4, 1}), std::sqrt(2.0), 1e-12);   // beyond a corner
+  EXPECT_NEAR(box.DistanceOutside({1, 1, 3}), 0.5, 1e-12);              // above the ceiling
+  EXPECT_NEAR(box.DistanceOutside({-0.3, 1, -0.4}), 0.5, 1e-12);        // below and beside
+  EXPECT_TRUE(std::isinf(box.DistanceOutside({NAN, 1, 1})));
+  // The L-shaped floor's notch: 0.5 m from both inner edges is 0.5 m outside.
+  o.floor_polygon_m = {0, 0, 4, 0, 4, 1.5, 2, 1.5, 2, 3, 0, 3};
+  const TrackingVolume l = TrackingVolume::FromOptions(o, SceneConfig(), {});
+  EXPECT_NEAR(l.DistanceOutside({2.5, 2.0, 1}), 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(TrackingVolume().DistanceOutside({1e6, 0, 0}), 0.0);
 }
 
 TEST(TrackingVolume, RayIntervalEntersAndLeaves) {
