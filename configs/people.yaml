@@ -55,6 +55,9 @@ tracking:
   height_prior_sigma_m: 0.1
   # A person at the edge of the volume keeps the track until clearly (a body width) outside.
   volume: {end_margin_m: 0.25}
+  # No tracklet linking: in a crowd the nearest new track is as often another person's
+  # (identities got worse with it on CMC2 and WILDTRACK).
+  link: false
 simulation: {}
 # Multi-view people tracking is scored at 0.5 m (CMC's CLEAR-MOT); WILDTRACK uses 1 m on the
 # ground plane (`mvtrack evaluate --ground-plane --threshold 1`).

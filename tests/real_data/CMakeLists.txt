@@ -30,12 +30,12 @@ mvtrack_real_data_test(cmc1-baseline 0.995 0.995 1 1)
 mvtrack_real_data_test(cmc2-baseline 0.933 0.962 0.943 0.972)
 
 # mvtrack with the people preset (`mvtrack convert cmc|wildtrack` -> track -> evaluate).
-# Measured with the tracker of issue 14's tracking rules (volume, depth from two cameras,
-# seconds, any-age merges, Student-t update): CMC1 MOTA 0.165 / IDF1 0.702 (0.495 / 0.797
-# before them: more false-positive tracks), CMC2 0.416 / 0.252 (0.237 / 0.251), (0.5 m, 3D);
-# WILDTRACK 0.408 / 0.503 (0.014 / 0.262; 1 m, ground plane). Floors a little below; the
-# issue's bars (CMC1 0.90, CMC2 0.85, IDF1 0.85; WILDTRACK 0.85 / 0.80) are not met yet:
-# raise these as the tracker improves.
-mvtrack_real_data_test(cmc1 0.12 0.65)
-mvtrack_real_data_test(cmc2 0.37 0.22)
-mvtrack_real_data_test(wildtrack 0.36 0.45)
+# Measured (0.5 m 3D for CMC, 1 m ground plane for WILDTRACK), floors a little below:
+#   CMC1       0.980 / 0.990  (issue 14's bar 0.90 / 0.85: met; 0.165 / 0.702 before the
+#              authors' measurement area became the tracking volume)
+#   CMC2       0.587 / 0.311  (bar 0.85 / 0.85: not met)
+#   WILDTRACK  0.400 / 0.475, multi_view association 0.65 / 0.64 (bar 0.85 / 0.80: not met)
+mvtrack_real_data_test(cmc1 0.95 0.95)
+mvtrack_real_data_test(cmc2 0.54 0.27)
+mvtrack_real_data_test(wildtrack 0.36 0.43)
+mvtrack_real_data_test(wildtrack-multiview 0.60 0.58)

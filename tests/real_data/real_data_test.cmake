@@ -4,7 +4,7 @@
 #
 #   -DMVTRACK=<binary> -DDATA_DIR=<shared data> -DWORK_DIR=<build folder> -DCASE=<name>
 #   -DMIN_MOTA=<x> -DMIN_IDF1=<y> -DMAX_MOTA=<x> -DMAX_IDF1=<y>
-# CASE: cmc1, cmc2, wildtrack (our tracker), cmc1-baseline, cmc2-baseline (the CMC authors'
+# CASE: cmc1, cmc2, wildtrack, wildtrack-multiview (our tracker), cmc1-baseline, cmc2-baseline (the CMC authors'
 # own tracker output EST_J_*, scored by our evaluator).
 # Prints "SKIPPED: ..." (ctest SKIP_REGULAR_EXPRESSION) when the shared data is absent.
 
@@ -26,7 +26,7 @@ if(CASE MATCHES "^cmc([12])")
   else()
     set(gt_name J_5_2)
   endif()
-elseif(CASE STREQUAL "wildtrack")
+elseif(CASE MATCHES "^wildtrack")
   set(tarball ${DATA_DIR}/real/wildtrack/wildtrack-first200.tar.xz)
 else()
   message(FATAL_ERROR "unknown CASE '${CASE}'")
@@ -68,6 +68,10 @@ else()
   endif()
   run_checked(${MVTRACK} convert wildtrack --annotations ${unpacked}/annotations_positions
               --calibrations ${unpacked}/calibrations ${trial})
+  if(CASE STREQUAL "wildtrack-multiview")
+    # The multi-view association (clusters across cameras matched in 3D), as a user sets it.
+    file(APPEND ${trial}/rig.yaml "tracking: {association: multi_view}\n")
+  endif()
   run_checked(${MVTRACK} track ${trial} --config ${trial}/rig.yaml)
   # WILDTRACK's standard: ground-plane distance, 1 m.
   set(evaluate_args ${trial} --ground-plane --threshold 1)

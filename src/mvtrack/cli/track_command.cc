@@ -27,9 +27,10 @@ void RunTrackCommand(const TrackCommandOptions& options) {
                            r.num_frames, r.num_cameras, tracker_options.paper_mode ? " (paper mode)" : "",
                            r.detections.total, r.detections_used, r.detections.low_confidence, r.detections.invalid,
                            r.detections.unknown_class);
-  std::cout << fmt::format("{} tracklets ({} started, {} duplicates deleted, {} too short) in {:.2f} s ({:.0f} frames/s)\n",
+  std::cout << fmt::format("{} tracklets ({} started, {} duplicates deleted, {} too short, {} linked onto an earlier "
+                           "one) in {:.2f} s ({:.0f} frames/s)\n",
                            report.result.tracklets.size(), r.tracks_started, r.tracks_deleted_as_duplicates,
-                           r.tracks_too_short, r.seconds_total, r.num_frames / std::max(1e-9, r.seconds_total));
+                           r.tracks_too_short, r.tracklets_linked, r.seconds_total, r.num_frames / std::max(1e-9, r.seconds_total));
   std::cout << fmt::format("ended early: {} missed, {} single camera, {} left the volume, {} uncertain, {} behind a "
                            "camera, {} merged into a duplicate; {} unused detections' rays missed the volume\n",
                            r.tracks_ended_missed, r.tracks_ended_single_camera, r.tracks_ended_outside_volume,

@@ -10,13 +10,14 @@ mvtrack_add_library(NAME mvtrack_tracking
     rts_smoother.cc
     tracker.cc
     tracker_options.cc
+    tracklet_linking.cc
     tracking_volume.cc
     triangulation.cc
   PUBLIC_LINK mvtrack_io mvtrack_camera mvtrack_util)
 
 mvtrack_add_test(NAME tracking_test
   SRCS association_test.cc ekf_update_test.cc imm_filter_test.cc initiation_test.cc multi_view_association_test.cc
-       rts_smoother_test.cc tracker_test.cc
+       rts_smoother_test.cc tracker_test.cc tracklet_linking_test.cc
        tracker_rules_test.cc tracking_volume_test.cc
   LINK mvtrack_tracking)
 

@@ -532,6 +532,11 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   if (progress) progress->Finish();
   tracker.FinishAll();
   TrackerResult result = tracker.TakeResult();
+  if (!options.paper_mode) {
+    result.report.tracklets_linked = LinkTracklets(options.link, scene.fps, &result.tracklets).links;
+    result.report.tracklets_per_class.clear();
+    for (const Tracklet& t : result.tracklets) ++result.report.tracklets_per_class[t.class_name];
+  }
   // Rays that could not be formed were counted by the tracker; the rest by the source.
   result.report.detections.total = counts.total;
   result.report.detections.low_confidence = counts.low_confidence;

@@ -53,6 +53,7 @@ struct TrackerReport {
   int tracks_ended_uncertain = 0;       // position sigma above max_position_sigma_m
   int tracks_ended_behind_camera = 0;   // measured behind a camera
   int tracks_too_short = 0;             // measured by two cameras for less than min_measured_s
+  int tracklets_linked = 0;             // joined onto an earlier tracklet of their object (link_*)
   std::map<std::string, int> tracklets_per_class;
   double seconds_total = 0.0;
   double seconds_smoothing = 0.0;

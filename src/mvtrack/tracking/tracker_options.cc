@@ -22,6 +22,7 @@ void TrackerOptions::Check() const {
   MVTRACK_CHECK_OPTION(gate_chi2 > 0.0, "tracking.gate_chi2 must be > 0, got {}", gate_chi2);
   MVTRACK_CHECK_OPTION(association == "per_camera" || association == "multi_view",
                        "tracking.association must be 'per_camera' or 'multi_view', got '{}'", association);
+  link.Check();
   MVTRACK_CHECK_OPTION(height_prior_sigma_m >= 0.0, "tracking.height_prior_sigma_m must be >= 0, got {}",
                        height_prior_sigma_m);
   MVTRACK_CHECK_OPTION(multi_view_gate_chi2 > 0.0, "tracking.multi_view_gate_chi2 must be > 0, got {}",

@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "mvtrack/tracking/tracklet_linking.h"
 #include "mvtrack/tracking/tracking_volume.h"
 
 namespace mvtrack {
@@ -76,6 +77,9 @@ struct TrackerOptions {
   double max_missed_s = 3.3333333333333335;
   double min_measured_s = 1.0;
 
+  // Joining the tracklets of an object the tracker lost for a while (tracklet_linking.h).
+  TrackletLinkOptions link;
+
   bool smooth = true;
   bool paper_mode = false;
   double paper_position_variance_m2 = 0.1;
@@ -120,6 +124,11 @@ struct TrackerOptions {
     v("merge_after_s", merge_after_s, "duplicates of any age that stay close this long are merged into the better-supported one [s]");
     v("max_missed_s", max_missed_s, "a track without any measurement for this long ends [s]");
     v("min_measured_s", min_measured_s, "tracks measured by two or more cameras for less than this in total are dropped [s]");
+    v("link", link.enabled, "join a tracklet that ends to one of its class that starts soon after nearby (one object, one id)");
+    v("link_max_gap_s", link.max_gap_s, "longest gap between the tracklets joined [s]");
+    v("link_max_overlap_s", link.max_overlap_s, "the later tracklet may start this long before the earlier one ends [s]");
+    v("link_distance_m", link.distance_m, "largest distance from the earlier tracklet's end to the later one's start at no gap [m]");
+    v("link_speed_m_per_s", link.speed_m_per_s, "... growing by this per second of gap [m/s]");
     v("smooth", smooth, "run the RTS smoother over finished tracks");
     v("paper_mode", paper_mode, "the paper's configuration (random walk, greedy nearest ray, no smoothing, no distortion)");
     v("paper_position_variance_m2", paper_position_variance_m2, "paper mode: random-walk variance per frame [m^2]");

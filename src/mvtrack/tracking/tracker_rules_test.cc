@@ -101,7 +101,9 @@ TEST(TrackerRules, DurationsAreSecondsAtAnyFrameRate) {
     EXPECT_EQ(bridged.tracklets.size(), 1u) << fps;
     for (auto& cam : dets)
       for (int f = static_cast<int>(3 * fps); f < static_cast<int>(7 * fps); ++f) cam.frames[f].clear();
-    const TrackerResult split = TrackObjects(cameras, dets, test::MakeScene({{"cereal", true}}, fps), TrackerOptions());
+    TrackerOptions unlinked;  // the tracker's own rule; tracklet linking would join the two again
+    unlinked.link.enabled = false;
+    const TrackerResult split = TrackObjects(cameras, dets, test::MakeScene({{"cereal", true}}, fps), unlinked);
     EXPECT_EQ(split.tracklets.size(), 2u) << fps;
   }
 }

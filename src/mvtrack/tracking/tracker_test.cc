@@ -136,6 +136,13 @@ TEST(Tracker, ShortAndLostTracksFollowTheOptions) {
   for (auto& cam : dets)
     for (int f = 100; f < 250; ++f) cam.frames[f].clear();
   TrackerOptions o;
+  // Linked afterwards (link_*: same class, back 5 s later where it was): one tracklet, the
+  // gap kept.
+  const TrackerResult linked = TrackObjects(s.cameras, dets, s.config, o);
+  ASSERT_EQ(linked.tracklets.size(), 1u);
+  EXPECT_EQ(linked.report.tracklets_linked, 1);
+  EXPECT_EQ(linked.tracklets[0].points.size(), static_cast<size_t>(kFrames - 150));
+  o.link.enabled = false;
   const TrackerResult r = TrackObjects(s.cameras, dets, s.config, o);
   ASSERT_EQ(r.tracklets.size(), 2u);
   EXPECT_EQ(r.tracklets[0].points.back().frame, 99);

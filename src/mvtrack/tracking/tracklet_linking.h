@@ -1,0 +1,38 @@
+#pragma once
+// Linking tracklets of one object (issue 14, "one object, one track"): an object the tracker
+// lost for a while (carried through a hand, occluded, a person behind another) comes back as a
+// new track. A tracklet that ends and one of the same class that starts soon after, near
+// where the first one was, are joined into one tracklet: the end of each tracklet is matched
+// to the start of another by a minimum-cost assignment on their distance, relative to how
+// far the object could have gone in the gap. Only the identity changes: every point written
+// is a point the tracker estimated (an overlap keeps the later tracklet's points), and the
+// gap stays a gap (no interpolated points).
+
+#include <vector>
+
+#include "mvtrack/io/trajectories.h"
+
+namespace mvtrack {
+
+// The `tracking:` keys link_* (TrackerOptions holds one).
+struct TrackletLinkOptions {
+  bool enabled = true;
+  // Defaults for objects handled at a table: hidden by a hand or carried (at most about a
+  // walking hand's 1 m/s) for up to 10 s, coming back within 20 cm plus that reach.
+  double max_gap_s = 10.0;        // longest gap between an end and a start
+  double max_overlap_s = 1.0;     // a start may come this long before the end (a duplicate born early)
+  double distance_m = 0.2;        // largest end-to-start distance at no gap
+  double speed_m_per_s = 1.0;     // ... growing by this per second of gap
+
+  void Check() const;
+};
+
+struct TrackletLinkReport {
+  int links = 0;  // tracklets joined onto an earlier one
+};
+
+// Joins tracklets of one class per the options; `tracklets` keeps its order of first frame
+// (ids renumbered 0..n-1). `fps` converts the options' seconds to frames.
+TrackletLinkReport LinkTracklets(const TrackletLinkOptions& options, double fps, std::vector<Tracklet>* tracklets);
+
+}  // namespace mvtrack

@@ -1,0 +1,79 @@
+#include "mvtrack/tracking/tracklet_linking.h"
+
+#include <gtest/gtest.h>
+
+#include "mvtrack/util/error.h"
+
+namespace mvtrack {
+namespace {
+
+// A tracklet of `cls` at `x` (metres, on a line) over frames [first, last].
+Tracklet Line(int id, const std::string& cls, int first, int last, double x0, double x1) {
+  Tracklet t;
+  t.id = id;
+  t.class_name = cls;
+  for (int f = first; f <= last; ++f) {
+    TrajectoryPoint p;
+    p.frame = f;
+    p.position_in_world = Eigen::Vector3d(x0 + (x1 - x0) * (f - first) / std::max(1, last - first), 0, 0.75);
+    t.points.push_back(p);
+  }
+  return t;
+}
+
+TEST(LinkTracklets, JoinsAnObjectLostForAWhileAndNothingElse) {
+  TrackletLinkOptions o;  // 0.2 m + 1 m/s, gaps up to 10 s, 1 s overlap
+  std::vector<Tracklet> t = {
+      Line(0, "plate", 0, 99, 0.0, 0.0),      // a plate, carried away at frame 100 ...
+      Line(1, "plate", 160, 299, 1.5, 1.5),   // ... put down 1.5 m away 2 s later (reach 2.2 m)
+      Line(2, "cup", 0, 299, 1.6, 1.6),       // another class, never joined
+      Line(3, "plate", 0, 299, 6.0, 6.0),     // a second plate that stays
+      Line(4, "plate", 250, 299, 6.5, 6.5),   // born 0.5 m beside the second plate while it lives (overlap 50
+                                              // frames > 1 s; 6.5 m from the first): a different object
+  };
+  const TrackletLinkReport r = LinkTracklets(o, 30.0, &t);
+  EXPECT_EQ(r.links, 1);
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_EQ(t[0].class_name, "plate");
+  EXPECT_EQ(t[0].points.size(), 100u + 140u);  // the gap stays a gap
+  EXPECT_EQ(t[0].points.front().frame, 0);
+  EXPECT_EQ(t[0].points[99].frame, 99);
+  EXPECT_EQ(t[0].points[100].frame, 160);
+  EXPECT_EQ(t[0].points.back().frame, 299);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(t[i].id, i);
+  EXPECT_EQ(t[3].points.front().frame, 250);
+}
+
+TEST(LinkTracklets, TooFarOrTooLateStaysApartAndOverlapKeepsTheLaterPoints) {
+  TrackletLinkOptions o;
+  // 3 m in 2 s is beyond 0.2 + 1 m/s · 2 s; a start 11 s later is beyond the gap.
+  std::vector<Tracklet> far = {Line(0, "plate", 0, 99, 0, 0), Line(1, "plate", 160, 200, 3.0, 3.0)};
+  EXPECT_EQ(LinkTracklets(o, 30.0, &far).links, 0);
+  std::vector<Tracklet> late = {Line(0, "plate", 0, 99, 0, 0), Line(1, "plate", 100 + 330, 500, 0.1, 0.1)};
+  EXPECT_EQ(LinkTracklets(o, 30.0, &late).links, 0);
+  // A duplicate born 10 frames before the first ends, at its place: joined, frames 90..99
+  // taken from the later tracklet.
+  std::vector<Tracklet> overlap = {Line(0, "plate", 0, 99, 0, 0), Line(1, "plate", 90, 200, 0.05, 0.05)};
+  EXPECT_EQ(LinkTracklets(o, 30.0, &overlap).links, 1);
+  ASSERT_EQ(overlap.size(), 1u);
+  ASSERT_EQ(overlap[0].points.size(), 201u);
+  EXPECT_DOUBLE_EQ(overlap[0].points[90].position_in_world.x(), 0.05);
+  EXPECT_DOUBLE_EQ(overlap[0].points[89].position_in_world.x(), 0.0);
+  // Two ends competing for one start: the nearer one gets it.
+  std::vector<Tracklet> two = {Line(0, "fork", 0, 99, 0.0, 0.0), Line(1, "fork", 0, 99, 0.5, 0.5),
+                               Line(2, "fork", 130, 200, 0.45, 0.45)};
+  EXPECT_EQ(LinkTracklets(o, 30.0, &two).links, 1);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_DOUBLE_EQ(two[1].points.front().position_in_world.x(), 0.5);
+  EXPECT_EQ(two[1].points.back().frame, 200);
+  EXPECT_EQ(two[0].points.back().frame, 99);
+  o.enabled = false;
+  std::vector<Tracklet> off = {Line(0, "plate", 0, 99, 0, 0), Line(1, "plate", 100, 200, 0, 0)};
+  EXPECT_EQ(LinkTracklets(o, 30.0, &off).links, 0);
+  EXPECT_EQ(off.size(), 2u);
+  o.distance_m = 0.0;
+  EXPECT_THROW(o.Check(), OptionError);
+}
+
+}  // namespace
+}  // namespace mvtrack
