@@ -9,6 +9,7 @@ mvtrack_add_library(NAME mvtrack_tracking
     multi_view_association.cc
     rts_smoother.cc
     tracker.cc
+    tracker_lifecycle.cc
     tracker_options.cc
     tracklet_linking.cc
     tracking_volume.cc

@@ -5,106 +5,14 @@
 #include <cmath>
 #include <span>
 
-#include "mvtrack/tracking/association.h"
-#include "mvtrack/tracking/ekf_update.h"
-#include "mvtrack/tracking/initiation.h"
 #include "mvtrack/tracking/multi_view_association.h"
-#include "mvtrack/tracking/rts_smoother.h"
-#include "mvtrack/util/chunked_vector.h"
+#include "mvtrack/tracking/tracker_internal.h"
 #include "mvtrack/util/error.h"
 #include "mvtrack/util/logging.h"
 #include "mvtrack/util/timer.h"
 
 namespace mvtrack {
-namespace {
-
-struct Track {
-  int id = 0;
-  int class_index = 0;
-  int birth_frame = 0;
-  int last_measurement_frame = 0;    // last frame any camera updated it
-  int last_multi_camera_frame = 0;   // last frame two or more cameras did
-  int num_measurements = 0;          // frames with at least one update
-  int num_multi_camera_frames = 0;   // frames with updates from two or more cameras
-  // >= 0 once the track has ended: the last frame of its good part (what is written).
-  int keep_until_frame = -1;
-  // The track of its class it has stayed within the duplicate distance of, and since when.
-  int close_to_id = -1;
-  int close_since_frame = 0;
-  // The models' means before this frame's first update, and that update's camera: a frame
-  // with one camera moves the track only across that camera's ray (HoldDepth).
-  std::array<Vector6d, kMaxModels> mean_before_update;
-  int first_update_camera = -1;
-  uint64_t cameras_this_frame = 0;  // bit c: camera c updated the track in this frame
-  ImmState state;
-  ChunkedVector<FilterStep> steps;  // one per frame since birth
-
-  bool ended() const { return keep_until_frame >= 0; }
-};
-
-// Whole frames in a duration (at least one).
-int FramesIn(double seconds, double fps) { return std::max(1, static_cast<int>(std::lround(seconds * fps))); }
-
-class Tracker {
- public:
-  Tracker(const std::vector<Camera>& cameras, const SceneConfig& scene, const TrackerOptions& options)
-      : cameras_(cameras), options_(options), classes_(scene.TrackedClasses()),
-        models_(MakeMotionModels(options, 1.0 / scene.fps)),
-        volume_(options.paper_mode ? TrackingVolume() : TrackingVolume::FromOptions(options.volume, scene, cameras)),
-        max_missed_frames_(FramesIn(options.max_missed_s, scene.fps)),
-        max_single_camera_frames_(FramesIn(options.max_single_camera_s, scene.fps)),
-        min_measured_frames_(FramesIn(options.min_measured_s, scene.fps)),
-        relax_every_frames_(FramesIn(options.relax_every_s, scene.fps)),
-        young_track_frames_(FramesIn(options.young_track_s, scene.fps)),
-        merge_after_frames_(FramesIn(options.merge_after_s, scene.fps)) {
-    for (const ClassConfig& c : classes_)
-      prior_height_m_.push_back(options.measured_point == "bottom" ? 0.0 : 0.5 * c.size_m.z());
-  }
-
-  void ProcessFrame(int frame, const std::vector<PixelObservation>& observations);
-  void FinishAll();
-  TrackerResult TakeResult();
-
- private:
-  void Predict(int frame);
-  void Associate(const std::vector<PixelObservation>& obs, std::vector<char>* used);
-  void AssociateMultiView(const std::vector<PixelObservation>& obs, std::vector<char>* used);
-  void Update(const Camera& cam, const PixelInnovation& linearised, const PixelObservation& o, Track* t);
-  void HoldDepth(Track* t) const;
-  void EndInvalidTracks(int frame);
-  void Initiate(int frame, const std::vector<PixelObservation>& obs, const std::vector<char>& used);
-  void MergeDuplicates(int frame);
-  void EndLostTracks(int frame);
-  void Finish(Track&& track);
-
-  const std::vector<Camera>& cameras_;
-  TrackerOptions options_;
-  std::vector<ClassConfig> classes_;
-  MotionModels models_;
-  TrackingVolume volume_;
-  int max_missed_frames_, max_single_camera_frames_, min_measured_frames_, relax_every_frames_, young_track_frames_,
-      merge_after_frames_;
-  std::vector<double> prior_height_m_;  // per class: the tracked point's usual height
-  std::vector<Track> alive_;  // in order of birth
-  std::vector<Track> finished_;
-  int next_id_ = 0;
-  TrackerReport report_;
-
-  // Per-frame buffers, kept so the frame loop does not allocate once they have grown.
-  std::vector<char> used_;
-  std::vector<int> members_;
-  std::vector<LinearisedTrack> linearised_;
-  std::vector<int> match_;
-  AssociationScratch association_scratch_;
-  std::vector<Ray> rays_;
-  std::vector<int> ray_obs_;
-  std::vector<Eigen::Vector3d> positions_;
-  std::vector<std::vector<int>> unused_by_class_;
-  std::vector<InitiationRay> initiation_rays_;
-  std::vector<PixelObservation> run_obs_;  // multi-view: a camera's detections the clusters left
-  std::vector<int> run_index_;
-  std::vector<char> remove_;
-};
+namespace tracker_internal {
 
 void Tracker::Predict(int frame) {
   for (Track& t : alive_) {
@@ -267,21 +175,6 @@ void Tracker::HoldDepth(Track* t) const {
   }
 }
 
-// Tracks that left the volume, whose position is no longer determined, or that a camera
-// measured behind itself, end; their good part runs to the frame before.
-void Tracker::EndInvalidTracks(int frame) {
-  const double max_var = options_.max_position_sigma_m * options_.max_position_sigma_m;
-  for (Track& t : alive_) {
-    if (t.ended()) continue;
-    const Gaussian3 g = t.state.CombinedPosition();
-    const bool outside = volume_.DistanceOutside(g.mean) > options_.volume.end_margin_m;
-    const bool uncertain = !(g.cov.trace() <= max_var);
-    if (!outside && !uncertain) continue;
-    t.keep_until_frame = std::max(0, frame - 1);
-    ++(outside ? report_.tracks_ended_outside_volume : report_.tracks_ended_uncertain);
-  }
-}
-
 void Tracker::Initiate(int frame, const std::vector<PixelObservation>& obs, const std::vector<char>& used) {
   const bool relaxed = frame % relax_every_frames_ == 0;
   const double min_distance = relaxed ? options_.new_track_relaxed_distance_m : options_.new_track_min_distance_m;
@@ -336,84 +229,6 @@ void Tracker::Initiate(int frame, const std::vector<PixelObservation>& obs, cons
   }
 }
 
-// Two tracks of one class closer than the class's duplicate distance: a young one (born
-// within young_track_s) is deleted at once; tracks of any age that stay that close for
-// merge_after_s are one object, and the one measured by two cameras in fewer frames ends,
-// keeping its part before they met.
-void Tracker::MergeDuplicates(int frame) {
-  std::vector<Eigen::Vector3d>& positions = positions_;
-  positions.clear();
-  for (const Track& t : alive_) positions.push_back(t.state.CombinedPosition().mean);
-  std::vector<char>& remove = remove_;
-  remove.assign(alive_.size(), 0);
-  for (size_t i = 0; i < alive_.size(); ++i) {
-    Track& a = alive_[i];
-    if (a.ended()) continue;
-    const double limit = classes_[a.class_index].unique ? options_.unique_merge_distance_m : options_.merge_distance_m;
-    int nearest = -1;
-    double nearest_m = limit;
-    // alive_ is in birth order: j < i is older (or born in the same frame, found earlier).
-    for (size_t j = 0; j < alive_.size(); ++j) {
-      if (j == i || remove[j] || alive_[j].ended() || alive_[j].class_index != a.class_index) continue;
-      const double d = (positions[j] - positions[i]).norm();
-      if (d < nearest_m) nearest_m = d, nearest = static_cast<int>(j);
-    }
-    if (nearest < 0) {
-      a.close_to_id = -1;
-      continue;
-    }
-    Track& b = alive_[nearest];
-    if (nearest < static_cast<int>(i) && frame - a.birth_frame < young_track_frames_) {
-      remove[i] = 1;
-      continue;
-    }
-    if (a.close_to_id != b.id) {
-      a.close_to_id = b.id;
-      a.close_since_frame = frame;
-      continue;
-    }
-    if (frame - a.close_since_frame < merge_after_frames_) continue;
-    Track& loser = (a.num_multi_camera_frames < b.num_multi_camera_frames ||
-                    (a.num_multi_camera_frames == b.num_multi_camera_frames && a.id > b.id)) ? a : b;
-    loser.keep_until_frame = std::max(loser.birth_frame, a.close_since_frame - 1);
-    ++report_.tracks_merged;
-  }
-  size_t keep = 0;
-  for (size_t i = 0; i < alive_.size(); ++i) {
-    if (remove[i]) {
-      ++report_.tracks_deleted_as_duplicates;
-      continue;
-    }
-    if (keep != i) alive_[keep] = std::move(alive_[i]);
-    ++keep;
-  }
-  alive_.resize(keep);
-}
-
-void Tracker::EndLostTracks(int frame) {
-  size_t keep = 0;
-  for (size_t i = 0; i < alive_.size(); ++i) {
-    Track& t = alive_[i];
-    if (!t.ended() && frame - t.last_measurement_frame >= max_missed_frames_) {
-      t.keep_until_frame = t.last_measurement_frame;
-      ++report_.tracks_ended_missed;
-    }
-    // Depth is observed only by two cameras: a track one camera has kept alive this long
-    // has no position along that camera's ray any more.
-    if (!t.ended() && !options_.paper_mode && frame - t.last_multi_camera_frame >= max_single_camera_frames_) {
-      t.keep_until_frame = t.last_measurement_frame;
-      ++report_.tracks_ended_single_camera;
-    }
-    if (t.ended()) {
-      Finish(std::move(t));
-      continue;
-    }
-    if (keep != i) alive_[keep] = std::move(alive_[i]);
-    ++keep;
-  }
-  alive_.resize(keep);
-}
-
 void Tracker::ProcessFrame(int frame, const std::vector<PixelObservation>& obs) {
   Predict(frame);
   std::vector<char>& used = used_;
@@ -445,61 +260,7 @@ void Tracker::ProcessFrame(int frame, const std::vector<PixelObservation>& obs) 
   EndLostTracks(frame);
 }
 
-void Tracker::Finish(Track&& track) {
-  // Paper mode counts every measured frame, as the paper did; otherwise only the frames in
-  // which two or more cameras fixed the track's depth.
-  const int measured = options_.paper_mode ? track.num_measurements : track.num_multi_camera_frames;
-  if (measured < min_measured_frames_) {
-    ++report_.tracks_too_short;
-    return;
-  }
-  // Frames after the last measurement are extrapolation only, frames after an ended track's
-  // good part are not trusted: neither is written.
-  const int last = track.ended() ? std::min(track.keep_until_frame, track.last_measurement_frame)
-                                 : track.last_measurement_frame;
-  while (!track.steps.empty() && track.steps.back().frame > last) track.steps.pop_back();
-  if (track.steps.empty()) return;
-  finished_.push_back(std::move(track));
-}
-
-
-void Tracker::FinishAll() {
-  for (Track& t : alive_) Finish(std::move(t));
-  alive_.clear();
-}
-
-TrackerResult Tracker::TakeResult() {
-  std::sort(finished_.begin(), finished_.end(), [](const Track& a, const Track& b) { return a.id < b.id; });
-  TrackerResult result;
-  Timer smoothing;
-  for (Track& t : finished_) {
-    Tracklet out;
-    out.id = static_cast<int>(result.tracklets.size());
-    out.class_name = classes_[t.class_index].name;
-    out.points.resize(t.steps.size());
-    const auto emit = [&](size_t k, const Gaussian6& g) {
-      TrajectoryPoint& p = out.points[k];
-      p.frame = t.steps[k].frame;
-      p.position_in_world = g.mean.head<3>();
-      p.covariance_m2 = g.cov.topLeftCorner<3, 3>();
-      p.num_cameras = t.steps[k].num_cameras;
-    };
-    if (options_.smooth && !options_.paper_mode) {
-      RtsSmooth(models_, t.steps, emit);
-    } else {
-      for (size_t k = 0; k < t.steps.size(); ++k) emit(k, t.steps[k].filtered.Unpack());
-    }
-    t.steps.clear();
-    ++report_.tracklets_per_class[out.class_name];
-    result.tracklets.push_back(std::move(out));
-  }
-  report_.seconds_smoothing = smoothing.ElapsedSeconds();
-  finished_.clear();
-  result.report = report_;
-  return result;
-}
-
-}  // namespace
+}  // namespace tracker_internal
 
 std::vector<Camera> WithoutDistortion(const std::vector<Camera>& cameras) {
   std::vector<Camera> out;
@@ -521,7 +282,7 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   Timer total;
   const std::vector<Camera> model_cameras = options.paper_mode ? WithoutDistortion(cameras) : cameras;
   const DetectionSource source(model_cameras, detections, scene, options);
-  Tracker tracker(model_cameras, scene, options);
+  tracker_internal::Tracker tracker(model_cameras, scene, options);
   DetectionCounts counts;
   std::vector<PixelObservation> obs;
   for (int f = 0; f < source.num_frames(); ++f) {

@@ -16,7 +16,8 @@
 // tracking volume (tracking_volume.h), are measured behind a camera or lose their position
 // (covariance bound), keeping their good part. A frame measured by one camera moves a track
 // only across that camera's ray. Finished tracks measured by two cameras long enough are
-// smoothed (rts_smoother.h) and returned.
+// smoothed (rts_smoother.h); tracklets of an object that was lost for a while and came back
+// nearby are joined (tracklet_linking.h), and returned.
 //
 // Deterministic: cameras, classes, tracks and detections are visited in fixed orders, no
 // threads; the same input gives the same output, bit for bit.

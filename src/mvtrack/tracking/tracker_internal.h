@@ -1,0 +1,114 @@
+#pragma once
+// The tracker's internals, shared by tracker.cc (the frame loop: prediction, association,
+// updates, initiation) and tracker_lifecycle.cc (ending, merging, finishing and writing
+// tracks). Not part of the module's interface: use tracker.h.
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "mvtrack/camera/camera.h"
+#include "mvtrack/io/scene_config.h"
+#include "mvtrack/tracking/association.h"
+#include "mvtrack/tracking/ekf_update.h"
+#include "mvtrack/tracking/imm_filter.h"
+#include "mvtrack/tracking/initiation.h"
+#include "mvtrack/tracking/pixel_observation.h"
+#include "mvtrack/tracking/rts_smoother.h"
+#include "mvtrack/tracking/tracker.h"
+#include "mvtrack/tracking/tracker_options.h"
+#include "mvtrack/tracking/tracking_volume.h"
+#include "mvtrack/util/chunked_vector.h"
+
+namespace mvtrack::tracker_internal {
+
+struct Track {
+  int id = 0;
+  int class_index = 0;
+  int birth_frame = 0;
+  int last_measurement_frame = 0;    // last frame any camera updated it
+  int last_multi_camera_frame = 0;   // last frame two or more cameras did
+  int num_measurements = 0;          // frames with at least one update
+  int num_multi_camera_frames = 0;   // frames with updates from two or more cameras
+  // >= 0 once the track has ended: the last frame of its good part (what is written).
+  int keep_until_frame = -1;
+  // The track of its class it has stayed within the duplicate distance of, and since when.
+  int close_to_id = -1;
+  int close_since_frame = 0;
+  // The models' means before this frame's first update, and that update's camera: a frame
+  // with one camera moves the track only across that camera's ray (HoldDepth).
+  std::array<Vector6d, kMaxModels> mean_before_update;
+  int first_update_camera = -1;
+  uint64_t cameras_this_frame = 0;  // bit c: camera c updated the track in this frame
+  ImmState state;
+  ChunkedVector<FilterStep> steps;  // one per frame since birth
+
+  bool ended() const { return keep_until_frame >= 0; }
+};
+
+// Whole frames in a duration (at least one).
+inline int FramesIn(double seconds, double fps) { return std::max(1, static_cast<int>(std::lround(seconds * fps))); }
+
+class Tracker {
+ public:
+  Tracker(const std::vector<Camera>& cameras, const SceneConfig& scene, const TrackerOptions& options)
+      : cameras_(cameras), options_(options), classes_(scene.TrackedClasses()),
+        models_(MakeMotionModels(options, 1.0 / scene.fps)),
+        volume_(options.paper_mode ? TrackingVolume() : TrackingVolume::FromOptions(options.volume, scene, cameras)),
+        max_missed_frames_(FramesIn(options.max_missed_s, scene.fps)),
+        max_single_camera_frames_(FramesIn(options.max_single_camera_s, scene.fps)),
+        min_measured_frames_(FramesIn(options.min_measured_s, scene.fps)),
+        relax_every_frames_(FramesIn(options.relax_every_s, scene.fps)),
+        young_track_frames_(FramesIn(options.young_track_s, scene.fps)),
+        merge_after_frames_(FramesIn(options.merge_after_s, scene.fps)) {
+    for (const ClassConfig& c : classes_)
+      prior_height_m_.push_back(options.measured_point == "bottom" ? 0.0 : 0.5 * c.size_m.z());
+  }
+
+  void ProcessFrame(int frame, const std::vector<PixelObservation>& observations);
+  void FinishAll();
+  TrackerResult TakeResult();
+
+ private:
+  void Predict(int frame);
+  void Associate(const std::vector<PixelObservation>& obs, std::vector<char>* used);
+  void AssociateMultiView(const std::vector<PixelObservation>& obs, std::vector<char>* used);
+  void Update(const Camera& cam, const PixelInnovation& linearised, const PixelObservation& o, Track* t);
+  void HoldDepth(Track* t) const;
+  void EndInvalidTracks(int frame);
+  void Initiate(int frame, const std::vector<PixelObservation>& obs, const std::vector<char>& used);
+  void MergeDuplicates(int frame);
+  void EndLostTracks(int frame);
+  void Finish(Track&& track);
+
+  const std::vector<Camera>& cameras_;
+  TrackerOptions options_;
+  std::vector<ClassConfig> classes_;
+  MotionModels models_;
+  TrackingVolume volume_;
+  int max_missed_frames_, max_single_camera_frames_, min_measured_frames_, relax_every_frames_, young_track_frames_,
+      merge_after_frames_;
+  std::vector<double> prior_height_m_;  // per class: the tracked point's usual height
+  std::vector<Track> alive_;  // in order of birth
+  std::vector<Track> finished_;
+  int next_id_ = 0;
+  TrackerReport report_;
+
+  // Per-frame buffers, kept so the frame loop does not allocate once they have grown.
+  std::vector<char> used_;
+  std::vector<int> members_;
+  std::vector<LinearisedTrack> linearised_;
+  std::vector<int> match_;
+  AssociationScratch association_scratch_;
+  std::vector<Ray> rays_;
+  std::vector<int> ray_obs_;
+  std::vector<Eigen::Vector3d> positions_;
+  std::vector<std::vector<int>> unused_by_class_;
+  std::vector<InitiationRay> initiation_rays_;
+  std::vector<PixelObservation> run_obs_;  // multi-view: a camera's detections the clusters left
+  std::vector<int> run_index_;
+  std::vector<char> remove_;
+};
+
+}  // namespace mvtrack::tracker_internal
