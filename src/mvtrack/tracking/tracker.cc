@@ -84,7 +84,8 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
     const int camera = obs[begin].camera;
     const int cls = obs[begin].class_index;
     members.clear();
-    const uint64_t camera_bit = uint64_t{1} << camera;
+    // Cameras beyond 64 have no bit (multi_view refuses such rigs; per_camera needs none).
+    const uint64_t camera_bit = camera < 64 ? uint64_t{1} << camera : 0;
     for (int i = 0; i < static_cast<int>(alive_.size()); ++i)
       if (alive_[i].class_index == cls && !(alive_[i].cameras_this_frame & camera_bit)) members.push_back(i);
     if (members.empty()) return;

@@ -97,7 +97,8 @@ double TrackingVolume::DistanceOutside(const Eigen::Vector3d& p) const {
     dxy = std::numeric_limits<double>::infinity();
     for (size_t i = 0, j = polygon_.size() - 1; i < polygon_.size(); j = i++) {
       const Eigen::Vector2d e = polygon_[i] - polygon_[j];
-      const double s = std::clamp((p.head<2>() - polygon_[j]).dot(e) / e.squaredNorm(), 0.0, 1.0);
+      const double len2 = e.squaredNorm();  // 0 for a repeated corner: its distance is the corner's
+      const double s = len2 > 0.0 ? std::clamp((p.head<2>() - polygon_[j]).dot(e) / len2, 0.0, 1.0) : 0.0;
       dxy = std::min(dxy, (p.head<2>() - (polygon_[j] + s * e)).norm());
     }
   }
