@@ -7,7 +7,11 @@ set(MVTRACK_UI_ANNOTATE_SRCS
   json_util.cc
   trial_file_guard.cc
   trial_images.cc
-  web_server.cc)
+  web_access.cc
+  web_server.cc
+  web_worker_pool.cc)
 set(MVTRACK_UI_ANNOTATE_TESTS
   annotate_server_test.cc
-  web_server_test.cc)
+  web_access_test.cc
+  web_server_test.cc
+  web_worker_pool_test.cc)
