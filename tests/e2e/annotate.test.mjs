@@ -11,7 +11,7 @@ import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync, rmSync, writeFileSync, existsSync } from 'node:fs';
 import { join } from 'node:path';
 
-import { args, getJson, launchBrowser, runMvtrack, startApp } from './harness.mjs';
+import { args, launchBrowser, runMvtrack, startApp, waitUntil } from './harness.mjs';
 
 const ZOOM = 16;                // css px per image px while clicking: 1 css px = 1/16 image px
 const MAX_CLICK_ERROR_PX = 0.1;
@@ -32,7 +32,7 @@ runMvtrack(mvtrack, ['simulate', trial, '--config', config, '--duration', '2', '
 
 // The true pixels, through the app's own reader.
 let server = await startApp(mvtrack, ['annotate', trial, '--config', config]);
-const truth = await getJson(new URL('/api/session', server.url));
+const truth = await server.getJson('/api/session');
 await server.stop();
 const annotationsPath = truth.annotations_path;
 rmSync(annotationsPath);
@@ -46,6 +46,11 @@ try {
   const errors = [];
   page.on('pageerror', (error) => errors.push(error.message));
   await page.goto(server.url);
+  // The token in the printed URL became an HttpOnly, SameSite=Strict cookie, and the address
+  // bar no longer shows it.
+  assert.equal(new URL(page.url()).search, '', `redirected to the page without the token: ${page.url()}`);
+  const [cookie] = (await page.context().cookies()).filter((c) => `${c.name}=${c.value}` === server.cookie);
+  assert.ok(cookie && cookie.httpOnly && cookie.sameSite === 'Strict', `access cookie: ${JSON.stringify(cookie)}`);
   await page.evaluate(() => window.annotator.ready);
   const fresh = await page.evaluate(() => window.annotator.state().session);
   assert.ok(fresh.cameras.every((c) => c.points.every((p) => p.state === 'todo')), 'annotations were deleted');
@@ -125,7 +130,7 @@ try {
   await idle();
   await page.evaluate(() => window.annotator.view.fit());
   await page.keyboard.press('Enter');
-  await page.waitForFunction(() => window.annotator.state().solve !== null);
+  await waitUntil(page, () => window.annotator.state().solve !== null);
   const solve = await page.evaluate(() => window.annotator.state().solve);
   console.log(`solve: RMS ${solve.rms_px.toFixed(4)} px, max ${solve.max_px.toFixed(4)} px over ${solve.num_points} points; ` +
               solve.cameras.map((c) => `${c.camera} ${c.solved ? c.rms_px.toFixed(3) : 'not solved'}`).join(', '));
@@ -134,7 +139,7 @@ try {
   assert.ok(solve.rms_px < MAX_RMS_PX, `RMS ${solve.rms_px} px`);
   assert.ok(solve.cameras.every((c) => c.solved), 'every camera solved');
   await page.click('button[data-action="save"]');
-  await page.waitForFunction(() => document.getElementById('message').textContent === 'saved');
+  await waitUntil(page, () => document.getElementById('message').textContent === 'saved');
   assert.match(await page.textContent('#solve'), /RMS 0\.\d\d px/);
   if (screenshot) {
     await page.evaluate(() => window.annotator.selectPoint(1));
@@ -155,7 +160,7 @@ try {
 // The written file, read back by a fresh server (the TSD reader) and compared with the truth.
 assert.ok(existsSync(annotationsPath));
 server = await startApp(mvtrack, ['annotate', trial, '--config', config]);
-const saved = await getJson(new URL('/api/session', server.url));
+const saved = await server.getJson('/api/session');
 await server.stop();
 let compared = 0;
 for (const camera of saved.cameras)

@@ -11,7 +11,7 @@ import assert from 'node:assert/strict';
 import { mkdirSync, rmSync } from 'node:fs';
 import { join } from 'node:path';
 
-import { args, getJson, launchBrowser, runMvtrack, startApp } from './harness.mjs';
+import { args, launchBrowser, runMvtrack, startApp, waitUntil } from './harness.mjs';
 
 // Track-to-truth distance allowed in the image (px of the 1280x720 image): the tracker's
 // error of a few centimetres at 2-4 m is 10-20 px; association is by class.
@@ -34,7 +34,7 @@ if (!trial) {
 const server = await startApp(mvtrack, ['view', trial]);
 const browser = await launchBrowser();
 try {
-  const summary = await getJson(new URL('/api/trial', server.url));
+  const summary = await server.getJson('/api/trial');
   assert.ok(summary.has_truth, 'a simulated trial has ground truth');
   assert.ok(summary.cameras.every((c) => c.video), 'every camera has its rendered video');
   assert.ok(summary.tracks.length >= 5, `tracks: ${summary.tracks.length}`);
@@ -44,7 +44,7 @@ try {
   const errors = [];
   page.on('pageerror', (error) => errors.push(error.message));
   await page.goto(server.url);
-  await page.waitForFunction(() => window.mvtrackViewer?.drawn.frame === 0);
+  await waitUntil(page, () => window.mvtrackViewer?.drawn.frame === 0);
 
   // Scrub: the timeline to target - 3, then three steps with the arrow key.
   await page.evaluate((f) => {
@@ -54,7 +54,7 @@ try {
   }, target - 3);
   await page.locator('body').click({ position: { x: 5, y: 5 } });
   for (let i = 0; i < 3; ++i) await page.keyboard.press('ArrowRight');
-  await page.waitForFunction(
+  await waitUntil(page,
     (f) => window.mvtrackViewer.drawn.frame === f && window.mvtrackViewer.views.every((v) => v.ready(f)), target);
   // One more animation frame so the pictures that just arrived are drawn too.
   await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
@@ -114,13 +114,13 @@ try {
 
   // Play for a moment: frames advance, and the page keeps up.
   await page.keyboard.press(' ');
-  await page.waitForFunction((f) => window.mvtrackViewer.frame >= f + 10, target, { timeout: 20000 });
+  await waitUntil(page, (f) => window.mvtrackViewer.frame >= f + 10, target, { timeout: 20000 });
   await page.keyboard.press(' ');
 
   if (screenshot) {
     await page.evaluate((f) => window.mvtrackViewer.setFrame(f), target);
     await page.locator(`#tracks tr[data-id="${select ?? chosen.id}"]`).click();
-    await page.waitForFunction(
+    await waitUntil(page,
       (f) => window.mvtrackViewer.drawn.frame === f && window.mvtrackViewer.views.every((v) => v.ready(f)), target);
     await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
     await page.screenshot({ path: screenshot });

@@ -1,7 +1,9 @@
 // Small JSON helpers shared by the mvtrack web apps.
 
 // fetch() that sends/receives JSON and throws an Error carrying the server's message
-// ({"error": "..."}) and status for any non-2xx answer.
+// ({"error": "..."}) and status for any non-2xx answer. Same-origin only: the access cookie
+// (set when the page was opened through the URL mvtrack printed) goes along by itself, and
+// the browser adds the Origin header that the server wants on POST/PUT.
 export async function fetchJson(url, { method = 'GET', body } = {}) {
   const init = { method, headers: {} };
   if (body !== undefined) {

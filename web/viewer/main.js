@@ -2,6 +2,7 @@
 // Exposes window.mvtrackViewer for end-to-end tests: the frame drawn and, per camera, the
 // image pixels where tracks and truth were drawn.
 
+import { fetchJson } from '../common/api.js';
 import { CameraView } from './camera_view.js';
 import { FrameStore } from './frame_store.js';
 import { MapView } from './map_view.js';
@@ -166,8 +167,9 @@ class Viewer {
   }
 }
 
-fetch('/api/trial')
-  .then((r) => (r.ok ? r.json() : Promise.reject(new Error(`/api/trial: HTTP ${r.status}`))))
+// A 403 names its reason, e.g. that the page was not opened through the URL (with its
+// ?token=) that `mvtrack view` printed.
+fetchJson('/api/trial')
   .then((summary) => new Viewer(summary))
   .catch((error) => {
     document.getElementById('views').textContent = `Cannot load the trial: ${error.message}`;

@@ -1,6 +1,7 @@
 // `mvtrack annotate <trial-dir> [--from <other-trial-dir>] [--config rig.yaml] [--port 0]
 // [--host 127.0.0.1]`: serves the landmark annotation page for a trial (ui/annotate_session.h)
-// and prints its URL as one line on stdout. Every change is saved at once; Ctrl-C stops.
+// and prints its URL (with the run's access token) as one line on stdout. Every change is
+// saved at once; Ctrl-C stops.
 
 #include <iostream>
 #include <memory>
@@ -47,7 +48,7 @@ void SetupAnnotateCommand(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   AddConfigOption(cmd);
   cmd->add_option("--port", options->port, "Port (default: the config's annotate.server.port, 0: a free one)")->check(CLI::Range(0, 65535));
-  cmd->add_option("--host", options->host, "Address to listen on (default: loopback only)");
+  cmd->add_option("--host", options->host, "Loopback address to listen on (default 127.0.0.1; ::1 and localhost also work, nothing else)");
   cmd->callback([options] { RunAnnotateCommand(*options); });
 }
 

@@ -1,5 +1,6 @@
 // `mvtrack view <trial-dir> [--config rig.yaml] [--port 0] [--host 127.0.0.1]`: serves the
-// trial viewer (ui/viewer_server.h) on loopback, prints its URL and serves until Ctrl-C.
+// trial viewer (ui/viewer_server.h) on loopback, prints its URL (with the run's access
+// token) and serves until Ctrl-C.
 
 #include <iostream>
 #include <optional>
@@ -34,7 +35,7 @@ void SetupViewCommand(CLI::App& app) {
   AddConfigOption(cmd);
   cmd->add_option("--port,-p", options->port, "Port (default: the config's viewer.server.port, 0: a free one)")
       ->check(CLI::Range(0, 65535));
-  cmd->add_option("--host", options->host, "Address to bind (default 127.0.0.1: this machine only)");
+  cmd->add_option("--host", options->host, "Loopback address to listen on (default 127.0.0.1; ::1 and localhost also work, nothing else)");
   cmd->callback([options] { RunViewCommand(*options); });
 }
 

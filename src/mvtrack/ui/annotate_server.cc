@@ -37,7 +37,7 @@ AnnotateServeReport ServeAnnotate(const RigConfig& config, const std::filesystem
   WebServer server(options.server);
   AddAnnotateRoutes(server, session);
   server.Bind();
-  if (callbacks.on_listening) callbacks.on_listening(server.Url(kAnnotatePagePath));
+  if (callbacks.on_listening) callbacks.on_listening(server.OwnerUrl(kAnnotatePagePath));
   server.Run();
   return {static_cast<int>(session.CurrentAnnotations().cameras.size()),
           session.StateJson()["annotations_path"].get<std::string>()};

@@ -7,6 +7,8 @@
 //   PUT  /api/camera               AnnotateSession::SetCameraSkipped (saves)
 //   POST /api/save                 AnnotateSession::Save
 //   POST /api/solve                AnnotateSession::Solve (writes nothing)
+// Every /api/ route needs the access token, PUT and POST also the server's Origin
+// (web_access.h).
 
 #include <filesystem>
 #include <functional>
@@ -44,7 +46,8 @@ void AddAnnotateRoutes(WebServer& server, AnnotateSession& session);
 struct AnnotateServeCallbacks {
   // Per camera that --from tried: its name and the transfer's one-line detail.
   std::function<void(const std::string& camera, const std::string& detail)> on_transfer;
-  std::function<void(const std::string& url)> on_listening;  // once bound
+  // Once bound, with the owner's URL (http://127.0.0.1:PORT/annotate/?token=..., web_access.h).
+  std::function<void(const std::string& url)> on_listening;
 };
 struct AnnotateServeReport {
   int cameras_with_clicks = 0;

@@ -4,6 +4,7 @@
 #include "mvtrack/ui/annotate_server.h"
 
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <thread>
 
@@ -13,9 +14,10 @@
 #include "mvtrack/simulation/simulator.h"
 #include "mvtrack/ui/annotate_session.h"
 #include "mvtrack/ui/annotate_transfer.h"
+#include "mvtrack/util/file_util.h"
 
 // After Eigen: httplib's system headers define macros that break Eigen when they come first.
-#include <httplib.h>
+#include "mvtrack/ui/web_test_util.h"
 
 namespace mvtrack {
 namespace {
@@ -55,9 +57,10 @@ class AnnotateServerTest : public ::testing::Test {
     options.max_body_bytes = 4096;
     server_ = std::make_unique<WebServer>(options);
     AddAnnotateRoutes(*server_, *session_);
-    const int port = server_->Bind();
+    port_ = server_->Bind();
     thread_ = std::thread([this] { server_->Run(false); });
-    client_ = std::make_unique<httplib::Client>("127.0.0.1", port);
+    client_ = std::make_unique<httplib::Client>("127.0.0.1", port_);
+    client_->set_default_headers(test::OwnerHeaders(*server_));
   }
   void StopServer() {
     server_->Stop();
@@ -77,8 +80,9 @@ class AnnotateServerTest : public ::testing::Test {
   ImageAnnotations original_;
   std::unique_ptr<AnnotateSession> session_;
   std::unique_ptr<WebServer> server_;
+  int port_ = 0;
   std::thread thread_;
-  std::unique_ptr<httplib::Client> client_;
+  std::unique_ptr<httplib::Client> client_;  // the owner: access cookie and Origin
 };
 
 TEST_F(AnnotateServerTest, ServesThePageTrialInfoAndImages) {
@@ -114,13 +118,63 @@ TEST_F(AnnotateServerTest, ServesThePageTrialInfoAndImages) {
 }
 
 TEST_F(AnnotateServerTest, RefusesPathsOutsideTheApp) {
-  for (const char* path : {"/api/image/..%2F..%2Fetc%2Fpasswd.png", "/api/image/../../etc/passwd.png",
-                           "/annotate/../../CMakeLists.txt", "/annotate/%2e%2e/%2e%2e/CMakeLists.txt",
-                           "/common/../annotate_server.cc"}) {
-    auto response = client_->Get(path);
+  const std::string annotations = trial_.AnnotationsPath().filename().string();
+  for (const std::string& path : std::vector<std::string>{
+           "/api/image/..%2F..%2Fetc%2Fpasswd.png", "/api/image/../../etc/passwd.png", "/api/image/%2e%2e%2fback.png",
+           "/api/image/%2Fetc%2Fpasswd.png", "/api/image//etc/passwd.png", "/api/image/back%00.png",
+           "/api/image/back.png%00.png", "/api/image/..%5C..%5Cetc%5Cpasswd.png", "/api/image/%2e%2e.png",
+           "/api/image/" + annotations, "/api/image/..%2F" + annotations + ".png", "/annotate/../../CMakeLists.txt",
+           "/annotate/%2e%2e/%2e%2e/CMakeLists.txt", "/annotate/%2E%2E%2F%2E%2E%2Fetc%2Fpasswd",
+           "/annotate/..%5C..%5CCMakeLists.txt", "/annotate//etc/passwd", "/annotate/app.js%00.html",
+           "/common/../annotate_server.cc", "/common/%2e%2e/%2e%2e/README.md"}) {
+    auto response = client_->Get(path.c_str());
     ASSERT_TRUE(response) << path;
     EXPECT_EQ(response->status, 404) << path;
+    EXPECT_EQ(response->body.find("secret"), std::string::npos);
   }
+  // Names in request bodies are looked up in the rig config, never used as paths.
+  for (const char* camera : {"../back", "/etc/passwd", "back\\..", "..", "back/../back"})
+    Put("/api/point", {{"camera", camera}, {"group", "table"}, {"point", "ul"}, {"state", "todo"}}, 404);
+  Put("/api/point", {{"camera", std::string("back\0", 5)}, {"group", "table"}, {"point", "ul"}, {"state", "todo"}},
+      404);
+  Put("/api/camera", {{"camera", "../../etc"}, {"skipped", true}}, 404);
+}
+
+TEST_F(AnnotateServerTest, OnlyTheOwnerMayReadOrChangeTheAnnotations) {
+  const fs::path file = trial_.AnnotationsPath();
+  const std::string before = ReadFileToString(file);
+  httplib::Client stranger("127.0.0.1", port_);
+  const Json point = {{"camera", "back"}, {"group", "table"}, {"point", "ul"}, {"state", "invisible"}};
+  EXPECT_EQ(stranger.Get("/api/session")->status, 403);
+  EXPECT_EQ(stranger.Get("/api/image/back.png")->status, 403);
+  EXPECT_EQ(stranger.Put("/api/point", point.dump(), "application/json")->status, 403);
+  EXPECT_EQ(stranger.Post("/api/save", "{}", "application/json")->status, 403);
+  const httplib::Headers foreign = {{"Cookie", server_->CookieHeader()}, {"Origin", "http://127.0.0.1:1"}};
+  EXPECT_EQ(stranger.Put("/api/point", foreign, point.dump(), "application/json")->status, 403);
+  EXPECT_EQ(stranger.Put("/api/camera", foreign, R"({"camera": "back", "skipped": true})", "application/json")->status,
+            403);
+  EXPECT_EQ(stranger.Post("/api/save", foreign, "{}", "application/json")->status, 403);
+  EXPECT_EQ(
+      stranger
+          .Get("/api/session", {{"Cookie", server_->CookieHeader()}, {"Host", "evil.example:" + std::to_string(port_)}})
+          ->status,
+      403);
+  EXPECT_EQ(ReadFileToString(file), before);
+  EXPECT_FALSE(fs::exists(session_->SideFilePath()));  // nothing was saved
+  EXPECT_EQ(stranger.Get("/annotate/")->status, 200);  // the page itself is no secret
+  // The owner: the same change goes through.
+  Put("/api/point", point);
+  EXPECT_NE(ReadFileToString(file), before);
+}
+
+TEST_F(AnnotateServerTest, RefusesAVideoThatLinksOutOfTheTrial) {
+  const fs::path outside = dir_.string() + "_outside";
+  fs::create_directories(outside);
+  std::ofstream(outside / "video.mp4") << "not the trial's";
+  fs::create_symlink(outside / "video.mp4", trial_.VideoPath("back"));
+  EXPECT_THROW(AnnotateSession(BuiltinTsdConfig(), DiscoverTrial(dir_), AnnotateSessionOptions{}), NotFoundError);
+  fs::remove(trial_.VideoPath("back"));
+  fs::remove_all(outside);
 }
 
 TEST_F(AnnotateServerTest, ChangesAreSavedAtOnceAndSurviveARestart) {

@@ -6,6 +6,7 @@
 #include "mvtrack/calibration/calibrate.h"
 #include "mvtrack/camera/camera.h"
 #include "mvtrack/ui/json_util.h"
+#include "mvtrack/ui/trial_file_guard.h"
 #include "mvtrack/util/file_util.h"
 #include "mvtrack/util/logging.h"
 
@@ -53,6 +54,10 @@ AnnotateSession::AnnotateSession(RigConfig config, TrialFiles trial, const Annot
     : config_(std::move(config)), trial_(std::move(trial)), options_(options) {
   options_.calibration.Check();
   options_.transfer.Check();
+  // The served pictures come from the trial's own videos only: one that is a link out of the
+  // folder is refused here, before any request (as `mvtrack view` does).
+  const TrialFileGuard guard(trial_.dir);
+  for (auto& [camera, video] : trial_.videos) video = guard.Resolve(video.filename().string());
   canvas_poses_ = FindCanvasPoses(trial_);
   for (const CameraConfig& camera : config_.scene.cameras) {
     SessionCamera session_camera;

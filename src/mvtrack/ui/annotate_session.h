@@ -58,7 +58,8 @@ class AnnotateSession {
   // Loads the trial's annotations (and side file) when present. With `from_trial`, cameras
   // that have no placed point get the other trial's clicks through TransferCameraAnnotations
   // (nothing is saved until the first change). Throws FileError/ParseError for unreadable
-  // files and FileError when `from_trial` has no annotations.
+  // files, FileError when `from_trial` has no annotations, and NotFoundError when a video of
+  // `trial` is not a regular file inside its folder (a link out of it, TrialFileGuard).
   AnnotateSession(RigConfig config, TrialFiles trial, const AnnotateSessionOptions& options,
                   const std::optional<TrialFiles>& from_trial = std::nullopt);
 

@@ -11,6 +11,16 @@ std::string Name(const std::string& where, const std::string& key) {
 
 }  // namespace
 
+Json ParseJsonBody(std::string_view body) {
+  try {
+    return Json::parse(body);
+  } catch (const Json::parse_error& e) {
+    throw InputError(std::string("request body is not valid JSON: ") + e.what());
+  }
+}
+
+std::string DumpJson(const Json& json) { return json.dump(-1, ' ', false, Json::error_handler_t::replace); }
+
 const Json& JsonField(const Json& object, const std::string& key, const std::string& where) {
   if (!object.is_object()) throw InputError((where.empty() ? "request body" : where) + ": expected an object");
   const auto it = object.find(key);

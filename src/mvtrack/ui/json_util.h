@@ -5,12 +5,21 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include <Eigen/Core>
 
 #include "mvtrack/ui/web_server.h"
 
 namespace mvtrack {
+
+// A request body as JSON; throws InputError ("request body is not valid JSON: ...") for
+// anything else, invalid UTF-8 included.
+Json ParseJsonBody(std::string_view body);
+
+// `json` as text, with invalid UTF-8 in its strings replaced by U+FFFD (an error message may
+// quote the bytes of a request, and nlohmann::json refuses to write them as they are).
+std::string DumpJson(const Json& json);
 
 // `object[key]`; throws when `object` is not an object or lacks `key`. `where` prefixes the
 // message ("" at the top level).

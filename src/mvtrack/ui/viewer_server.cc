@@ -96,7 +96,7 @@ void ServeViewer(const RigConfig& config, const std::filesystem::path& trial_dir
   WebServer server(options.server);
   app.AddRoutes(server);
   server.Bind();
-  if (on_listening) on_listening(server.Url("/view/"));
+  if (on_listening) on_listening(server.OwnerUrl("/view/"));
   MVTRACK_LOG_INFO("view: serving {} (Ctrl-C to stop)", server.Url("/view/"));
   server.Run();
 }

@@ -10,7 +10,7 @@
 //
 // Only the trial's own videos are opened (TrialFileGuard); cameras are looked up by name,
 // frames and ranges are validated (400 for malformed numbers, 404 for unknown cameras or
-// frames outside the video).
+// frames outside the video). Every /api/ route needs the access token (web_access.h).
 
 #include <filesystem>
 #include <functional>
@@ -51,7 +51,8 @@ class ViewerApp {
 };
 
 // `mvtrack view DIR`: reads the trial folder, serves the viewer (at /view/) with `options`,
-// calls `on_listening(url)` once the server is bound, and serves until SIGINT/SIGTERM.
+// calls `on_listening(url)` once the server is bound (the owner's URL with its access token,
+// http://127.0.0.1:PORT/view/?token=..., web_access.h), and serves until SIGINT/SIGTERM.
 void ServeViewer(const RigConfig& config, const std::filesystem::path& trial_dir, const ViewerOptions& options,
                  const std::function<void(const std::string& url)>& on_listening);
 

@@ -13,9 +13,10 @@
 #include "mvtrack/simulation/video_renderer.h"
 #include "mvtrack/ui/viewer_projection.h"
 #include "mvtrack/ui/viewer_server.h"
+#include "mvtrack/ui/web_access.h"
 
 // After Eigen: httplib's system headers define macros Eigen's kernels trip over.
-#include <httplib.h>
+#include "mvtrack/ui/web_test_util.h"
 
 namespace mvtrack {
 namespace {
@@ -274,6 +275,7 @@ TEST_F(ViewerAppTest, ServesTheApiAndRefusesWhatItShouldNot) {
   const int port = server.Bind();
   std::thread thread([&] { server.Run(/*stop_on_signals=*/false); });
   httplib::Client client("127.0.0.1", port);
+  client.set_default_headers(test::OwnerHeaders(server));
   const auto trial = client.Get("/api/trial");
   ASSERT_TRUE(trial);
   EXPECT_EQ(trial->status, 200);
@@ -284,6 +286,7 @@ TEST_F(ViewerAppTest, ServesTheApiAndRefusesWhatItShouldNot) {
   EXPECT_EQ(Json::parse(frames->body).size(), 10u);
   EXPECT_EQ(client.Get("/api/frames?from=1x&to=19")->status, 400);
   EXPECT_EQ(client.Get("/api/frames?to=19")->status, 400);
+  EXPECT_EQ(client.Get("/api/frames?from=%FF&to=19")->status, 400);  // quoted in the message: not UTF-8
   EXPECT_EQ(client.Get("/api/frames?from=0&to=5000")->status, 400);
   const auto image = client.Get("/api/image/" + trial_.cameras[0].name() + "/3.jpg");
   ASSERT_TRUE(image);
@@ -291,11 +294,36 @@ TEST_F(ViewerAppTest, ServesTheApiAndRefusesWhatItShouldNot) {
   EXPECT_EQ(image->get_header_value("Content-Type"), "image/jpeg");
   EXPECT_EQ(client.Get("/api/image/nope/3.jpg")->status, 404);
   EXPECT_EQ(client.Get("/api/image/" + trial_.cameras[0].name() + "/60.jpg")->status, 404);
-  EXPECT_EQ(client.Get("/api/image/..%2F..%2Fetc/3.jpg")->status, 404);
-  EXPECT_EQ(client.Get("/api/image/" + trial_.cameras[0].name() + "/../../groundtruth.csv")->status, 404);
+  const std::string camera = trial_.cameras[0].name();
+  const std::string video = layout_.VideoPath(camera).filename().string();
+  for (const std::string& path : std::vector<std::string>{
+           "/api/image/..%2F..%2Fetc/3.jpg", "/api/image/" + camera + "/../../groundtruth.csv",
+           "/api/image/%2e%2e/3.jpg", "/api/image/%2e%2e%2f" + camera + "/3.jpg", "/api/image/%2Fetc%2Fpasswd/3.jpg",
+           "/api/image//etc/3.jpg", "/api/image/" + camera + "%00/3.jpg", "/api/image/" + camera + "/3.jpg%00",
+           "/api/image/..%5C" + camera + "/3.jpg", "/api/image/" + video + "/3.jpg", "/api/image/" + camera + "/-1.jpg",
+           "/view/../../CMakeLists.txt", "/view/%2e%2e/%2e%2e/CMakeLists.txt", "/view/..%5C..%5CREADME.md",
+           "/view//etc/passwd", "/view/main.js%00.html", "/api/frames/../../" + video})
+    EXPECT_EQ(client.Get(path.c_str())->status, 404) << path;
   const auto page = client.Get("/view/");
   ASSERT_TRUE(page);
   EXPECT_EQ(page->status, 200);
+  // Only the owner: without the cookie, or through a foreign Host, nothing but the page.
+  httplib::Client stranger("127.0.0.1", port);
+  for (const std::string& path :
+       std::vector<std::string>{"/api/trial", "/api/frames?from=10&to=19", "/api/image/" + camera + "/3.jpg"}) {
+    EXPECT_EQ(stranger.Get(path.c_str())->status, 403) << path;
+    EXPECT_EQ(
+        stranger.Get(path.c_str(), {{"Cookie", "mvtrack_token_" + std::to_string(port) + "=" + NewAccessToken()}})
+            ->status,
+        403);
+    EXPECT_EQ(client.Get(path.c_str(), {{"Host", "rebound.example:" + std::to_string(port)}})->status, 403) << path;
+    EXPECT_EQ(client.Get(path.c_str(), {{"Sec-Fetch-Site", "same-site"}})->status, 403) << path;
+    const auto ok = client.Get(path.c_str());
+    EXPECT_EQ(ok->status, 200) << path;
+    EXPECT_FALSE(test::HasCorsHeader(*ok));
+  }
+  EXPECT_EQ(stranger.Get("/view/")->status, 200);
+  EXPECT_EQ(client.Options("/api/frames?from=1&to=2")->status, 405);
   server.Stop();
   thread.join();
 }

@@ -4,12 +4,20 @@
 #include <chrono>
 #include <csignal>
 #include <exception>
+#include <memory>
+#include <optional>
 #include <thread>
-
-#include <httplib.h>
+#include <vector>
 
 #include "mvtrack/ui/embedded_assets.h"
+#include "mvtrack/ui/json_util.h"
+#include "mvtrack/ui/web_access.h"
+#include "mvtrack/ui/web_worker_pool.h"
 #include "mvtrack/util/logging.h"
+
+// After Eigen (through json_util.h): httplib's system headers define macros Eigen's kernels
+// trip over when they come first.
+#include <httplib.h>
 
 namespace mvtrack {
 namespace {
@@ -21,9 +29,33 @@ extern "C" void OnStopSignal(int signal_number) { g_stop_signal = signal_number;
 
 constexpr auto kStopPollInterval = std::chrono::milliseconds(50);
 
+// On every answer. The pages load only their own scripts, styles and images and may not be
+// framed (clickjacking); no other origin may embed an answer, not even as an <img>.
+const httplib::Headers kSecurityHeaders = {
+    {"Content-Security-Policy",
+     "default-src 'self'; img-src 'self' data: blob:; style-src 'self' 'unsafe-inline'; object-src 'none'; "
+     "base-uri 'none'; form-action 'self'; frame-ancestors 'none'"},
+    {"Cross-Origin-Resource-Policy", "same-origin"},
+    {"X-Content-Type-Options", "nosniff"},
+    {"X-Frame-Options", "DENY"},
+    {"Referrer-Policy", "no-referrer"},
+};
+
+// httplib's task queue on a WorkerPool: a fixed number of threads and a bounded queue.
+class BoundedTaskQueue : public httplib::TaskQueue {
+ public:
+  BoundedTaskQueue(int num_threads, int max_queued, const std::atomic<bool>* stop)
+      : pool_(num_threads, max_queued, stop) {}
+  void enqueue(std::function<void()> fn) override { pool_.Enqueue(std::move(fn)); }
+  void shutdown() override { pool_.Shutdown(); }
+
+ private:
+  WorkerPool pool_;
+};
+
 void SetJsonError(httplib::Response& response, int status, const std::string& message) {
   response.status = status;
-  response.set_content(Json{{"error", message}}.dump(), "application/json");
+  response.set_content(DumpJson(Json{{"error", message}}), "application/json");
 }
 
 HttpRequest ToHttpRequest(const httplib::Request& raw) {
@@ -46,26 +78,86 @@ void Guarded(const httplib::Request& raw, httplib::Response& response, Body&& bo
   } catch (const InputError& e) {
     SetJsonError(response, 400, e.what());
   } catch (const std::exception& e) {
-    MVTRACK_LOG_ERROR("web server: {} {}: internal error: {}", raw.method, raw.path, e.what());
+    MVTRACK_LOG_ERROR("web server: {} {}: internal error: {}", raw.method, raw.target, e.what());
     SetJsonError(response, 500, std::string("internal error (please report): ") + e.what());
   }
 }
 
-Json ParseJsonBody(const std::string& body) {
-  try {
-    return Json::parse(body);
-  } catch (const Json::parse_error& e) {
-    throw InputError(std::string("request body is not valid JSON: ") + e.what());
+// Whether the request says it has a body (which the pre-routing handler runs before).
+bool HasBody(const httplib::Request& raw) {
+  return raw.has_header("Transfer-Encoding") ||
+         (raw.has_header("Content-Length") && raw.get_header_value("Content-Length") != "0");
+}
+
+// A refusal that also ends the connection: the request's body was not read, and on a kept-
+// alive connection httplib would read it as the next request. The content provider writes the
+// whole answer and then reports failure, which makes httplib close the socket.
+void SetClosingJsonError(httplib::Response& response, int status, const std::string& message) {
+  auto body = std::make_shared<const std::string>(DumpJson(Json{{"error", message}}));
+  response.status = status;
+  response.set_header("Connection", "close");
+  response.set_content_provider(body->size(), "application/json",
+                                [body](size_t offset, size_t length, httplib::DataSink& sink) {
+                                  sink.write(body->data() + offset, length);
+                                  return false;
+                                });
+}
+
+// The header's value when it is given exactly once.
+std::optional<std::string> SingleHeader(const httplib::Request& raw, const char* name) {
+  if (raw.get_header_value_count(name) != 1) return std::nullopt;
+  return raw.get_header_value(name);
+}
+
+AccessRequest ToAccessRequest(const httplib::Request& raw) {
+  AccessRequest request;
+  request.method = raw.method;
+  request.path = raw.path;
+  request.host = SingleHeader(raw, "Host");
+  request.origin = SingleHeader(raw, "Origin");
+  request.cookie = SingleHeader(raw, "Cookie");
+  request.sec_fetch_site = SingleHeader(raw, "Sec-Fetch-Site");
+  const size_t tokens = raw.get_param_value_count("token");
+  if (tokens == 1) request.token_query = raw.get_param_value("token");
+  if (tokens > 1) request.token_query = "";  // several: none of them counts
+  return request;
+}
+
+// Decides whether the request may go on (true); else fills the redirect or refusal (false).
+bool ApplyAccessPolicy(const WebAccessPolicy& access, const httplib::Request& raw, httplib::Response& response) {
+  const AccessDecision decision = access.Decide(ToAccessRequest(raw));
+  if (decision.allowed()) return true;
+  if (decision.status == 303) {
+    response.status = 303;
+    response.set_header("Location", decision.location);
+    response.set_header("Set-Cookie", decision.set_cookie);
+    response.set_header("Cache-Control", "no-store");
+    return false;
   }
+  // The target as sent (still percent-encoded): the decoded path may hold control bytes.
+  MVTRACK_LOG_WARN("web server: refused {} {} ({}): {}", raw.method, raw.target, decision.status, decision.reason);
+  if (decision.status == 405) response.set_header("Allow", "GET, HEAD, POST, PUT, DELETE");
+  if (HasBody(raw)) {
+    SetClosingJsonError(response, decision.status, decision.reason);
+  } else {
+    SetJsonError(response, decision.status, decision.reason);
+  }
+  return false;
 }
 
 }  // namespace
 
 void WebServerOptions::Check() const {
-  MVTRACK_CHECK_OPTION(!host.empty(), "web server: host must not be empty");
+  MVTRACK_CHECK_OPTION(IsLoopbackHost(host),
+                       "web server: host must be a loopback address (127.0.0.1, ::1 or localhost), got '{}': "
+                       "the apps serve trial files and must not be reachable from the network",
+                       host);
   MVTRACK_CHECK_OPTION(port >= 0 && port <= 65535, "web server: port must be in 0..65535, got {}", port);
   MVTRACK_CHECK_OPTION(max_body_bytes > 0, "web server: max_body_bytes must be positive, got {}", max_body_bytes);
   MVTRACK_CHECK_OPTION(num_threads > 0, "web server: num_threads must be positive, got {}", num_threads);
+  MVTRACK_CHECK_OPTION(max_queued_connections > 0, "web server: max_queued_connections must be positive, got {}",
+                       max_queued_connections);
+  MVTRACK_CHECK_OPTION(idle_timeout_s > 0, "web server: idle_timeout_s must be positive, got {}", idle_timeout_s);
 }
 
 const std::string* HttpRequest::Query(const std::string& name) const {
@@ -78,13 +170,26 @@ struct WebServer::Impl {
   httplib::Server server;
   std::atomic<bool> stop_requested{false};
   bool common_served = false;
+  std::vector<std::string> static_prefixes;  // ServeAssets'
+  std::unique_ptr<WebAccessPolicy> access;   // made by Bind(), read by every request
 };
 
 WebServer::WebServer(const WebServerOptions& options) : options_(options), impl_(std::make_unique<Impl>()) {
   options_.Check();
+  token_ = NewAccessToken();
   auto& server = impl_->server;
-  const int num_threads = options_.num_threads;
-  server.new_task_queue = [num_threads] { return new httplib::ThreadPool(num_threads); };
+  server.new_task_queue = [this] {
+    return new BoundedTaskQueue(options_.num_threads, options_.max_queued_connections, &impl_->stop_requested);
+  };
+  server.set_read_timeout(options_.idle_timeout_s, 0);
+  server.set_keep_alive_timeout(options_.idle_timeout_s);
+  server.set_default_headers(kSecurityHeaders);
+  // Before routing and before a body is read: a refused request costs no handler and no body.
+  server.set_pre_routing_handler([impl = impl_.get()](const httplib::Request& raw, httplib::Response& response) {
+    MVTRACK_CHECK_MSG(impl->access != nullptr, "request before Bind()");
+    return ApplyAccessPolicy(*impl->access, raw, response) ? httplib::Server::HandlerResponse::Unhandled
+                                                          : httplib::Server::HandlerResponse::Handled;
+  });
   // httplib's default also sets SO_REUSEPORT, which lets a second server bind the same port
   // silently; SO_REUSEADDR alone keeps restarts quick and a taken port an error.
   server.set_socket_options([](socket_t socket) {
@@ -93,20 +198,22 @@ WebServer::WebServer(const WebServerOptions& options) : options_(options), impl_
   });
   server.set_payload_max_length(static_cast<size_t>(options_.max_body_bytes));
   // Error statuses that no handler filled (unknown routes, 413 from httplib) get a JSON body.
-  server.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& response) {
-    if (!response.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-    const std::string message = response.status == 404   ? "not found"
-                                : response.status == 413 ? "request body too large"
-                                                         : "request failed";
-    SetJsonError(response, response.status, message);
-    return httplib::Server::HandlerResponse::Handled;
-  }));
+  server.set_error_handler(
+      httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& response) {
+        if (!response.body.empty() || response.has_header("Content-Type"))
+          return httplib::Server::HandlerResponse::Unhandled;
+        const std::string message = response.status == 404   ? "not found"
+                                    : response.status == 413 ? "request body too large"
+                                                             : "request failed";
+        SetJsonError(response, response.status, message);
+        return httplib::Server::HandlerResponse::Handled;
+      }));
   server.set_exception_handler([](const httplib::Request& raw, httplib::Response& response, std::exception_ptr) {
-    MVTRACK_LOG_ERROR("web server: {} {}: unhandled exception", raw.method, raw.path);
+    MVTRACK_LOG_ERROR("web server: {} {}: unhandled exception", raw.method, raw.target);
     SetJsonError(response, 500, "internal error (please report)");
   });
   server.set_logger([](const httplib::Request& raw, const httplib::Response& response) {
-    MVTRACK_LOG_DEBUG("web server: {} {} -> {}", raw.method, raw.path, response.status);
+    MVTRACK_LOG_DEBUG("web server: {} {} -> {}", raw.method, raw.target, response.status);
   });
 }
 
@@ -114,6 +221,8 @@ WebServer::~WebServer() { Stop(); }
 
 void WebServer::ServeAssets(const std::string& url_prefix, const std::string& asset_dir) {
   MVTRACK_CHECK(!url_prefix.empty() && url_prefix.front() == '/' && url_prefix.back() == '/');
+  MVTRACK_CHECK_MSG(port_ < 0, "ServeAssets after Bind()");
+  impl_->static_prefixes.push_back(url_prefix);
   const auto serve = [](const std::string& dir) {
     return [dir](const httplib::Request& raw, httplib::Response& response) {
       Guarded(raw, response, [&] {
@@ -129,13 +238,14 @@ void WebServer::ServeAssets(const std::string& url_prefix, const std::string& as
   impl_->server.Get(url_prefix + "(.*)", serve(asset_dir));
   if (!impl_->common_served) {
     impl_->server.Get("/common/(.*)", serve("common/"));
+    impl_->static_prefixes.push_back("/common/");
     impl_->common_served = true;
   }
   if (!redirect_root_set_) {
-    impl_->server.Get("/", [url_prefix](const httplib::Request&, httplib::Response& response) {
-      response.set_redirect(url_prefix);
-    });
-    impl_->server.Get("/favicon.ico", [](const httplib::Request&, httplib::Response& response) { response.status = 204; });
+    impl_->server.Get(
+        "/", [url_prefix](const httplib::Request&, httplib::Response& response) { response.set_redirect(url_prefix); });
+    impl_->server.Get("/favicon.ico",
+                      [](const httplib::Request&, httplib::Response& response) { response.status = 204; });
     redirect_root_set_ = true;
   }
 }
@@ -143,7 +253,7 @@ void WebServer::ServeAssets(const std::string& url_prefix, const std::string& as
 void WebServer::AddJsonGet(const std::string& pattern, JsonGetHandler handler) {
   impl_->server.Get(pattern, [handler = std::move(handler)](const httplib::Request& raw, httplib::Response& response) {
     Guarded(raw, response, [&] {
-      response.set_content(handler(ToHttpRequest(raw)).dump(), "application/json");
+      response.set_content(DumpJson(handler(ToHttpRequest(raw))), "application/json");
     });
   });
 }
@@ -152,7 +262,7 @@ void WebServer::AddJsonPost(const std::string& pattern, JsonBodyHandler handler)
   impl_->server.Post(pattern, [handler = std::move(handler)](const httplib::Request& raw, httplib::Response& response) {
     Guarded(raw, response, [&] {
       const HttpRequest request = ToHttpRequest(raw);
-      response.set_content(handler(request, ParseJsonBody(request.body)).dump(), "application/json");
+      response.set_content(DumpJson(handler(request, ParseJsonBody(request.body))), "application/json");
     });
   });
 }
@@ -161,7 +271,7 @@ void WebServer::AddJsonPut(const std::string& pattern, JsonBodyHandler handler) 
   impl_->server.Put(pattern, [handler = std::move(handler)](const httplib::Request& raw, httplib::Response& response) {
     Guarded(raw, response, [&] {
       const HttpRequest request = ToHttpRequest(raw);
-      response.set_content(handler(request, ParseJsonBody(request.body)).dump(), "application/json");
+      response.set_content(DumpJson(handler(request, ParseJsonBody(request.body))), "application/json");
     });
   });
 }
@@ -187,7 +297,19 @@ int WebServer::Bind() {
   if (port_ < 0)
     throw FileError(fmt::format("web server: cannot listen on {}:{} (in use, or not a local address)",
                                 options_.host, options_.port));
+  impl_->access = std::make_unique<WebAccessPolicy>(options_.host, port_, token_);
+  for (const std::string& prefix : impl_->static_prefixes) impl_->access->AddStaticPrefix(prefix);
   return port_;
+}
+
+std::string WebServer::OwnerUrl(const std::string& path) const {
+  MVTRACK_CHECK_MSG(port_ > 0, "OwnerUrl before Bind()");
+  return Url(path) + "?token=" + token_;
+}
+
+std::string WebServer::CookieHeader() const {
+  MVTRACK_CHECK_MSG(impl_->access != nullptr, "CookieHeader before Bind()");
+  return impl_->access->CookieHeader();
 }
 
 std::string WebServer::Url(const std::string& path) const {

@@ -17,14 +17,25 @@
 //     return BinaryBody{"image/png", EncodePngAsString(...)};
 //   });
 //   const int port = server.Bind();                   // port 0 picks a free one
-//   std::cout << server.Url("/view/") << "\n";       // the one line tests wait for
+//   std::cout << server.OwnerUrl("/view/") << "\n";  // the one line tests wait for
 //   server.Run();                                     // until SIGINT/SIGTERM or Stop()
+//
+// Only the person who started the server may use it (web_access.h has the whole model):
+// loopback only; the Host header must name the bound address; a per-run random token rides
+// in the printed URL, http://127.0.0.1:PORT/view/?token=T, whose first load sets the cookie
+// mvtrack_token_PORT (HttpOnly, SameSite=Strict) that every request but the static pages
+// needs; POST/PUT/DELETE also need the server's own Origin; no CORS headers, OPTIONS is 405.
+// Refusals are 403 (405 for methods) with a JSON {"error": "..."} and a warning in the log.
+// Every answer carries Content-Security-Policy (same origin only, no framing),
+// Cross-Origin-Resource-Policy: same-origin, X-Content-Type-Options: nosniff and
+// Referrer-Policy: no-referrer.
 //
 // Errors thrown by a handler become JSON {"error": "..."} responses: NotFoundError → 404,
 // other InputError (bad JSON, wrong field types, bad values) → 400, anything else (a bug) →
 // 500 and an error log line. The server never dies of a handler's exception. Bodies above
-// max_body_bytes get 413. Handlers run on httplib's worker threads, concurrently: an app
-// guards its own state with a mutex.
+// max_body_bytes get 413. Handlers run on `num_threads` worker threads, concurrently (an app
+// guards its own state with a mutex); at most `max_queued_connections` accepted connections
+// wait for a worker (web_worker_pool.h), and a connection idle for `idle_timeout_s` is closed.
 //
 // Trial files are served only through TrialFileGuard (trial_file_guard.h).
 
@@ -49,22 +60,30 @@ class NotFoundError : public InputError {
 };
 
 struct WebServerOptions {
-  // Loopback by default: the apps read trial files and must not be reachable from the net.
+  // Loopback only: the apps read trial files and must not be reachable from the net.
   std::string host = "127.0.0.1";
   int port = 0;  // 0: the system picks a free port (see WebServer::port())
   // Request bodies above this many bytes are refused with 413.
   int max_body_bytes = 16 * 1024 * 1024;
-  // Worker threads of the server.
-  int num_threads = 4;
+  // Worker threads: connections served at once (a browser opens up to 6 per server).
+  int num_threads = 8;
+  // Accepted connections that may wait for a worker; beyond, the server stops accepting.
+  int max_queued_connections = 64;
+  // A connection that sends nothing for this long (mid-request or between requests) is closed.
+  int idle_timeout_s = 5;
 
   template <typename V>
   void VisitFields(V& v) {
-    v("host", host, "listen address (loopback: not reachable from the network)");
+    v("host", host, "listen address: a loopback address (127.0.0.1, ::1, localhost); the server refuses others");
     v("port", port, "TCP port (0: a free port)");
     v("max_body_bytes", max_body_bytes, "request bodies above this are refused with 413 [bytes]");
-    v("num_threads", num_threads, "server worker threads");
+    v("num_threads", num_threads, "server worker threads: connections served at once");
+    v("max_queued_connections", max_queued_connections,
+      "accepted connections waiting for a worker; beyond this the server stops accepting until one is free");
+    v("idle_timeout_s", idle_timeout_s, "a connection that sends nothing for this long is closed [s]");
   }
-  // Throws OptionError for an empty host, a port outside 0..65535, non-positive sizes.
+  // Throws OptionError for a host that is not loopback, a port outside 0..65535, non-positive
+  // sizes, counts or timeouts.
   void Check() const;
 };
 
@@ -98,10 +117,12 @@ class WebServer {
 
   // Serves the embedded files under web/`asset_dir` (e.g. "annotate/") at `url_prefix`
   // (e.g. "/annotate/"; the prefix itself serves index.html), and web/common/ at /common/.
-  // The first call also redirects "/" to `url_prefix`.
+  // The first call also redirects "/" to `url_prefix`. These are the static pages: the only
+  // requests served without the access token. Call before Bind().
   void ServeAssets(const std::string& url_prefix, const std::string& asset_dir);
 
   // `pattern` is an ECMAScript regex matched against the whole path (httplib semantics).
+  // Every route needs the access token (and POST/PUT the server's Origin).
   void AddJsonGet(const std::string& pattern, JsonGetHandler handler);
   // The body must be valid JSON (else 400) within max_body_bytes (else 413).
   void AddJsonPost(const std::string& pattern, JsonBodyHandler handler);
@@ -112,8 +133,14 @@ class WebServer {
   // in use, bad host). Call once, before Run().
   int Bind();
   int port() const { return port_; }
-  // "http://<host>:<port><path>".
+  // "http://<host>:<port><path>" (no token: what the logs show).
   std::string Url(const std::string& path = "/") const;
+  // Url(path) + "?token=<token>": the URL to print for the owner. Its first load sets the
+  // access cookie (web_access.h). Call after Bind().
+  std::string OwnerUrl(const std::string& path = "/") const;
+  // This run's access token and the Cookie header a script sends ("mvtrack_token_PORT=...").
+  const std::string& token() const { return token_; }
+  std::string CookieHeader() const;  // after Bind()
 
   // Serves until Stop() or, when `stop_on_signals`, SIGINT/SIGTERM (handlers installed for
   // the duration of the call, previous ones restored afterwards). Calls Bind() if needed.
@@ -125,6 +152,7 @@ class WebServer {
   struct Impl;
   WebServerOptions options_;
   std::unique_ptr<Impl> impl_;
+  std::string token_;
   int port_ = -1;
   bool redirect_root_set_ = false;
 };
