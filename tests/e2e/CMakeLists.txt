@@ -20,3 +20,4 @@ endfunction()
 
 mvtrack_add_e2e_test(annotate annotate.test.mjs)
 mvtrack_add_e2e_test(viewer viewer.test.mjs)
+mvtrack_add_e2e_test(cross_origin cross_origin.test.mjs)  # other origins and rebound names cannot use a server

@@ -70,8 +70,9 @@ export function startApp(mvtrack, argv, { timeoutMs = 120000, captureStderr = fa
   }, async (error) => { child.kill('SIGKILL'); throw error; });
 }
 
-// playwright-core's Chromium on Debian's binary; exits with SKIP when either is missing.
-export async function launchBrowser() {
+// playwright-core's Chromium on Debian's binary (plus `extraArgs`); exits with SKIP when
+// either is missing.
+export async function launchBrowser(extraArgs = []) {
   let playwright;
   try {
     playwright = await import('playwright-core');
@@ -82,7 +83,7 @@ export async function launchBrowser() {
     skip(`no Chromium at ${CHROMIUM} (apt-get install chromium; scripts/setup.sh does)`);
   }
   return playwright.chromium.launch({ executablePath: CHROMIUM, headless: true,
-                                      args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage'] });
+                                      args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', ...extraArgs] });
 }
 
 // page.waitForFunction without eval: the pages' Content-Security-Policy (script-src 'self')

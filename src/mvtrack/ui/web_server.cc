@@ -58,6 +58,20 @@ void SetJsonError(httplib::Response& response, int status, const std::string& me
   response.set_content(DumpJson(Json{{"error", message}}), "application/json");
 }
 
+// The request target for the log: as sent (still percent-encoded, so no control bytes), the
+// access token's value left out.
+std::string LogTarget(const httplib::Request& raw) {
+  std::string target = raw.target;
+  const size_t query = target.find('?');
+  for (size_t at = target.find("token=", query); query != std::string::npos && at != std::string::npos;
+       at = target.find("token=", at + 1)) {
+    if (target[at - 1] != '?' && target[at - 1] != '&') continue;
+    const size_t end = std::min(target.find('&', at), target.size());
+    target.replace(at + 6, end - at - 6, "...");
+  }
+  return target;
+}
+
 HttpRequest ToHttpRequest(const httplib::Request& raw) {
   HttpRequest request;
   request.method = raw.method;
@@ -78,7 +92,7 @@ void Guarded(const httplib::Request& raw, httplib::Response& response, Body&& bo
   } catch (const InputError& e) {
     SetJsonError(response, 400, e.what());
   } catch (const std::exception& e) {
-    MVTRACK_LOG_ERROR("web server: {} {}: internal error: {}", raw.method, raw.target, e.what());
+    MVTRACK_LOG_ERROR("web server: {} {}: internal error: {}", raw.method, LogTarget(raw), e.what());
     SetJsonError(response, 500, std::string("internal error (please report): ") + e.what());
   }
 }
@@ -134,8 +148,7 @@ bool ApplyAccessPolicy(const WebAccessPolicy& access, const httplib::Request& ra
     response.set_header("Cache-Control", "no-store");
     return false;
   }
-  // The target as sent (still percent-encoded): the decoded path may hold control bytes.
-  MVTRACK_LOG_WARN("web server: refused {} {} ({}): {}", raw.method, raw.target, decision.status, decision.reason);
+  MVTRACK_LOG_WARN("web server: refused {} {} ({}): {}", raw.method, LogTarget(raw), decision.status, decision.reason);
   if (decision.status == 405) response.set_header("Allow", "GET, HEAD, POST, PUT, DELETE");
   if (HasBody(raw)) {
     SetClosingJsonError(response, decision.status, decision.reason);
@@ -209,11 +222,11 @@ WebServer::WebServer(const WebServerOptions& options) : options_(options), impl_
         return httplib::Server::HandlerResponse::Handled;
       }));
   server.set_exception_handler([](const httplib::Request& raw, httplib::Response& response, std::exception_ptr) {
-    MVTRACK_LOG_ERROR("web server: {} {}: unhandled exception", raw.method, raw.target);
+    MVTRACK_LOG_ERROR("web server: {} {}: unhandled exception", raw.method, LogTarget(raw));
     SetJsonError(response, 500, "internal error (please report)");
   });
   server.set_logger([](const httplib::Request& raw, const httplib::Response& response) {
-    MVTRACK_LOG_DEBUG("web server: {} {} -> {}", raw.method, raw.target, response.status);
+    MVTRACK_LOG_DEBUG("web server: {} {} -> {}", raw.method, LogTarget(raw), response.status);
   });
 }
 

@@ -3,15 +3,18 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ostream_sink.h>
 
 #include "mvtrack/ui/json_util.h"
 #include "mvtrack/ui/trial_file_guard.h"
 #include "mvtrack/ui/web_access.h"
+#include "mvtrack/util/logging.h"
 
 // After Eigen (through json_util.h): httplib's system headers define macros Eigen's
 // product kernels trip over when they come first.
@@ -214,6 +217,23 @@ TEST_F(WebServerTest, TheOwnerUrlSetsAnHttpOnlyStrictCookieAndRedirects) {
   ASSERT_TRUE(wrong);
   EXPECT_EQ(wrong->status, 403);
   EXPECT_FALSE(wrong->has_header("Set-Cookie"));
+}
+
+TEST_F(WebServerTest, TheLogNeverShowsAToken) {
+  const LogLevel level = GetLogLevel();
+  SetLogLevel(LogLevel::kDebug);  // (the first call installs the facade's logger)
+  std::ostringstream log;
+  spdlog::default_logger()->sinks().push_back(std::make_shared<spdlog::sinks::ostream_sink_mt>(log));
+  const std::string wrong = NewAccessToken();
+  EXPECT_EQ(stranger_->Get(("/annotate/?a=1&token=" + server_->token()).c_str())->status, 303);
+  EXPECT_EQ(stranger_->Get(("/annotate/?token=" + wrong + "&b=2").c_str())->status, 403);
+  SetLogLevel(level);
+  spdlog::default_logger()->sinks().pop_back();
+  const std::string text = log.str();
+  EXPECT_NE(text.find("GET /annotate/?a=1&token=... -> 303"), std::string::npos) << text;
+  EXPECT_NE(text.find("refused GET /annotate/?token=...&b=2 (403)"), std::string::npos) << text;
+  EXPECT_EQ(text.find(server_->token()), std::string::npos);
+  EXPECT_EQ(text.find(wrong), std::string::npos);
 }
 
 TEST_F(WebServerTest, WritesNeedTheServersOwnOrigin) {
