@@ -5,6 +5,7 @@
 
 #include "mvtrack/calibration/calibrate.h"
 #include "mvtrack/camera/camera.h"
+#include "mvtrack/ui/annotate_requests.h"
 #include "mvtrack/ui/json_util.h"
 #include "mvtrack/ui/trial_file_guard.h"
 #include "mvtrack/util/file_util.h"
@@ -14,13 +15,6 @@ namespace mvtrack {
 namespace {
 
 constexpr int kSideFileVersion = 1;
-
-std::optional<PointState> ParsePointState(const std::string& name) {
-  if (name == "todo") return PointState::kTodo;
-  if (name == "placed") return PointState::kPlaced;
-  if (name == "invisible") return PointState::kInvisible;
-  return std::nullopt;
-}
 
 std::string PointKey(const std::string& group, const std::string& point) { return group + "/" + point; }
 
@@ -59,21 +53,7 @@ AnnotateSession::AnnotateSession(RigConfig config, TrialFiles trial, const Annot
   const TrialFileGuard guard(trial_.dir);
   for (auto& [camera, video] : trial_.videos) video = guard.Resolve(video.filename().string());
   canvas_poses_ = FindCanvasPoses(trial_);
-  for (const CameraConfig& camera : config_.scene.cameras) {
-    SessionCamera session_camera;
-    session_camera.name = camera.name;
-    session_camera.width_px = camera.intrinsics.width_px;
-    session_camera.height_px = camera.intrinsics.height_px;
-    for (const LandmarkGroup& group : config_.scene.landmarks) {
-      for (const LandmarkPoint& point : group.points) {
-        SessionPoint p;
-        p.group = group.name;
-        p.point = point.name;
-        session_camera.points.push_back(std::move(p));
-      }
-    }
-    cameras_.push_back(std::move(session_camera));
-  }
+  cameras_ = NewSessionCameras(config_.scene);
   LoadExisting();
   if (from_trial) TransferFrom(*from_trial);
 }
@@ -163,11 +143,7 @@ void AnnotateSession::TransferFrom(const TrialFiles& from_trial) {
   }
 }
 
-SessionCamera& AnnotateSession::FindCamera(const std::string& name) {
-  for (SessionCamera& camera : cameras_)
-    if (camera.name == name) return camera;
-  throw NotFoundError("no camera '" + name + "' in the rig config");
-}
+SessionCamera& AnnotateSession::FindCamera(const std::string& name) { return FindSessionCamera(cameras_, name); }
 
 const SessionCamera& AnnotateSession::FindCamera(const std::string& name) const {
   return const_cast<AnnotateSession*>(this)->FindCamera(name);
@@ -209,42 +185,17 @@ std::string AnnotateSession::ImagePng(const std::string& camera) {
 }
 
 Json AnnotateSession::SetPoint(const Json& body) {
-  const std::string camera_name = JsonString(body, "camera");
-  const std::string group = JsonString(body, "group");
-  const std::string point_name = JsonString(body, "point");
-  const std::string state_name = JsonString(body, "state");
-  const auto state = ParsePointState(state_name);
-  if (!state) throw InputError("state: expected \"todo\", \"placed\" or \"invisible\", got \"" + state_name + "\"");
-  std::optional<Eigen::Vector2d> pixel;
-  if (*state == PointState::kPlaced) {
-    pixel = JsonPixelOrNull(JsonField(body, "pixel"), "pixel");
-    if (!pixel) throw InputError("pixel: a placed point needs [u, v]");
-  }
-  const bool review = body.contains("review") ? JsonBool(body, "review") : false;
-
+  const PointEdit edit = ParsePointEdit(body);
   std::lock_guard lock(mutex_);
-  SessionCamera& camera = FindCamera(camera_name);
-  const auto it = std::find_if(camera.points.begin(), camera.points.end(),
-                               [&](const SessionPoint& p) { return p.group == group && p.point == point_name; });
-  if (it == camera.points.end()) throw NotFoundError("no landmark '" + PointKey(group, point_name) + "' in the rig config");
-  if (pixel && (pixel->x() < 0 || pixel->y() < 0 || pixel->x() > camera.width_px || pixel->y() > camera.height_px))
-    throw InputError(fmt::format("pixel: ({:.1f}, {:.1f}) is outside the {}x{} image", pixel->x(), pixel->y(),
-                                 camera.width_px, camera.height_px));
-  it->state = *state;
-  it->pixel = pixel;
-  it->review = review && pixel.has_value();
-  Json result = {{"camera", CameraJson(camera)}};
+  Json result = {{"camera", CameraJson(ApplyPointEdit(cameras_, edit))}};
   result["saved"] = SaveLocked();
   return result;
 }
 
 Json AnnotateSession::SetCameraSkipped(const Json& body) {
-  const std::string camera_name = JsonString(body, "camera");
-  const bool skipped = JsonBool(body, "skipped");
+  const CameraSkip skip = ParseCameraSkip(body);
   std::lock_guard lock(mutex_);
-  SessionCamera& camera = FindCamera(camera_name);
-  camera.skipped = skipped;
-  Json result = {{"camera", CameraJson(camera)}};
+  Json result = {{"camera", CameraJson(ApplyCameraSkip(cameras_, skip))}};
   result["saved"] = SaveLocked();
   return result;
 }

@@ -69,9 +69,10 @@ class AnnotateSession {
   std::string ImagePng(const std::string& camera);
 
   // Body {camera, group, point, state: "todo"|"placed"|"invisible", pixel: [u, v] (placed
-  // only, inside the image), review?: bool (default false)}. Saves. Returns the camera's JSON.
+  // only, inside the image), review?: bool (default false)}, see annotate_requests.h. Saves.
+  // Returns {camera: the camera's JSON, saved: Save()'s answer}.
   Json SetPoint(const Json& body);
-  // Body {camera, skipped: bool}. Saves. Returns the camera's JSON.
+  // Body {camera, skipped: bool}. Saves. Returns as SetPoint.
   Json SetCameraSkipped(const Json& body);
   // Saves both files; returns {annotations_path, cameras_written, points_written}.
   Json Save();

@@ -14,7 +14,8 @@ std::string Name(const std::string& where, const std::string& key) {
 Json ParseJsonBody(std::string_view body) {
   try {
     return Json::parse(body);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {
+    // parse_error, and out_of_range for a number beyond double ("1e400"): both bad input.
     throw InputError(std::string("request body is not valid JSON: ") + e.what());
   }
 }

@@ -136,6 +136,8 @@ TEST_F(WebServerTest, ValidatesJsonBodies) {
   EXPECT_EQ(Json::parse(wrong_type->body).at("error"), "a: expected a finite number");
   auto not_object = client_->Post("/api/sum/x", "[1, 2]", "application/json");
   EXPECT_EQ(not_object->status, 400);
+  auto overflow = client_->Post("/api/sum/x", R"({"a": 1e400, "b": 2})", "application/json");
+  EXPECT_EQ(overflow->status, 400);  // not a 500
 }
 
 TEST_F(WebServerTest, RefusesOversizedBodies) {
