@@ -13,3 +13,20 @@ foreach(name ${MVTRACK_FUZZERS})
   target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer)
   add_dependencies(fuzz_all ${name}_fuzzer)
 endforeach()
+# The web apps' harnesses (request bodies, access checks, path guard) need four sources of
+# module ui, compiled here on their own: linking mvtrack_ui would also build calibration
+# (Ceres), plotting, evaluation and image under the sanitizers, tripling the fuzz build for
+# code these harnesses never call.
+set(MVTRACK_UI_FUZZERS web_json web_access trial_path)
+add_library(mvtrack_fuzz_ui STATIC
+  ${PROJECT_SOURCE_DIR}/src/mvtrack/ui/annotate_requests.cc ${PROJECT_SOURCE_DIR}/src/mvtrack/ui/json_util.cc
+  ${PROJECT_SOURCE_DIR}/src/mvtrack/ui/trial_file_guard.cc ${PROJECT_SOURCE_DIR}/src/mvtrack/ui/web_access.cc)
+target_include_directories(mvtrack_fuzz_ui PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(mvtrack_fuzz_ui PUBLIC mvtrack_io mvtrack_util nlohmann_json::nlohmann_json)
+foreach(name ${MVTRACK_UI_FUZZERS})
+  add_executable(${name}_fuzzer ${name}_fuzzer.cc $<TARGET_OBJECTS:mvtrack_fuzz_main>)
+  target_compile_options(${name}_fuzzer PRIVATE ${MVTRACK_WARNINGS})
+  target_link_libraries(${name}_fuzzer PRIVATE mvtrack_fuzz_ui)
+  target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer)
+  add_dependencies(fuzz_all ${name}_fuzzer)
+endforeach()

@@ -98,7 +98,8 @@ bool ConstantTimeEquals(std::string_view a, std::string_view b);
 // Whether `host` is a loopback address: "localhost", "::1" or 127.x.y.z.
 bool IsLoopbackHost(std::string_view host);
 
-// Every value of cookie `name` in a Cookie header ("a=1; b=2"), in order.
+// Every value of cookie `name` in a Cookie header ("a=1; b=2"), in order; views into `header`,
+// which must outlive them.
 std::vector<std::string_view> CookieValues(std::string_view header, std::string_view name);
 
 }  // namespace mvtrack
