@@ -14,6 +14,7 @@ set(MVTRACK_UI_ANNOTATE_SRCS
 set(MVTRACK_UI_ANNOTATE_TESTS
   annotate_requests_test.cc
   annotate_server_test.cc
+  trial_file_guard_test.cc
   web_access_test.cc
   web_server_test.cc
   web_worker_pool_test.cc)

@@ -12,7 +12,6 @@
 #include <spdlog/sinks/ostream_sink.h>
 
 #include "mvtrack/ui/json_util.h"
-#include "mvtrack/ui/trial_file_guard.h"
 #include "mvtrack/ui/web_access.h"
 #include "mvtrack/util/logging.h"
 
@@ -389,27 +388,6 @@ TEST(WebServer, BindingATakenPortIsAFileError) {
   options.port = first.Bind();
   WebServer second(options);
   EXPECT_THROW(second.Bind(), FileError);
-}
-
-TEST(TrialFileGuard, ResolvesOnlyFilesInsideTheTrial) {
-  const auto root = std::filesystem::temp_directory_path() / "mvtrack_guard_test";
-  std::filesystem::remove_all(root);
-  std::filesystem::create_directories(root / "trial" / "sub");
-  std::ofstream(root / "trial" / "a.yaml") << "a";
-  std::ofstream(root / "trial" / "sub" / "b.yaml") << "b";
-  std::ofstream(root / "secret.txt") << "secret";
-  std::filesystem::create_symlink(root / "secret.txt", root / "trial" / "escape.txt");
-  std::filesystem::create_symlink(root / "trial" / "a.yaml", root / "trial" / "inside.yaml");
-  const TrialFileGuard guard(root / "trial");
-
-  EXPECT_EQ(guard.Resolve("a.yaml"), std::filesystem::canonical(root / "trial" / "a.yaml"));
-  EXPECT_EQ(guard.Resolve("sub/b.yaml").filename(), "b.yaml");
-  EXPECT_EQ(guard.Resolve("inside.yaml").filename(), "a.yaml");
-  for (const char* bad : {"../secret.txt", "sub/../a.yaml", "./a.yaml", "/etc/passwd", "escape.txt", "sub",
-                          "", "missing.yaml", "sub//b.yaml", "sub\\b.yaml"})
-    EXPECT_THROW(guard.Resolve(bad), NotFoundError) << bad;
-  EXPECT_THROW(TrialFileGuard(root / "secret.txt"), FileError);
-  std::filesystem::remove_all(root);
 }
 
 }  // namespace
