@@ -58,7 +58,8 @@ class AnnotateSession {
   // Loads the trial's annotations (and side file) when present. With `from_trial`, cameras
   // that have no placed point get the other trial's clicks through TransferCameraAnnotations
   // (nothing is saved until the first change). Throws FileError/ParseError for unreadable
-  // files and FileError when `from_trial` has no annotations.
+  // files, FileError when `from_trial` has no annotations, and NotFoundError when a video of
+  // `trial` is not a regular file inside its folder (a link out of it, TrialFileGuard).
   AnnotateSession(RigConfig config, TrialFiles trial, const AnnotateSessionOptions& options,
                   const std::optional<TrialFiles>& from_trial = std::nullopt);
 
@@ -68,9 +69,10 @@ class AnnotateSession {
   std::string ImagePng(const std::string& camera);
 
   // Body {camera, group, point, state: "todo"|"placed"|"invisible", pixel: [u, v] (placed
-  // only, inside the image), review?: bool (default false)}. Saves. Returns the camera's JSON.
+  // only, inside the image), review?: bool (default false)}, see annotate_requests.h. Saves.
+  // Returns {camera: the camera's JSON, saved: Save()'s answer}.
   Json SetPoint(const Json& body);
-  // Body {camera, skipped: bool}. Saves. Returns the camera's JSON.
+  // Body {camera, skipped: bool}. Saves. Returns as SetPoint.
   Json SetCameraSkipped(const Json& body);
   // Saves both files; returns {annotations_path, cameras_written, points_written}.
   Json Save();
