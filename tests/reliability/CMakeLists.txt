@@ -5,8 +5,9 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME reliability.bad_inputs
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.py $<TARGET_FILE:mvtrack>
                  ${PROJECT_SOURCE_DIR}/tests/data/bad ${CMAKE_BINARY_DIR}/reliability/bad_inputs)
-# kill -9 at 21 random moments of track, run and batch (rerun byte-identical) and a full disk.
+# kill -9 at 21 random moments of track, run and batch (rerun byte-identical), a full disk, and
+# read-only trial folders (a read-only mount, a 555 folder, 444 outputs) under track, run, detect.
 add_test(NAME reliability.faults
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/faults.py $<TARGET_FILE:mvtrack>
-                 ${CMAKE_BINARY_DIR}/reliability/faults 7)
+                 ${CMAKE_BINARY_DIR}/reliability/faults 7 --model ${PROJECT_SOURCE_DIR}/tests/data/tiny_yolo_v8.onnx)
 set_tests_properties(reliability.bad_inputs reliability.faults PROPERTIES TIMEOUT 900)

@@ -8,19 +8,32 @@
 2. A full disk (RLIMIT_FSIZE: writes past the limit fail with EFBIG, as on a full file system):
    `track` fails with exit 1 and a message naming the file it could not write, and every output
    of an earlier run is still intact.
+3. A read-only trial folder, for `track`, `run --force` and `detect --force` over the outputs of
+   an earlier complete run: exit 1 with a message naming a path in the folder and the system's
+   reason, never "internal error", every earlier output byte-identical. Three ways:
+     read-only mount    a read-only bind mount of the folder in a private mount namespace
+                        (`unshare -m`; `unshare -rm`, a user namespace, without root):
+                        "Read-only file system", whoever runs it;
+     folder 555         the folder chmod 555, the command run as its unprivileged owner
+                        (as root: as `nobody`, since chmod does not stop root): "Permission denied";
+     outputs 444        the earlier outputs chmod 444 in a writable folder, same user:
+                        "Permission denied" (a rename would replace them whatever their mode).
+   A way this machine cannot provide (no namespaces, no unprivileged user) is skipped and said so.
 
-Usage: faults.py MVTRACK WORK_DIR [KILLS]
+Usage: faults.py MVTRACK WORK_DIR [KILLS] [--model ONNX]   (--model: also the `detect` checks)
 Prints one line per check and a closing 'N passed, N failed'.
 """
 import hashlib
-import re
 import os
+import pwd
+import re
 import random
 import resource
 import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 
 RNG = random.Random(16)
@@ -133,12 +146,177 @@ def full_disk(checks, mvtrack, pristine, work):
                               f"{len(before)} files compared; changed, added or lost: {changed})")
 
 
+# Makes the folder $1 read-only in this mount namespace, then runs the rest of the arguments.
+RO_MOUNT_SH = 'd=$1; shift; mount --bind "$d" "$d" && mount -o remount,bind,ro "$d" && exec "$@"'
+
+
+def read_only_mount_prefix():
+    """The command prefix that runs a command with a folder mounted read-only, or (None, why)."""
+    probe = tempfile.mkdtemp(prefix="mvtrack_ro_probe_")
+    tried = []
+    try:
+        for prefix in (["unshare", "-m", "--propagation", "private"],
+                       ["unshare", "-r", "-m", "--propagation", "private"]):
+            cmd = prefix + ["sh", "-c", RO_MOUNT_SH, "sh", probe, "sh", "-c", 'touch "$0/x"', probe]
+            try:
+                r = sh(cmd)
+            except FileNotFoundError:
+                return None, "no unshare command"
+            if r.returncode != 0 and "Read-only file system" in r.stderr and not os.path.exists(
+                    os.path.join(probe, "x")):
+                return prefix, ""
+            tried.append(f"{' '.join(prefix)}: {(r.stderr.strip().splitlines() or ['?'])[-1]}")
+        return None, "; ".join(tried)
+    finally:
+        shutil.rmtree(probe, ignore_errors=True)
+
+
+def unprivileged_user():
+    """(uid, gid) to run a command as, such that chmod applies to it, or (None, why)."""
+    if os.geteuid() != 0:
+        return (os.geteuid(), os.getegid()), ""
+    try:
+        nobody = pwd.getpwnam("nobody")
+    except KeyError:
+        return None, "running as root and there is no user 'nobody'"
+    return (nobody.pw_uid, nobody.pw_gid), ""
+
+
+def as_user(user):
+    if user is None or (user[0] == os.geteuid()):
+        return None
+
+    def drop():
+        os.setgroups([])
+        os.setgid(user[1])
+        os.setuid(user[0])
+    return drop
+
+
+def chown_tree(root, user):
+    if os.geteuid() != 0:
+        return
+    for d, dirs, names in os.walk(root):
+        for n in [d] + [os.path.join(d, x) for x in names]:
+            os.chown(n, *user)
+
+
+def chmod_tree(root, mode_dirs, mode_files, only=None):
+    for d, _, names in os.walk(root, topdown=False):
+        for n in names:
+            p = os.path.join(d, n)
+            if only is None or os.path.relpath(p, root) in only:
+                os.chmod(p, mode_files)
+        if only is None:
+            os.chmod(d, mode_dirs)
+
+
+def read_only(checks, mvtrack, scenarios, work):
+    """Each scenario: (name, pristine folder after a complete run, make_cmd(folder), outputs)."""
+    mount, mount_why = read_only_mount_prefix()
+    user, user_why = unprivileged_user()
+    if user is not None:  # the unprivileged user must reach the binary and the work folder
+        r = subprocess.run([mvtrack, "--version"], capture_output=True, text=True, preexec_fn=as_user(user))
+        probe = os.path.join(work, "user-probe")
+        os.makedirs(probe, exist_ok=True)
+        chown_tree(probe, user)
+        w = subprocess.run(["sh", "-c", f'touch "{probe}/x"'], capture_output=True, text=True,
+                           preexec_fn=as_user(user))
+        if r.returncode != 0 or w.returncode != 0:
+            user, user_why = None, f"user {user[0]} cannot run {mvtrack} or write in {work}: {r.stderr}{w.stderr}"
+    if mount is None:
+        print(f"skip read-only mount checks: no private read-only mount is possible here ({mount_why})")
+    if user is None:
+        print(f"skip permission checks (folder 555, outputs 444): {user_why}")
+    for name, pristine, make_cmd, outputs in scenarios:
+        ways = []
+        if mount is not None:
+            ways.append(("read-only mount", "Read-only file system"))
+        if user is not None:
+            ways.append(("folder 555", "Permission denied"))
+            if outputs:
+                ways.append(("outputs 444", "Permission denied"))
+        for way, reason in ways:
+            folder = os.path.join(work, f"ro-{name}-{way.split()[0]}-{way.split()[1]}")
+            fresh_copy(pristine, folder)
+            before = tree_digest(folder)
+            preexec = None
+            cmd = make_cmd(folder)
+            if way == "read-only mount":
+                cmd = mount + ["sh", "-c", RO_MOUNT_SH, "sh", folder] + cmd
+            else:
+                chown_tree(folder, user)
+                preexec = as_user(user)
+                if way == "folder 555":
+                    chmod_tree(folder, 0o555, 0o444)
+                else:
+                    chmod_tree(folder, 0o755, 0o444, only=set(outputs))
+            r = subprocess.run(cmd, capture_output=True, text=True, errors="replace", timeout=600, preexec_fn=preexec)
+            if way != "read-only mount":
+                chmod_tree(folder, 0o755, 0o644)  # to compare and remove it
+            out = (r.stdout + r.stderr).strip()
+            last = out.splitlines()[-1] if out else ""
+            checks.check(r.returncode == 1, f"{way}: {name} exits 1 (got {r.returncode}): {last}")
+            checks.check("internal error" not in out and reason in last and folder in last,
+                         f"{way}: {name}: the message names a path in the folder and '{reason}'")
+            after = tree_digest(folder)
+            # In a writable folder the stage may still drop its old summary (.mvtrack/): compare
+            # what was made read-only there, everything elsewhere.
+            compared = set(outputs) if way == "outputs 444" else set(before) | set(after)
+            changed = sorted(k for k in compared if before.get(k) != after.get(k))
+            others = sorted(k for k in set(before) | set(after) if k not in compared and before.get(k) != after.get(k))
+            note = f"; elsewhere changed: {others}" if others else ""
+            checks.check(not changed, f"{way}: {name}: earlier outputs byte-identical ({len(compared)} files "
+                                      f"compared; changed, added or lost: {changed}){note}")
+
+
+def read_only_scenarios(mvtrack, work, trial, run_trial, model):
+    """Folders after a complete run of each command, to be run again read-only."""
+    # A first run: nothing to replace yet, the temporary file cannot be created.
+    out = [("track-first", trial, lambda f: [mvtrack, "track", f], [])]
+    done = os.path.join(work, "ro-pristine-track")
+    fresh_copy(trial, done)
+    r = sh([mvtrack, "--quiet", "track", done])
+    if r.returncode != 0:
+        sys.exit(f"track failed: {r.stdout}{r.stderr}")
+    out.append(("track", done, lambda f: [mvtrack, "track", f],
+                [k for k in tree_digest(done) if ".3dtrajetories." in k]))
+    done = os.path.join(work, "ro-pristine-run")
+    fresh_copy(run_trial, done)
+    r = sh([mvtrack, "--quiet", "run", done, "--no-images"])
+    if r.returncode != 0:
+        sys.exit(f"run failed: {r.stdout}{r.stderr}")
+    out.append(("run", done, lambda f: [mvtrack, "run", f, "--no-images", "--force"],
+                [k for k in tree_digest(done) if not k.startswith(".mvtrack/")]))
+    if model is None:
+        print("skip read-only detect checks: no --model given")
+        return out
+    done = os.path.join(work, "ro-pristine-detect")
+    shutil.rmtree(done, ignore_errors=True)
+    r = sh([mvtrack, "--quiet", "simulate", done, "--duration", "1", "--objects", "2", "--seed", "9",
+            "--session", "925", "--trial", "1", "--render-videos"])
+    if r.returncode != 0:
+        sys.exit(f"simulate --render-videos failed: {r.stdout}{r.stderr}")
+    detect = lambda f: [mvtrack, "detect", f, "--model", model, "--camera", "ceiling", "--force"]
+    r = sh(detect(done))
+    if r.returncode != 0:
+        sys.exit(f"detect failed: {r.stdout}{r.stderr}")
+    out.append(("detect", done, detect, [k for k in tree_digest(done) if k.endswith(".ceiling.yolodetections.yaml")]))
+    return out
+
+
 def main():
-    if len(sys.argv) < 3:
+    args = sys.argv[1:]
+    model = None
+    if "--model" in args:
+        i = args.index("--model")
+        model = os.path.abspath(args[i + 1])
+        del args[i:i + 2]
+    if len(args) < 2:
         sys.exit(__doc__)
-    mvtrack = os.path.abspath(sys.argv[1])
-    work = os.path.abspath(sys.argv[2])
-    kills = int(sys.argv[3]) if len(sys.argv) > 3 else 7
+    mvtrack = os.path.abspath(args[0])
+    work = os.path.abspath(args[1])
+    kills = int(args[2]) if len(args) > 2 else 7
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     checks = Checks()
@@ -157,6 +335,7 @@ def main():
     kill_scenario(checks, "run", run_trial, work, lambda f: [mvtrack, "--quiet", "run", f, "--no-images"], kills)
     kill_scenario(checks, "batch", dataset, work, lambda f: [mvtrack, "--quiet", "batch", f, "--jobs", "2"], kills)
     full_disk(checks, mvtrack, trial, work)
+    read_only(checks, mvtrack, read_only_scenarios(mvtrack, work, trial, run_trial, model), work)
     for f in checks.failed:
         print("FAILED:", f)
     print(f"faults: {checks.passed} passed, {len(checks.failed)} failed")

@@ -1,7 +1,9 @@
 #include "mvtrack/detection/detection_checkpoint.h"
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 #include "mvtrack/util/error.h"
@@ -11,6 +13,9 @@ namespace mvtrack {
 namespace {
 
 constexpr char kMagic[] = "mvtrack-detections-checkpoint 1 ";
+
+// The system's reason for the last failed open or write ("Read-only file system").
+std::string SystemReason() { return errno != 0 ? std::strerror(errno) : "I/O error"; }
 
 std::string Hex(double v) {
   char buf[64];
@@ -78,22 +83,28 @@ DetectionCheckpointWriter::DetectionCheckpointWriter(const std::filesystem::path
     : path_(path) {
   const std::filesystem::path tmp = path.string() + ".tmp";
   {
+    errno = 0;
     std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw FileError(fmt::format("{}: cannot write: {}", tmp.string(), SystemReason()));
     out << kMagic << settings << "\n";
     for (const CheckpointFrame& r : records) out << FormatRecord(r);
     out.flush();
-    if (!out) throw FileError(fmt::format("{}: cannot write", tmp.string()));
+    if (!out) throw FileError(fmt::format("{}: write failed: {}", tmp.string(), SystemReason()));
   }
-  std::filesystem::rename(tmp, path);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw FileError(fmt::format("{}: cannot rename into place: {}", path.string(), ec.message()));
+  errno = 0;
   out_.open(path, std::ios::app);
-  if (!out_) throw FileError(fmt::format("{}: cannot open for appending", path.string()));
+  if (!out_) throw FileError(fmt::format("{}: cannot open for appending: {}", path.string(), SystemReason()));
 }
 
 void DetectionCheckpointWriter::Append(const CheckpointFrame& record) { out_ << FormatRecord(record); }
 
 void DetectionCheckpointWriter::Flush() {
+  errno = 0;
   out_.flush();
-  if (!out_) throw FileError(fmt::format("{}: cannot write", path_.string()));
+  if (!out_) throw FileError(fmt::format("{}: write failed: {}", path_.string(), SystemReason()));
 }
 
 }  // namespace mvtrack

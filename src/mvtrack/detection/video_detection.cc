@@ -1,10 +1,14 @@
 #include "mvtrack/detection/video_detection.h"
 
+#include <cerrno>
 #include <condition_variable>
+#include <cstring>
 #include <deque>
 #include <mutex>
 #include <optional>
 #include <thread>
+
+#include <unistd.h>
 
 #include <opencv2/videoio.hpp>
 
@@ -140,6 +144,11 @@ VideoDetectionResult DetectVideo(const std::filesystem::path& video_path,
   MVTRACK_CHECK_OPTION(o.frame_stride >= 1, "--stride: expected >= 1, got {}", o.frame_stride);
   MVTRACK_CHECK_OPTION(o.first_frame >= 0 && (o.end_frame < 0 || o.end_frame > o.first_frame),
                        "--frames: expected A:B with 0 <= A < B, got {}:{}", o.first_frame, o.end_frame);
+  // Fail before the work, not after it: an output the user made read-only (the folder's
+  // writability shows when the checkpoint is created below).
+  errno = 0;
+  if (::access(output_path.c_str(), F_OK) == 0 && ::access(output_path.c_str(), W_OK) != 0)
+    throw FileError(fmt::format("{}: cannot replace: {}", output_path.string(), std::strerror(errno)));
   cv::VideoCapture capture(video_path.string(), cv::CAP_FFMPEG);
   if (!capture.isOpened()) throw FileError(fmt::format("{}: cannot open the video", video_path.string()));
   const int expected = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT));
@@ -200,7 +209,10 @@ VideoDetectionResult DetectVideo(const std::filesystem::path& video_path,
       o.output_class_names.empty() ? detector.class_names() : o.output_class_names;
   result.detections = BuildDetections(records, outcome.frames_seen, names);
   WriteFileAtomically(output_path, [&](std::ostream& out) { WriteTsdDetections(out, result.detections); });
-  std::filesystem::remove(checkpoint);
+  std::error_code ec;
+  std::filesystem::remove(checkpoint, ec);
+  if (ec)  // the output is complete; the next run removes the stale checkpoint
+    MVTRACK_LOG_WARN("{}: cannot remove the checkpoint: {}", checkpoint.string(), ec.message());
   if (result.broken_at_frame >= 0)
     MVTRACK_LOG_WARN("{}: {}; the {} frames before it are kept in {}", video_path.string(),
                      result.broken_reason, result.broken_at_frame, output_path.string());

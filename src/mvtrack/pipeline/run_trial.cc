@@ -222,7 +222,14 @@ RunTrialReport RunTrial(const RigConfig& config, const fs::path& trial_dir, cons
     report.stages.push_back(outcome);
   }
   report.ok = !failed;
-  WriteRunSummary(report);
+  try {
+    WriteRunSummary(report);
+  } catch (const FileError& e) {
+    if (!failed) throw;
+    // The stage's error is the one to report (the CLI throws it); this one follows from it
+    // in a read-only folder.
+    MVTRACK_LOG_ERROR("{}: {}", report.prefix, e.what());
+  }
   return report;
 }
 

@@ -55,7 +55,9 @@ const std::vector<std::string>& PipelineStageNames();
 
 // Runs the stages; a failing stage stops the stages after it (they would read its missing
 // outputs) and is reported, not thrown, so the report is always written to
-// `.mvtrack/run_summary.yaml`. Throws only for an unusable folder or options.
+// `.mvtrack/run_summary.yaml`. Throws only for an unusable folder or options, or FileError
+// when the summary cannot be written after every stage succeeded (when a stage failed, the
+// summary's failure is logged and the stage's error stays the one reported).
 RunTrialReport RunTrial(const RigConfig& config, const std::filesystem::path& trial_dir,
                         const RunTrialOptions& options);
 

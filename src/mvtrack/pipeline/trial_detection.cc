@@ -51,7 +51,11 @@ DetectTrialReport DetectCameras(const RigConfig& config, const TrialFiles& trial
     outcome.camera = camera;
     outcome.output = trial.DetectionsPath(camera);
     if (fs::exists(outcome.output) && !o.force) {  // complete: files appear only when a camera is done
-      fs::remove(CheckpointPath(outcome.output));  // stale when a kill came right after the rename
+      // Stale when a kill came right after the rename; a read-only folder keeps it (harmless).
+      std::error_code ec;
+      if (fs::remove(CheckpointPath(outcome.output), ec); ec)
+        MVTRACK_LOG_WARN("{}: cannot remove the stale checkpoint: {}", CheckpointPath(outcome.output).string(),
+                         ec.message());
       outcome.skipped_existing = true;
     } else {
       Detector detector(CreateOpenCvDnnBackend(o.model_path), model, options);

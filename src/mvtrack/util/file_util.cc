@@ -55,8 +55,17 @@ StagedFile::~StagedFile() {
 }
 
 void StagedFile::Write(const std::function<void(std::ostream&)>& write) {
+  // The rename would replace a file the user made read-only (chmod a-w) whatever its mode:
+  // refuse it as `cp` would. Root may write any file, so only a read-only mount stops root.
+  errno = 0;
+  if (::access(path_.c_str(), F_OK) == 0 && ::access(path_.c_str(), W_OK) != 0)
+    throw FileError(fmt::format("{}: cannot replace: {}", path_.string(), std::strerror(errno)));
   std::ofstream out(tmp_, std::ios::binary | std::ios::trunc);
-  if (!out) throw FileError(fmt::format("{}: cannot open for writing: {}", tmp_.string(), std::strerror(errno)));
+  if (!out) {
+    const int err = errno;
+    throw FileError(fmt::format("{}: cannot write: {} (creating the temporary file {} in {})", path_.string(),
+                                std::strerror(err), tmp_.filename().string(), tmp_.parent_path().string()));
+  }
   errno = 0;
   write(out);
   out.flush();

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "mvtrack/util/error.h"
 
@@ -95,6 +96,21 @@ TEST(WriteFileAtomically, RemovesTheTemporaryOfAKilledWriter) {
   EXPECT_FALSE(fs::exists(dead));
   EXPECT_TRUE(fs::exists(other)) << "only the temporaries of the file being written are touched";
   EXPECT_EQ(ReadFileToString(dir / "out.txt"), "whole");
+}
+
+TEST(StagedFile, ReadOnlyTargetIsNotReplaced) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root writes any file; reliability.faults checks this as user nobody";
+  const fs::path dir = TempDir();
+  const fs::path file = dir / "out.txt";
+  WriteFileAtomically(file, [](std::ostream& out) { out << "kept"; });
+  fs::permissions(file, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  try {
+    WriteFileAtomically(file, [](std::ostream& out) { out << "new"; });
+    ADD_FAILURE() << "replaced a read-only file";
+  } catch (const FileError& e) {
+    EXPECT_EQ(std::string(e.what()), file.string() + ": cannot replace: Permission denied");
+  }
+  EXPECT_EQ(ReadFileToString(file), "kept");
 }
 
 TEST(OpenForReading, MissingFileNamesThePath) {
