@@ -41,7 +41,8 @@ class Viewer {
     document.getElementById('trial-name').textContent = summary.name;
     document.getElementById('sources').textContent =
       `${summary.num_frames} frames · poses: ${summary.poses_source} · tracks: ` +
-      `${summary.trajectories_source || 'none yet'} · ellipses ${summary.ellipse_sigma}σ`;
+      `${summary.trajectories_source || 'none yet'} · ellipses ${summary.ellipse_sigma}σ` +
+      (summary.warnings?.length ? ` · ⚠ ${summary.warnings.join('; ')}` : '');
     this.drawn = { frame: -1, cameras: {} };
     window.mvtrackViewer = this;
     const hash = new URLSearchParams(location.hash.slice(1));

@@ -64,6 +64,7 @@ void PrintCamera(const CameraDetectionOutcome& c) {
   std::cout << c.camera << ": " << r.frames_in_video << " frames (" << r.frames_detected << " detected now, "
             << r.frames_resumed << " resumed), " << r.detections.NumDetections() << " detections -> "
             << c.output.string() << "\n";
+  if (!r.unreadable_frames.empty()) std::cout << c.camera << ": " << r.SkippedSummary() << "\n";
   if (!c.mot_path.empty()) std::cout << c.camera << ": MOTChallenge -> " << c.mot_path.string() << "\n";
 }
 

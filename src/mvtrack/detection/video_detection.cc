@@ -1,9 +1,12 @@
 #include "mvtrack/detection/video_detection.h"
 
 #include <cerrno>
+#include <algorithm>
+#include <cmath>
 #include <condition_variable>
 #include <cstring>
 #include <deque>
+#include <exception>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -71,35 +74,102 @@ class FrameQueue {
 };
 
 struct DecodeOutcome {
-  int frames_seen = 0;
-  int broken_at_frame = -1;
-  std::string broken_reason;
+  int frames_seen = 0;  // one past the last frame decoded
+  std::vector<int> unreadable;  // frames before frames_seen that could not be decoded
+  std::exception_ptr error;     // thrown in the decode thread
 };
 
-// The decode thread: reads every frame up to the end, letterboxes those to detect (from
-// `resume_from` on, on the stride), grabs the rest without conversion.
+// The frame index of the picture just grabbed, from its timestamp (the container's, as OpenCV
+// seeks by it); -1 when the stream has none.
+int TimestampFrame(cv::VideoCapture& capture, double fps) {
+  const double ms = capture.get(cv::CAP_PROP_POS_MSEC);
+  if (!(fps > 0.0) || !(ms >= 0.0) || ms > 1e12) return -1;
+  return static_cast<int>(std::llround(ms * fps / 1000.0));
+}
+
+// The decode thread: grabs every frame up to the end, letterboxes those to detect (from
+// `resume_from` on, on the stride). A frame that fails to decode is skipped and counted:
+// FFmpeg's decoders drop one corrupt packet per failed grab, and the next good picture's
+// timestamp confirms (or widens) the gap. Failures go on to the container's frame count;
+// past it, or without one, a failure is the end of the video.
 void DecodeLoop(cv::VideoCapture& capture, const Detector& detector, const VideoDetectionOptions& o,
                 int resume_from, int expected_frames, FrameQueue& queue, DecodeOutcome& outcome) {
-  cv::Mat frame;
-  for (int f = 0; o.end_frame < 0 || f < o.end_frame; ++f) {
-    const bool wanted = f >= resume_from && f >= o.first_frame && (f - o.first_frame) % o.frame_stride == 0;
-    const bool ok = wanted ? capture.read(frame) : capture.grab();
-    if (!ok || (wanted && frame.empty())) {
-      if (expected_frames > 0 && f < expected_frames) {
-        outcome.broken_at_frame = f;
-        outcome.broken_reason = fmt::format("decoding failed at frame {} of {}", f, expected_frames);
+  try {
+    const double fps = capture.get(cv::CAP_PROP_FPS);
+    cv::Mat frame;
+    int next = 0;      // the frame a grab returns when nothing fails
+    int failures = 0;  // failed grabs since the last good one
+    int last_good = -1, last_stamp = -1;
+    while (o.end_frame < 0 || next + failures < o.end_frame) {
+      if (!capture.grab()) {
+        if (next + ++failures >= expected_frames) break;  // the end, or the cut end of a short video
+        continue;
       }
-      break;
+      int f = next + failures;
+      const int stamp = TimestampFrame(capture, fps);
+      if (failures > 0 && last_good >= 0 && last_stamp >= 0 && stamp > last_stamp &&
+          (expected_frames <= 0 || last_good + (stamp - last_stamp) < expected_frames))
+        f = std::max(f, last_good + (stamp - last_stamp));
+      if (o.end_frame >= 0 && f >= o.end_frame) break;
+      for (int g = next; g < f; ++g) outcome.unreadable.push_back(g);
+      failures = 0;
+      last_good = f;
+      last_stamp = stamp;
+      next = f + 1;
+      outcome.frames_seen = next;
+      const bool wanted = f >= resume_from && f >= o.first_frame && (f - o.first_frame) % o.frame_stride == 0;
+      if (!wanted) continue;
+      if (!capture.retrieve(frame) || frame.empty()) {
+        outcome.unreadable.push_back(f);
+        continue;
+      }
+      DecodedFrame d;
+      d.frame = f;
+      d.transform = detector.LetterboxFor(frame.size());
+      d.letterboxed = ApplyLetterbox(frame, d.transform);
+      if (!queue.Push(std::move(d))) break;
     }
-    outcome.frames_seen = f + 1;
-    if (!wanted) continue;
-    DecodedFrame d;
-    d.frame = f;
-    d.transform = detector.LetterboxFor(frame.size());
-    d.letterboxed = ApplyLetterbox(frame, d.transform);
-    if (!queue.Push(std::move(d))) break;
+  } catch (...) {
+    outcome.error = std::current_exception();
   }
   queue.Close();
+}
+
+// Whether each packet (frame, in decode order) is a key frame: a demux-only pass (OpenCV's
+// raw mode), empty when the video cannot be read that way.
+std::vector<bool> KeyFrameFlags(const std::filesystem::path& video) {
+  cv::VideoCapture raw;
+  std::vector<bool> flags;
+  if (!raw.open(video.string(), cv::CAP_FFMPEG, {cv::CAP_PROP_FORMAT, -1})) return flags;
+  cv::Mat packet;
+  while (raw.read(packet)) flags.push_back(raw.get(cv::CAP_PROP_LRF_HAS_KEY_FRAME) != 0.0);
+  return flags;
+}
+
+// The decoded frames after an unreadable one and before the next key frame.
+std::vector<int> PredictedFromLostFrames(const std::filesystem::path& video, const std::vector<int>& unreadable,
+                                         int frames_seen) {
+  const std::vector<bool> key = KeyFrameFlags(video);
+  if (key.empty()) {
+    MVTRACK_LOG_WARN("{}: cannot read its key frames; the frames decoded after an unreadable one are kept",
+                     video.string());
+    return {};
+  }
+  std::vector<int> damaged;
+  bool lost_reference = false;
+  size_t u = 0;
+  for (int f = 0; f < frames_seen; ++f) {
+    const bool lost = u < unreadable.size() && unreadable[u] == f;
+    if (lost) {
+      ++u;
+      lost_reference = true;
+    } else if (static_cast<size_t>(f) < key.size() && key[f]) {
+      lost_reference = false;
+    } else if (lost_reference) {
+      damaged.push_back(f);
+    }
+  }
+  return damaged;
 }
 
 std::string SettingsKey(const VideoDetectionOptions& o, const std::filesystem::path& video) {
@@ -134,6 +204,39 @@ std::vector<std::string> MergedClassNames(const std::vector<std::string>& model_
   return out;
 }
 
+std::string FormatFrameRanges(const std::vector<int>& frames, size_t max_ranges) {
+  std::string out;
+  size_t ranges = 0;
+  for (size_t i = 0; i < frames.size();) {
+    size_t j = i;
+    while (j + 1 < frames.size() && frames[j + 1] == frames[j] + 1) ++j;
+    if (ranges == max_ranges) return out + fmt::format(", … ({} more frames)", frames.size() - i);
+    out += fmt::format("{}{}", ranges ? ", " : "", frames[i]);
+    if (j > i) out += fmt::format("-{}", frames[j]);
+    ++ranges;
+    i = j + 1;
+  }
+  return out;
+}
+
+std::vector<int> VideoDetectionResult::SkippedFrames() const {
+  std::vector<int> out = unreadable_frames;
+  out.insert(out.end(), damaged_frames.begin(), damaged_frames.end());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string VideoDetectionResult::SkippedSummary() const {
+  if (unreadable_frames.empty() && damaged_frames.empty()) return "";
+  std::string s = fmt::format("{} of {} frames skipped: {} could not be decoded ({})",
+                              unreadable_frames.size() + damaged_frames.size(), frames_in_video,
+                              unreadable_frames.size(), FormatFrameRanges(unreadable_frames));
+  if (!damaged_frames.empty())
+    s += fmt::format(", {} decoded from damaged data ({})", damaged_frames.size(), FormatFrameRanges(damaged_frames));
+  if (ends_early_at_frame >= 0) s += fmt::format("; the video ends at frame {}", ends_early_at_frame);
+  return s;
+}
+
 std::filesystem::path CheckpointPath(const std::filesystem::path& output_path) {
   return output_path.string() + ".partial";
 }
@@ -150,7 +253,9 @@ VideoDetectionResult DetectVideo(const std::filesystem::path& video_path,
   if (::access(output_path.c_str(), F_OK) == 0 && ::access(output_path.c_str(), W_OK) != 0)
     throw FileError(fmt::format("{}: cannot replace: {}", output_path.string(), std::strerror(errno)));
   cv::VideoCapture capture(video_path.string(), cv::CAP_FFMPEG);
-  if (!capture.isOpened()) throw FileError(fmt::format("{}: cannot open the video", video_path.string()));
+  if (!capture.isOpened())
+    throw UnreadableVideoError(fmt::format("{}: cannot open the video (missing, cut before its index, or not a "
+                                           "video FFmpeg reads)", video_path.string()));
   const int expected = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT));
 
   const std::filesystem::path checkpoint = CheckpointPath(output_path);
@@ -202,20 +307,45 @@ VideoDetectionResult DetectVideo(const std::filesystem::path& video_path,
   if (result.interrupted) return result;
   progress.Finish();
 
-  result.frames_in_video = outcome.frames_seen;
-  result.broken_at_frame = outcome.broken_at_frame;
-  result.broken_reason = outcome.broken_reason;
+  if (outcome.error) std::rethrow_exception(outcome.error);
+  if (outcome.frames_seen == 0)
+    throw UnreadableVideoError(fmt::format("{}: no frame could be decoded{}", video_path.string(),
+                                           expected > 0 ? fmt::format(" (the file says {})", expected) : ""));
+  // The output covers the video's stated length: frames it lacks at the end are unreadable too,
+  // so that every camera of the trial keeps the same frame count.
+  const int stated_end = expected > 0 ? (o.end_frame > 0 ? std::min(o.end_frame, expected) : expected) : 0;
+  result.frames_in_video = std::max(outcome.frames_seen, stated_end);
+  result.unreadable_frames = std::move(outcome.unreadable);
+  if (outcome.frames_seen < stated_end) {
+    result.ends_early_at_frame = outcome.frames_seen;
+    for (int f = outcome.frames_seen; f < stated_end; ++f) result.unreadable_frames.push_back(f);
+  }
+  if (!result.unreadable_frames.empty())
+    result.damaged_frames = PredictedFromLostFrames(video_path, result.unreadable_frames, outcome.frames_seen);
+  // A file cut through its last picture still decodes it, partly: the frame at the cut goes too.
+  if (result.ends_early_at_frame > 0 && (result.damaged_frames.empty() || result.damaged_frames.back() !=
+                                                                              result.ends_early_at_frame - 1) &&
+      std::find(result.unreadable_frames.begin(), result.unreadable_frames.end(), result.ends_early_at_frame - 1) ==
+          result.unreadable_frames.end())
+    result.damaged_frames.push_back(result.ends_early_at_frame - 1);
   const std::vector<std::string>& names =
       o.output_class_names.empty() ? detector.class_names() : o.output_class_names;
-  result.detections = BuildDetections(records, outcome.frames_seen, names);
-  WriteFileAtomically(output_path, [&](std::ostream& out) { WriteTsdDetections(out, result.detections); });
+  result.detections = BuildDetections(records, result.frames_in_video, names);
+  for (const int f : result.damaged_frames) result.detections.frames[f].clear();
+  WriteFileAtomically(output_path, [&](std::ostream& out) {
+    // A YAML comment: readers skip it, a person opening the file sees why frames are empty.
+    if (!result.unreadable_frames.empty())
+      out << "# mvtrack detect: " << result.SkippedSummary() << " in " << video_path.filename().string()
+          << "; written as []\n";
+    WriteTsdDetections(out, result.detections);
+  });
   std::error_code ec;
   std::filesystem::remove(checkpoint, ec);
   if (ec)  // the output is complete; the next run removes the stale checkpoint
     MVTRACK_LOG_WARN("{}: cannot remove the checkpoint: {}", checkpoint.string(), ec.message());
-  if (result.broken_at_frame >= 0)
-    MVTRACK_LOG_WARN("{}: {}; the {} frames before it are kept in {}", video_path.string(),
-                     result.broken_reason, result.broken_at_frame, output_path.string());
+  if (!result.unreadable_frames.empty())
+    MVTRACK_LOG_WARN("{}: {}; they are written without detections ([]) in {}", video_path.string(),
+                     result.SkippedSummary(), output_path.string());
   return result;
 }
 

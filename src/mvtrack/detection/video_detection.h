@@ -2,7 +2,8 @@
 // Detection over one camera's video: a decode thread letterboxes frames ahead while the
 // calling thread runs inference; progress is logged (frames/s, ETA); results are
 // checkpointed to `<output>.partial` so an interrupted run resumes; the output file
-// appears (atomically) only when the video is done.
+// appears (atomically) only when the video is done. Corrupt frames and a video that ends
+// before its stated length are skipped over and reported, not fatal.
 
 #include <filesystem>
 #include <functional>
@@ -12,6 +13,7 @@
 #include "mvtrack/detection/detector.h"
 #include "mvtrack/io/detections.h"
 #include "mvtrack/io/scene_config.h"
+#include "mvtrack/util/error.h"
 
 namespace mvtrack {
 
@@ -33,14 +35,38 @@ struct VideoDetectionOptions {
 };
 
 struct VideoDetectionResult {
-  CameraDetections detections;  // frames[f] for every frame f the run went through
-  int frames_in_video = 0;      // frames decoded (the video's length when complete)
+  CameraDetections detections;  // frames[f] for every frame f of frames_in_video
+  // Frames the output covers: the video's stated length (container frame count, or the
+  // --frames end) even when it ends early, else the frames decoded.
+  int frames_in_video = 0;
   int frames_detected = 0;      // in this call
   int frames_resumed = 0;       // taken from the checkpoint
   bool interrupted = false;     // should_stop asked to stop; no output written
-  int broken_at_frame = -1;     // first frame that failed to decode before the expected end
-  std::string broken_reason;
+  // Frames that could not be decoded (corrupt, or missing at the end), sorted.
+  std::vector<int> unreadable_frames;
+  // Frames that decoded but are predicted from an unreadable one (after it, before the next
+  // key frame): the decoder fills the lost picture in from an older one, so objects show
+  // where they were; and the last frame of a video that ends early (cut through). Their
+  // detections are dropped.
+  std::vector<int> damaged_frames;
+  int ends_early_at_frame = -1;  // the video's pictures end here, before its stated length
+
+  // Both kinds, sorted: written as frames without detections ([]) and named in a comment at
+  // the top of the output.
+  std::vector<int> SkippedFrames() const;
+  // "5 of 60 frames skipped: 3 could not be decoded (30-32), 2 decoded from damaged data
+  // (33-34)[; the video ends at frame N]", or "" when none was skipped.
+  std::string SkippedSummary() const;
 };
+
+// A video that cannot be opened or holds no decodable frame (a FileError naming it).
+class UnreadableVideoError : public FileError {
+ public:
+  using FileError::FileError;
+};
+
+// Sorted frame numbers as ranges: "3, 30-32, 59"; after `max_ranges`, ", … (N more frames)".
+std::string FormatFrameRanges(const std::vector<int>& frames, size_t max_ranges = 20);
 
 // The output name of each model class: SceneConfig::MergedClassName of its name.
 std::vector<std::string> MergedClassNames(const std::vector<std::string>& model_names,
@@ -50,8 +76,10 @@ std::vector<std::string> MergedClassNames(const std::vector<std::string>& model_
 std::filesystem::path CheckpointPath(const std::filesystem::path& output_path);
 
 // Runs `detector` over `video_path` and writes `output_path` (TSD detections) when the
-// video is done or broke (frames before the break kept, the break reported). Throws
-// FileError when the video cannot be opened.
+// video is done. Frames that cannot be decoded, and those decoded from damaged data, are skipped,
+// logged and reported; the frames after them are detected as usual. Throws
+// UnreadableVideoError when the video cannot be opened or no frame decodes (nothing written),
+// FileError when the output or its checkpoint cannot be written.
 VideoDetectionResult DetectVideo(const std::filesystem::path& video_path,
                                  const std::filesystem::path& output_path, Detector& detector,
                                  const VideoDetectionOptions& options);

@@ -1,7 +1,8 @@
 // DetectVideo on videos written here with OpenCV: known boxes through a real codec,
 // stride and frame ranges, resumption after an interruption (output equal to an
-// uninterrupted run), a cut checkpoint line, and a truncated video.
+// uninterrupted run), a cut checkpoint line, a truncated video and corrupt frames.
 
+#include <algorithm>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 
 #include "mvtrack/detection/detection_checkpoint.h"
 #include "mvtrack/detection/video_detection.h"
+#include "mvtrack/image/corrupt_video_test.h"
 #include "mvtrack/io/scene_config.h"
 #include "mvtrack/util/error.h"
 #include "mvtrack/util/file_util.h"
@@ -78,7 +80,8 @@ TEST_F(VideoDetectionTest, FindsTheKnownBoxesInEveryFrame) {
   EXPECT_FALSE(std::filesystem::exists(CheckpointPath(out)));
   EXPECT_EQ(r.frames_in_video, kFrames);
   EXPECT_EQ(r.frames_detected, kFrames);
-  EXPECT_EQ(r.broken_at_frame, -1);
+  EXPECT_TRUE(r.unreadable_frames.empty());
+  EXPECT_EQ(r.ends_early_at_frame, -1);
   ASSERT_EQ(r.detections.frames.size(), static_cast<size_t>(kFrames));
   // The rig config merges sugar into salt/sugar.
   const int red = r.detections.FindClass("salt/sugar");
@@ -154,7 +157,7 @@ TEST_F(VideoDetectionTest, CheckpointOfOtherSettingsIsNotReused) {
   EXPECT_EQ(r.frames_detected, kFrames / 2);
 }
 
-TEST_F(VideoDetectionTest, TruncatedVideoReportsTheFrameAndKeepsTheOnesBefore) {
+TEST_F(VideoDetectionTest, TruncatedVideoKeepsTheFramesBeforeAndReportsTheRest) {
   const auto avi = dir_ / "video.cam2.data.avi";
   WriteVideo(avi, "MJPG");
   const std::string bytes = ReadFileToString(avi);
@@ -162,11 +165,102 @@ TEST_F(VideoDetectionTest, TruncatedVideoReportsTheFrameAndKeepsTheOnesBefore) {
   Detector detector = MakeDetector();
   const auto out = dir_ / "cam2.yaml";
   const VideoDetectionResult r = DetectVideo(avi, out, detector, Options());
-  ASSERT_GT(r.broken_at_frame, 5);
-  ASSERT_LT(r.broken_at_frame, kFrames);
-  EXPECT_NE(r.broken_reason.find(std::to_string(r.broken_at_frame)), std::string::npos);
-  EXPECT_EQ(r.detections.frames.size(), static_cast<size_t>(r.broken_at_frame));
-  EXPECT_TRUE(std::filesystem::exists(out));
+  // The cut falls at 60 % of the bytes (18 of 30 equal-sized frames, give or take the header).
+  ASSERT_GE(r.ends_early_at_frame, 15);
+  ASSERT_LE(r.ends_early_at_frame, 18);
+  const int cut = r.ends_early_at_frame;
+  EXPECT_EQ(r.frames_in_video, kFrames);  // the stated length: every camera keeps the same count
+  EXPECT_EQ(r.frames_detected, cut);
+  ASSERT_EQ(r.unreadable_frames.size(), static_cast<size_t>(kFrames - cut));
+  EXPECT_EQ(r.unreadable_frames.front(), cut);
+  EXPECT_EQ(r.unreadable_frames.back(), kFrames - 1);
+  // MJPG: every frame is a key frame; only the one the cut went through is damaged.
+  EXPECT_EQ(r.damaged_frames, std::vector<int>{cut - 1});
+  EXPECT_EQ(r.SkippedSummary(), fmt::format("{0} of 30 frames skipped: {1} could not be decoded ({2}-29), 1 "
+                                            "decoded from damaged data ({3}); the video ends at frame {2}",
+                                            kFrames - cut + 1, kFrames - cut, cut, cut - 1));
+  ASSERT_EQ(r.detections.frames.size(), static_cast<size_t>(kFrames));
+  for (int f = 0; f < kFrames; ++f)
+    EXPECT_EQ(r.detections.frames[f].size(), f < cut - 1 ? (HasBlue(f) ? 2u : 1u) : 0u) << f;
+  // The file says why its last frames are empty, and reads back the same.
+  const std::string text = ReadFileToString(out);
+  EXPECT_EQ(text.rfind("# mvtrack detect: " + r.SkippedSummary() + " in video.cam2.data.avi; written as []\n", 0), 0u)
+      << text.substr(0, 200);
+  EXPECT_EQ(ReadTsdDetections(out).frames.size(), static_cast<size_t>(kFrames));
+}
+
+// Whole MPEG-4 samples overwritten with zeros (the mp4 sample table read here): FFmpeg fails
+// those frames and decodes the rest. OpenCV's writer puts a key frame every 12 frames (0, 12,
+// 24): 10-11 and 22-23 decode from the lost pictures' predecessors (objects where they were
+// frames ago) and are dropped as well.
+TEST_F(VideoDetectionTest, CorruptFramesInTheMiddleAreSkippedAndTheRestDetected) {
+  const std::vector<int> corrupt = {7, 8, 9, 21};
+  test::CorruptMp4Samples(video_, corrupt);
+  Detector detector = MakeDetector();
+  const auto out = dir_ / "corrupt.yaml";
+  const VideoDetectionResult r = DetectVideo(video_, out, detector, Options());
+  EXPECT_EQ(r.unreadable_frames, corrupt);
+  EXPECT_EQ(r.damaged_frames, (std::vector<int>{10, 11, 22, 23}));
+  EXPECT_EQ(r.ends_early_at_frame, -1);
+  EXPECT_EQ(r.frames_in_video, kFrames);
+  EXPECT_EQ(r.frames_detected, kFrames - 4);
+  EXPECT_EQ(r.SkippedSummary(), "8 of 30 frames skipped: 4 could not be decoded (7-9, 21), 4 decoded from damaged "
+                                "data (10-11, 22-23)");
+  ASSERT_EQ(r.detections.frames.size(), static_cast<size_t>(kFrames));
+  const std::vector<int> skipped = r.SkippedFrames();
+  for (int f = 0; f < kFrames; ++f) {
+    const auto& dets = r.detections.frames[f];
+    if (std::find(skipped.begin(), skipped.end(), f) != skipped.end()) {
+      EXPECT_TRUE(dets.empty()) << f;
+      continue;
+    }
+    // Every other frame keeps its number and its exact boxes.
+    ASSERT_EQ(dets.size(), HasBlue(f) ? 2u : 1u) << "frame " << f;
+    for (const Detection& d : dets) {
+      const cv::Point cell = d.class_id == r.detections.FindClass("salt/sugar") ? RedCell(f) : cv::Point(0, 2);
+      EXPECT_NEAR(d.x_centre_px, (cell.x + 0.5) * kCellPx, 1.0) << "frame " << f;
+      EXPECT_NEAR(d.y_centre_px, (cell.y + 0.5) * kCellPx, 1.0) << "frame " << f;
+    }
+  }
+  EXPECT_EQ(ReadFileToString(out).rfind("# mvtrack detect: 8 of 30 frames skipped:", 0), 0u);
+}
+
+TEST_F(VideoDetectionTest, CorruptFramesResumeToTheSameOutput) {
+  test::CorruptMp4Samples(video_, {12, 13});
+  Detector detector = MakeDetector();
+  const auto full = dir_ / "full.yaml";
+  const VideoDetectionResult whole = DetectVideo(video_, full, detector, Options());
+  const auto resumed = dir_ / "resumed.yaml";
+  VideoDetectionOptions stop = Options();
+  stop.should_stop = [](int done) { return done == 15; };  // past the corrupt frames
+  EXPECT_TRUE(DetectVideo(video_, resumed, detector, stop).interrupted);
+  const VideoDetectionResult second = DetectVideo(video_, resumed, detector, Options());
+  EXPECT_EQ(second.frames_resumed, 15);
+  EXPECT_EQ(second.unreadable_frames, (std::vector<int>{12, 13}));
+  EXPECT_EQ(second.unreadable_frames, whole.unreadable_frames);
+  EXPECT_EQ(ReadFileToString(resumed), ReadFileToString(full));
+}
+
+TEST_F(VideoDetectionTest, VideoWithoutAnyDecodableFrameIsRefused) {
+  std::vector<int> all(kFrames);
+  for (int f = 0; f < kFrames; ++f) all[f] = f;
+  test::CorruptMp4Samples(video_, all);
+  Detector detector = MakeDetector();
+  const auto out = dir_ / "none.yaml";
+  try {
+    DetectVideo(video_, out, detector, Options());
+    ADD_FAILURE() << "no error";
+  } catch (const UnreadableVideoError& e) {
+    EXPECT_EQ(std::string(e.what()), video_.string() + ": no frame could be decoded (the file says 30)");
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(FormatFrameRanges, RangesAndALimit) {
+  EXPECT_EQ(FormatFrameRanges({}), "");
+  EXPECT_EQ(FormatFrameRanges({3}), "3");
+  EXPECT_EQ(FormatFrameRanges({3, 30, 31, 32, 59}), "3, 30-32, 59");
+  EXPECT_EQ(FormatFrameRanges({1, 3, 5, 6, 7, 9}, 2), "1, 3, … (4 more frames)");
 }
 
 TEST_F(VideoDetectionTest, MissingVideoIsAFileError) {

@@ -160,8 +160,10 @@ std::vector<StageSpec> BuildStages(const RigConfig& config, const RunTrialOption
 
 std::string SummaryNote(const std::map<std::string, std::string>& s) {
   std::string note;
-  for (const char* key : {"detections", "cameras", "rms_px", "frames", "tracklets", "mota", "idf1", "hota"}) {
+  for (const char* key : {"detections", "skipped_frames", "cameras", "rms_px", "frames", "tracklets", "mota",
+                          "idf1", "hota"}) {
     const auto it = s.find(key);
+    if (it != s.end() && std::string(key) == "skipped_frames" && it->second == "0") continue;
     if (it != s.end()) note += fmt::format("{}{}={}", note.empty() ? "" : ", ", key, it->second);
   }
   return note;

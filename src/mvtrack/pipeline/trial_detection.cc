@@ -44,7 +44,7 @@ DetectTrialReport DetectCameras(const RigConfig& config, const TrialFiles& trial
   if (o.should_stop) video_options.should_stop = [&o](int) { return o.should_stop(); };
 
   DetectTrialReport report;
-  std::string broken;
+  std::string unreadable_videos;
   for (const auto& [camera, video] : trial.videos) {
     if (!o.cameras.empty() && std::find(o.cameras.begin(), o.cameras.end(), camera) == o.cameras.end()) continue;
     CameraDetectionOutcome outcome;
@@ -60,7 +60,13 @@ DetectTrialReport DetectCameras(const RigConfig& config, const TrialFiles& trial
     } else {
       Detector detector(CreateOpenCvDnnBackend(o.model_path), model, options);
       video_options.progress_label = "detect " + camera;
-      outcome.result = DetectVideo(video, outcome.output, detector, video_options);
+      try {
+        outcome.result = DetectVideo(video, outcome.output, detector, video_options);
+      } catch (const UnreadableVideoError& e) {  // the other cameras go on
+        MVTRACK_LOG_ERROR("{}", e.what());
+        unreadable_videos += fmt::format("\n  {}: {}", camera, e.what());
+        continue;
+      }
       if (outcome.result.interrupted)
         throw InputError(fmt::format("interrupted during camera {}: progress is kept in {}; run the same command "
                                      "again to continue", camera, CheckpointPath(outcome.output).string()));
@@ -70,12 +76,13 @@ DetectTrialReport DetectCameras(const RigConfig& config, const TrialFiles& trial
         outcome.mot_path = out.substr(0, out.size() - 5) + ".mot.txt";
         WriteFileAtomically(outcome.mot_path, [&](std::ostream& s) { WriteMotDetections(s, outcome.result.detections); });
       }
-      if (outcome.result.broken_at_frame >= 0) broken += fmt::format("\n  {}: {}", camera, outcome.result.broken_reason);
+      report.skipped_frames += static_cast<int>(outcome.result.SkippedFrames().size());
     }
     if (o.on_camera) o.on_camera(outcome);
     report.cameras.push_back(std::move(outcome));
   }
-  if (!broken.empty()) throw DataError("broken videos (the frames before each break are written):" + broken);
+  if (!unreadable_videos.empty())
+    throw DataError("unreadable videos (the other cameras' detections are written):" + unreadable_videos);
   return report;
 }
 
@@ -94,10 +101,14 @@ int DetectTrialFolder(const RigConfig& config, const TrialFiles& trial, const fs
   DetectTrialOptions options;
   options.model_path = model_path;
   options.names_path = names_path;
-  const int total = DetectCameras(config, trial, options).total_detections;
-  WriteStageSummary(trial.dir, "detect",
-                    {{"detections", std::to_string(total)}, {"seconds", fmt::format("{:.3f}", timer.ElapsedSeconds())}});
-  return total;
+  const DetectTrialReport report = DetectCameras(config, trial, options);
+  StageSummary summary = {{"detections", std::to_string(report.total_detections)},
+                          {"skipped_frames", std::to_string(report.skipped_frames)},
+                          {"seconds", fmt::format("{:.3f}", timer.ElapsedSeconds())}};
+  for (const CameraDetectionOutcome& c : report.cameras)
+    if (!c.result.SkippedFrames().empty()) summary["skipped_frames." + c.camera] = c.result.SkippedSummary();
+  WriteStageSummary(trial.dir, "detect", summary);
+  return report.total_detections;
 }
 
 }  // namespace mvtrack

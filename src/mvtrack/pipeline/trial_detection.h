@@ -46,15 +46,20 @@ struct DetectTrialOptions {
 
 struct DetectTrialReport {
   std::vector<CameraDetectionOutcome> cameras;
-  int total_detections = 0;  // over the cameras detected in this run
+  int total_detections = 0;   // over the cameras detected in this run
+  int skipped_frames = 0;     // unreadable or predicted from an unreadable one, all cameras
 };
 
-// Throws DataError for a folder without videos or naming the cameras whose video broke (the
-// frames before each break are written), InputError when should_stop interrupted a camera.
+// Frames that cannot be decoded (and those predicted from them) are skipped and reported
+// per camera (the run succeeds).
+// Throws DataError for a folder without videos or, after the other cameras, naming the
+// cameras whose video cannot be read at all (nothing written for them); InputError when
+// should_stop interrupted a camera.
 DetectTrialReport DetectTrial(const RigConfig& config, const std::filesystem::path& trial_dir,
                               const DetectTrialOptions& options);
 
-// The detect stage: every camera without a complete detections file, and the stage summary.
+// The detect stage: every camera without a complete detections file, and the stage summary
+// (`detections`, `skipped_frames`, and `skipped_frames.<camera>`: which and why).
 // Returns the number of detections written.
 int DetectTrialFolder(const RigConfig& config, const TrialFiles& trial, const std::filesystem::path& model_path,
                       const std::filesystem::path& names_path);

@@ -1,16 +1,27 @@
 #include "mvtrack/ui/frame_source.h"
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "mvtrack/ui/web_server.h"
 #include "mvtrack/util/error.h"
+#include "mvtrack/util/logging.h"
 
 namespace mvtrack {
 namespace {
+
+// The frame index of the picture just grabbed, from its timestamp; -1 without one.
+int TimestampFrame(cv::VideoCapture& capture, double fps) {
+  const double ms = capture.get(cv::CAP_PROP_POS_MSEC);
+  if (!(fps > 0.0) || !(ms >= 0.0) || ms > 1e12) return -1;
+  return static_cast<int>(std::llround(ms * fps / 1000.0));
+}
 
 std::string EncodeJpeg(const cv::Mat& image, int quality) {
   std::vector<unsigned char> bytes;
@@ -27,7 +38,9 @@ cv::Mat AsMat(const ImageBgr8& image) {
 
 struct FrameSource::Capture {
   cv::VideoCapture capture;
-  int next_frame = 0;  // the frame the next read() returns
+  double fps = 0.0;
+  int next_frame = 0;          // the frame the next grab() returns
+  bool position_known = true;  // false after a seek, until a picture's timestamp tells
 };
 
 void FrameSourceOptions::Check() const {
@@ -43,6 +56,7 @@ FrameSource::FrameSource(const std::filesystem::path& video, const FrameSourceOp
   if (!capture_->capture.open(video.string(), cv::CAP_FFMPEG))
     throw FileError(fmt::format("{}: cannot open the video", video.string()));
   num_frames_ = static_cast<int>(capture_->capture.get(cv::CAP_PROP_FRAME_COUNT));
+  capture_->fps = capture_->capture.get(cv::CAP_PROP_FPS);
   width_ = static_cast<int>(capture_->capture.get(cv::CAP_PROP_FRAME_WIDTH));
   height_ = static_cast<int>(capture_->capture.get(cv::CAP_PROP_FRAME_HEIGHT));
   if (num_frames_ <= 0 || width_ <= 0 || height_ <= 0)
@@ -63,27 +77,42 @@ ImageBgr8 FrameSource::DecodeLocked(int frame) {
     throw NotFoundError(fmt::format("{}: no frame {} (the video has {})", video_.filename().string(), frame,
                                     num_frames_));
   Capture& c = *capture_;
-  if (frame < c.next_frame || frame - c.next_frame > options_.max_forward_skip) {
+  const auto unreadable = [&] {
+    return FileError(fmt::format("{}: frame {} cannot be decoded (corrupt or missing in the file)", video_.string(),
+                                 frame));
+  };
+  if (!c.position_known || frame < c.next_frame || frame - c.next_frame > options_.max_forward_skip) {
     c.capture.set(cv::CAP_PROP_POS_FRAMES, frame);
-    c.next_frame = frame;
+    c.position_known = false;
     ++stats_.seeks;
   }
-  while (c.next_frame < frame) {  // playback and short jumps: read on
-    if (!c.capture.grab()) break;
-    ++c.next_frame;
+  // Playback and short jumps read on; a seek lands at or before `frame`. Bounded: a seek
+  // lands within OpenCV's own look-back, reading on within max_forward_skip.
+  for (int step = 0; step <= options_.max_forward_skip + 64; ++step) {
+    if (!c.capture.grab()) {
+      // After a seek the failed frame may lie before `frame` (OpenCV's seek stops at a corrupt
+      // one): read on until a picture's timestamp tells. Reading on, this frame failed or an
+      // earlier one did, and the count stays exact.
+      if (c.position_known && ++c.next_frame > frame) throw unreadable();
+      continue;
+    }
+    int at = c.position_known ? c.next_frame : TimestampFrame(c.capture, c.fps);
+    if (at < 0 || at >= num_frames_) at = frame;  // no usable timestamp: trust the seek
+    c.next_frame = at + 1;
+    c.position_known = true;
+    if (at > frame) throw unreadable();  // the decoder passed over it
+    if (at < frame) continue;
+    cv::Mat mat;
+    if (!c.capture.retrieve(mat) || mat.empty() || mat.type() != CV_8UC3) throw unreadable();
+    ++stats_.decoded;
+    ImageBgr8 image;
+    image.width = mat.cols;
+    image.height = mat.rows;
+    image.bgr.assign(mat.data, mat.data + mat.total() * mat.elemSize());
+    return image;
   }
-  cv::Mat mat;
-  if (c.next_frame != frame || !c.capture.read(mat) || mat.empty() || mat.type() != CV_8UC3) {
-    c.next_frame = num_frames_;  // unknown position: the next request seeks
-    throw FileError(fmt::format("{}: cannot decode frame {}", video_.string(), frame));
-  }
-  ++c.next_frame;
-  ++stats_.decoded;
-  ImageBgr8 image;
-  image.width = mat.cols;
-  image.height = mat.rows;
-  image.bgr.assign(mat.data, mat.data + mat.total() * mat.elemSize());
-  return image;
+  c.position_known = false;
+  throw unreadable();
 }
 
 ImageBgr8 FrameSource::Decode(int frame) {
@@ -101,7 +130,17 @@ std::string FrameSource::Jpeg(int frame) {
     ++stats_.cache_hits;
     return it->second->second;
   }
-  std::string jpeg = EncodeJpeg(AsMat(DecodeLocked(frame)), options_.jpeg_quality);
+  std::string jpeg;
+  try {
+    jpeg = EncodeJpeg(AsMat(DecodeLocked(frame)), options_.jpeg_quality);
+  } catch (const FileError& e) {  // NotFoundError (outside the video) propagates
+    ++stats_.unreadable;
+    if (std::find(unreadable_.begin(), unreadable_.end(), frame) == unreadable_.end()) {
+      unreadable_.push_back(frame);
+      MVTRACK_LOG_WARN("{}; showing a placeholder", e.what());
+    }
+    jpeg = PlaceholderJpeg(fmt::format("frame {}: cannot be decoded", frame));
+  }
   lru_.emplace_front(frame, jpeg);
   index_[frame] = lru_.begin();
   while (static_cast<int>(lru_.size()) > options_.cache_frames) {
@@ -109,6 +148,21 @@ std::string FrameSource::Jpeg(int frame) {
     lru_.pop_back();
   }
   return jpeg;
+}
+
+std::string FrameSource::PlaceholderJpeg(const std::string& line) const {
+  cv::Mat image(std::max(height_, 1), std::max(width_, 1), CV_8UC3, cv::Scalar(40, 40, 40));
+  const double scale = std::max(0.4, width_ / 900.0);
+  int baseline = 0;
+  const cv::Size text = cv::getTextSize(line, cv::FONT_HERSHEY_SIMPLEX, scale, 2, &baseline);
+  cv::putText(image, line, cv::Point(std::max(0, (image.cols - text.width) / 2), (image.rows + text.height) / 2),
+              cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(230, 230, 230), 2, cv::LINE_AA);
+  return EncodeJpeg(image, options_.jpeg_quality);
+}
+
+std::vector<int> FrameSource::unreadable_frames() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return unreadable_;
 }
 
 FrameSourceStats FrameSource::stats() const {

@@ -2,8 +2,12 @@
 // The pictures `mvtrack view` shows for one camera: frames decoded on demand from the
 // camera's video, or one still image (the background canvas) when the trial has no video.
 // Frames are served as JPEG; a small LRU cache keeps recent ones, and playback (the next
-// frame, or a few frames ahead) reads on without seeking. Thread-safe (one mutex).
-// OpenCV stays private to the .cc.
+// frame, or a few frames ahead) reads on without seeking. A frame that cannot be decoded
+// (a corrupt or missing part of the file) is served as a placeholder picture that says so,
+// logged once, and the frames around it are served as usual: reading on counts a failed
+// frame as passed, and after a seek the picture's timestamp says which frame it is (OpenCV's
+// own seek counts only the frames it decoded). Thread-safe (one mutex). OpenCV stays private
+// to the .cc.
 
 #include <cstdint>
 #include <filesystem>
@@ -12,6 +16,7 @@
 #include <mutex>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 #include "mvtrack/image/image.h"
 
@@ -36,6 +41,7 @@ struct FrameSourceStats {
   int64_t cache_hits = 0;
   int64_t decoded = 0;  // frames decoded to an image (not counting those skipped over)
   int64_t seeks = 0;
+  int64_t unreadable = 0;  // requests answered with the placeholder of an undecodable frame
 };
 
 class FrameSource {
@@ -53,12 +59,18 @@ class FrameSource {
   int height() const { return height_; }
   int num_frames() const { return num_frames_; }  // 0 for a still
 
-  // JPEG of frame `frame` (any frame for a still). Throws NotFoundError (ui/web_server.h)
-  // for a frame outside the video and FileError when a frame inside cannot be decoded.
+  // JPEG of frame `frame` (any frame for a still); the placeholder "frame N: cannot be
+  // decoded" for a frame inside the video that does not decode. Throws NotFoundError
+  // (ui/web_server.h) for a frame outside the video.
   std::string Jpeg(int frame);
-  // The decoded frame itself (uncached), for tests and tools. Same errors.
+  // The decoded frame itself (uncached), for tests and tools. Throws NotFoundError as Jpeg,
+  // and FileError naming the video and the frame when it cannot be decoded.
   ImageBgr8 Decode(int frame);
+  // A dark picture of this source's size with `line` written on it, as JPEG.
+  std::string PlaceholderJpeg(const std::string& line) const;
 
+  // Frames that failed to decode so far, in the order met.
+  std::vector<int> unreadable_frames() const;
   FrameSourceStats stats() const;
 
  private:
@@ -77,6 +89,7 @@ class FrameSource {
   // LRU: most recent at the front.
   std::list<std::pair<int, std::string>> lru_;
   std::unordered_map<int, std::list<std::pair<int, std::string>>::iterator> index_;
+  std::vector<int> unreadable_;
   FrameSourceStats stats_;
 };
 

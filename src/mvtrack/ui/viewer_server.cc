@@ -44,25 +44,43 @@ ViewerApp::ViewerApp(const RigConfig& config, const TrialFiles& trial, const Vie
   const Timer timer;
   ViewerInputs inputs = LoadViewerInputs(config, trial);
   const TrialFileGuard guard(trial.dir);
+  // What the page should know: a video that does not open (its camera shows the canvas) and
+  // detections beyond a camera's video (another recording's, or a video cut short: shown
+  // over a placeholder picture). Logged once here, listed in the summary.
+  Json warnings = Json::array();
   for (const Camera& camera : inputs.cameras) {
     camera_names_.push_back(camera.name());
     const auto video = trial.videos.find(camera.name());
     if (video != trial.videos.end()) {
       // The guard refuses a video that is a link out of the trial folder.
       const auto path = guard.Resolve(video->second.filename().string());
-      sources_.push_back(std::make_unique<FrameSource>(path, options_.frames));
-      inputs.num_video_frames = std::max(inputs.num_video_frames, sources_.back()->num_frames());
-    } else {
-      sources_.push_back(std::make_unique<FrameSource>(Canvas(camera), options_.frames));
+      try {
+        sources_.push_back(std::make_unique<FrameSource>(path, options_.frames));
+        inputs.num_video_frames = std::max(inputs.num_video_frames, sources_.back()->num_frames());
+        continue;
+      } catch (const FileError& e) {
+        warnings.push_back(fmt::format("{}: {} (showing the canvas)", camera.name(), e.what()));
+      }
     }
+    sources_.push_back(std::make_unique<FrameSource>(Canvas(camera), options_.frames));
+  }
+  for (size_t i = 0; i < sources_.size(); ++i) {
+    const int video_frames = sources_[i]->num_frames();
+    const int detected = i < inputs.detections.size() ? static_cast<int>(inputs.detections[i].frames.size()) : 0;
+    if (sources_[i]->is_video() && detected > video_frames)
+      warnings.push_back(fmt::format("{}: the detections have {} frames, its video {} (frames {}-{} have no picture)",
+                                     camera_names_[i], detected, video_frames, video_frames, detected - 1));
   }
   data_ = std::make_unique<ViewerData>(config.scene, std::move(inputs), options_);
   Json& cameras = data_->mutable_summary()["cameras"];
   for (size_t i = 0; i < sources_.size(); ++i) {
     cameras[i]["video"] = sources_[i]->is_video();
+    cameras[i]["video_frames"] = sources_[i]->num_frames();
     cameras[i]["image_width"] = sources_[i]->width();
     cameras[i]["image_height"] = sources_[i]->height();
   }
+  for (const auto& w : warnings) MVTRACK_LOG_WARN("view: {}", w.get<std::string>());
+  data_->mutable_summary()["warnings"] = std::move(warnings);
   MVTRACK_LOG_INFO("view: {} frames, {} cameras, {} tracks{} ready in {:.1f} s", data_->num_frames(),
                    camera_names_.size(), data_->tracks().size(),
                    data_->summary().at("has_truth").get<bool>() ? ", ground truth" : "", timer.ElapsedSeconds());
@@ -71,7 +89,11 @@ ViewerApp::ViewerApp(const RigConfig& config, const TrialFiles& trial, const Vie
 std::string ViewerApp::FrameJpeg(const std::string& camera, int frame) {
   const auto it = std::find(camera_names_.begin(), camera_names_.end(), camera);
   if (it == camera_names_.end()) throw NotFoundError(fmt::format("no camera '{}'", camera));
-  return sources_[static_cast<size_t>(it - camera_names_.begin())]->Jpeg(frame);
+  FrameSource& source = *sources_[static_cast<size_t>(it - camera_names_.begin())];
+  if (source.is_video() && frame >= source.num_frames() && frame < data_->num_frames())
+    return source.PlaceholderJpeg(fmt::format("frame {}: after the end of the video ({} frames)", frame,
+                                              source.num_frames()));
+  return source.Jpeg(frame);
 }
 
 std::string ViewerApp::FramesForQuery(const HttpRequest& request) const {

@@ -3,14 +3,16 @@
 // JSON API, and the page under web/viewer/.
 //
 //   GET /view/                         the page (web/viewer/index.html and its modules)
-//   GET /api/trial                     ViewerData::summary(), plus per camera "video" (bool)
-//                                      and "image_width"/"image_height" of its pictures
+//   GET /api/trial                     ViewerData::summary(), plus per camera "video" (bool),
+//                                      "video_frames" and "image_width"/"image_height" of its
+//                                      pictures, and "warnings" (detections beyond a video)
 //   GET /api/frames?from=A&to=B        per-frame JSON of frames A..B (viewer_data.h)
 //   GET /api/image/<camera>/<frame>.jpg  that camera's picture of that frame (JPEG)
 //
 // Only the trial's own videos are opened (TrialFileGuard); cameras are looked up by name,
 // frames and ranges are validated (400 for malformed numbers, 404 for unknown cameras or
-// frames outside the video).
+// frames outside the trial's timeline). A frame of the timeline that a camera's video lacks
+// (it ends earlier) or cannot decode is a placeholder picture saying so.
 
 #include <filesystem>
 #include <functional>
@@ -28,16 +30,19 @@ namespace mvtrack {
 
 class ViewerApp {
  public:
-  // Reads the trial (LoadViewerInputs), opens every camera's video or draws its canvas, and
-  // computes the per-frame data. Throws as LoadViewerInputs and FrameSource do.
+  // Reads the trial (LoadViewerInputs), opens every camera's video or draws its canvas (also
+  // for a video that does not open, with a warning in the summary), and computes the
+  // per-frame data. Throws as LoadViewerInputs does, and NotFoundError for a video that links
+  // out of the trial folder.
   ViewerApp(const RigConfig& config, const TrialFiles& trial, const ViewerOptions& options);
 
   void AddRoutes(WebServer& server);
 
   const ViewerData& data() const { return *data_; }
   const Json& summary() const { return data_->summary(); }
-  // JPEG of `camera`'s picture at `frame`; throws NotFoundError for an unknown camera or a
-  // frame outside its video.
+  // JPEG of `camera`'s picture at `frame` (a placeholder after the end of its video or for a
+  // frame that does not decode); throws NotFoundError for an unknown camera or a frame
+  // outside the timeline.
   std::string FrameJpeg(const std::string& camera, int frame);
   // The /api/frames answer for a request's query ("from", "to": decimal integers).
   std::string FramesForQuery(const HttpRequest& request) const;

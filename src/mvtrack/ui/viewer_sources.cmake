@@ -6,4 +6,5 @@ set(MVTRACK_UI_VIEWER_SRCS
   viewer_projection.cc
   viewer_server.cc)
 set(MVTRACK_UI_VIEWER_TESTS
+  frame_source_test.cc
   viewer_test.cc)

@@ -1,9 +1,10 @@
 // Tests of `mvtrack view`'s data layer with real numbers: projection and uncertainty
-// ellipses, per-frame JSON and range requests, frames decoded from a rendered video at the
-// right index, and the HTTP API with its guards.
+// ellipses, per-frame JSON and range requests, the HTTP API with its guards, and detections
+// beyond a camera's video (frame_source_test.cc tests the frames themselves).
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <thread>
 
@@ -121,80 +122,12 @@ TEST(ViewerDataTest, FrameRangesCarryDetectionsTracksAndTruth) {
   EXPECT_EQ(summary["classes"][0]["colour"].get<std::string>().size(), 7u);
 }
 
-// A plate sliding 2 cm per frame across the view of one camera: every frame differs.
-SimulatedTrial SlidingPlateTrial(int num_frames) {
-  SimulatedTrial t;
-  t.num_frames = num_frames;
-  t.cameras.emplace_back("front", Intrinsics::Tsd(), WorldFromCamFromTsd({0.0, -3.0, 1.5, 0.0, -0.2, 0.0}));
-  t.scene.cameras = t.cameras;
-  t.scene.start_surface = {"counter", Eigen::Vector2d(2.0, 2.0), Eigen::Vector2d(3.0, 2.5), 0.9, Eigen::Vector2d(-1, 0)};
-  t.scene.end_surface = {"table", Eigen::Vector2d(-0.5, -0.4), Eigen::Vector2d(0.5, 0.4), 0.735, Eigen::Vector2d(0, -1)};
-  SimulatedObject plate;
-  plate.class_name = "plate";
-  plate.size_m = Eigen::Vector3d(0.1, 0.1, 0.03);
-  t.scene.objects.push_back(plate);
-  t.motion.num_frames = num_frames;
-  t.motion.num_objects = 1;
-  for (int f = 0; f < num_frames; ++f) {
-    t.motion.object_positions.emplace_back(-0.4 + 0.02 * f, 0.0, 0.75);
-    t.motion.person_xy.emplace_back(5.0, 5.0);
-  }
-  return t;
-}
-
-double MeanAbsDifference(const ImageBgr8& a, const ImageBgr8& b) {
-  EXPECT_EQ(a.bgr.size(), b.bgr.size());
-  double sum = 0.0;
-  for (size_t i = 0; i < a.bgr.size() && i < b.bgr.size(); ++i) sum += std::abs(a.bgr[i] - b.bgr[i]);
-  return sum / static_cast<double>(a.bgr.size());
-}
-
 std::filesystem::path TempDir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("mvtrack_viewer_" + name + "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
-}
-
-TEST(FrameSourceTest, DecodesTheRenderedVideoAtTheRequestedFrame) {
-  const SimulatedTrial trial = SlidingPlateTrial(40);
-  TrialFiles layout;
-  layout.dir = TempDir("frames");
-  layout.prefix = "s001t01";
-  VideoRenderOptions render;
-  const RigConfig config = BuiltinTsdConfig();
-  RenderSimulatedVideos(trial, SyntheticClassColours(config.scene), layout, render);
-  const SimulatedVideoRenderer renderer(trial, SyntheticClassColours(config.scene), render);
-
-  FrameSource source(layout.VideoPath("front"), FrameSourceOptions{});
-  EXPECT_TRUE(source.is_video());
-  EXPECT_EQ(source.num_frames(), 40);
-  EXPECT_EQ(source.width(), 640);
-  // Playback order reads on without seeking; jumps back (and far ahead) seek.
-  for (int f = 0; f < 10; ++f) source.Decode(f);
-  EXPECT_EQ(source.stats().seeks, 0);
-  for (const int f : {30, 4, 5, 6, 21, 39, 0, 17}) {
-    const ImageBgr8 decoded = source.Decode(f);
-    const double same = MeanAbsDifference(decoded, renderer.Render(0, f));
-    for (const int other : {f - 1, f + 1}) {
-      if (other >= 0 && other < 40) {
-        EXPECT_LT(same, MeanAbsDifference(decoded, renderer.Render(0, other))) << "asked " << f << " vs " << other;
-      }
-    }
-  }
-  // Back to 4 and back to 0 seek; 30, 21, 39 and 17 lie within max_forward_skip ahead.
-  EXPECT_EQ(source.stats().seeks, 2);
-  EXPECT_THROW(source.Decode(40), NotFoundError);
-  EXPECT_THROW(source.Decode(-1), NotFoundError);
-  // JPEGs are cached.
-  const std::string jpeg = source.Jpeg(12);
-  ASSERT_GT(jpeg.size(), 2u);
-  EXPECT_EQ(static_cast<unsigned char>(jpeg[0]), 0xFF);
-  EXPECT_EQ(static_cast<unsigned char>(jpeg[1]), 0xD8);
-  EXPECT_EQ(source.Jpeg(12), jpeg);
-  EXPECT_EQ(source.stats().cache_hits, 1);
-  std::filesystem::remove_all(layout.dir);
 }
 
 // A 2-second simulated trial with rendered videos and the truth written as its trajectories.
@@ -298,6 +231,43 @@ TEST_F(ViewerAppTest, ServesTheApiAndRefusesWhatItShouldNot) {
   EXPECT_EQ(page->status, 200);
   server.Stop();
   thread.join();
+}
+
+TEST_F(ViewerAppTest, DetectionsBeyondTheVideoAreReportedAndShownOverAPlaceholder) {
+  // A detections file 30 frames longer than the 60-frame videos (another recording's, say).
+  const std::string camera = trial_.cameras[0].name();
+  CameraDetections detections = ReadTsdDetections(layout_.DetectionsPath(camera));
+  ASSERT_EQ(detections.frames.size(), 60u);
+  detections.frames.resize(90);
+  detections.frames[80].push_back({detections.InternClass("plate"), 100.0, 100.0, 20.0, 20.0, 0.9});
+  WriteTsdDetections(layout_.DetectionsPath(camera), detections);
+  ViewerApp app(config_, DiscoverTrial(layout_.dir), ViewerOptions{});
+  EXPECT_EQ(app.data().num_frames(), 90);  // the timeline covers the detections
+  const Json& summary = app.summary();
+  EXPECT_EQ(summary["cameras"][0]["video_frames"], 60);
+  ASSERT_EQ(summary["warnings"].size(), 1u);
+  EXPECT_EQ(summary["warnings"][0], camera + ": the detections have 90 frames, its video 60 (frames 60-89 have no picture)");
+  EXPECT_EQ(Json::parse(app.data().FramesJson(80, 80))[0]["det"][0].size(), 1u);
+  // Frames after the video's end: a picture that says so; after the timeline: 404.
+  EXPECT_EQ(app.FrameJpeg(camera, 75),
+            app.frame_source(0).PlaceholderJpeg("frame 75: after the end of the video (60 frames)"));
+  EXPECT_NE(app.FrameJpeg(camera, 59), app.FrameJpeg(camera, 60));
+  EXPECT_THROW(app.FrameJpeg(camera, 90), NotFoundError);
+  EXPECT_EQ(app.frame_source(0).stats().unreadable, 0);
+}
+
+TEST_F(ViewerAppTest, AVideoThatDoesNotOpenShowsTheCanvasAndTheOthersTheirVideos) {
+  const std::string camera = trial_.cameras[1].name();
+  const auto video = layout_.VideoPath(camera);
+  std::ofstream(video, std::ios::trunc) << "not a video";
+  ViewerApp app(config_, DiscoverTrial(layout_.dir), ViewerOptions{});
+  const Json& summary = app.summary();
+  EXPECT_FALSE(summary["cameras"][1]["video"].get<bool>());
+  EXPECT_TRUE(summary["cameras"][0]["video"].get<bool>());
+  ASSERT_EQ(summary["warnings"].size(), 1u);
+  EXPECT_EQ(summary["warnings"][0], camera + ": " + video.string() + ": cannot open the video (showing the canvas)");
+  EXPECT_EQ(app.FrameJpeg(camera, 0), app.FrameJpeg(camera, 59));  // the canvas
+  EXPECT_NE(app.FrameJpeg(trial_.cameras[0].name(), 0), app.FrameJpeg(trial_.cameras[0].name(), 59));
 }
 
 TEST_F(ViewerAppTest, RefusesAVideoThatLinksOutOfTheTrial) {
