@@ -7,6 +7,7 @@
 #include "mvtrack/io/yaml_event_reader.h"
 #include "mvtrack/util/error.h"
 #include "mvtrack/util/file_util.h"
+#include "mvtrack/util/logging.h"
 
 namespace mvtrack {
 namespace {
@@ -25,6 +26,31 @@ int InternName(std::vector<std::string>& names, std::string_view name) {
     if (names[i] == name) return static_cast<int>(i);
   names.emplace_back(name);
   return static_cast<int>(names.size() - 1);
+}
+
+// The format lists every frame (`[]` when empty); a file that skips some (another tool's, or
+// cut and merged by hand) is read with those frames empty, and said so: frames not seen
+// (key_line[f] == 0) as ranges, the first few.
+void WarnAboutMissingFrames(const std::vector<int>& key_line, const std::string& source_name) {
+  constexpr int kMaxRanges = 8;
+  std::string ranges;
+  int missing = 0, listed = 0;
+  for (size_t f = 0; f < key_line.size();) {
+    if (key_line[f] != 0) {
+      ++f;
+      continue;
+    }
+    size_t end = f;
+    while (end + 1 < key_line.size() && key_line[end + 1] == 0) ++end;
+    missing += static_cast<int>(end - f + 1);
+    if (listed++ < kMaxRanges)
+      ranges += fmt::format("{}{}", ranges.empty() ? "" : ", ", end > f ? fmt::format("{}-{}", f, end) : std::to_string(f));
+    f = end + 1;
+  }
+  if (missing == 0) return;
+  if (listed > kMaxRanges) ranges += ", …";
+  MVTRACK_LOG_WARN("{}: {} of {} frames are not listed ({}); read as frames without detections", source_name, missing,
+                   key_line.size(), ranges);
 }
 
 // Reads one `[class, [x_centre, y_centre, w, h], conf]` whose SEQUENCE_START was just read.
@@ -127,6 +153,7 @@ CameraDetections ReadTsdDetections(std::istream& in, const std::string& source_n
     reader.SetContext("");
   }
   reader.EndDocument();
+  WarnAboutMissingFrames(key_line, source_name);
   return result;
 }
 

@@ -38,6 +38,8 @@ struct CameraDetections {
 // a negative width/height or frame index, duplicate frame keys, a truncated file. Keys may
 // come in any order (PyYAML sorts them as strings); a frame's value must be a list (`[]` for
 // none), so a file cut after a key is an error. A quoted number is a string, not a number.
+// Frames below the highest index that the file does not list read as empty, with a warning
+// (conventions.md §7).
 CameraDetections ReadTsdDetections(std::istream& in, const std::string& source_name);
 CameraDetections ReadTsdDetections(const std::filesystem::path& path);
 

@@ -1,10 +1,13 @@
 #include "mvtrack/io/detections.h"
 
 #include <filesystem>
+#include <functional>
 #include <random>
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
 
 #include "mvtrack/util/error.h"
 
@@ -76,6 +79,44 @@ TEST(TsdDetections, ReadsPyYamlBlockLayoutWithUnsortedKeys) {
   EXPECT_EQ(d.frames[0][1].width_px, 35.0);
   EXPECT_EQ(d.FindClass("salt"), d.frames[2][0].class_id);
   EXPECT_EQ(d.FindClass("spoon"), -1);
+}
+
+// The warnings logged while `read` runs.
+std::string LoggedWarnings(const std::function<void()>& read) {
+  std::ostringstream log;
+  const auto previous = spdlog::default_logger();
+  auto logger = std::make_shared<spdlog::logger>("test", std::make_shared<spdlog::sinks::ostream_sink_mt>(log));
+  logger->set_pattern("%v");
+  spdlog::set_default_logger(logger);
+  read();
+  spdlog::set_default_logger(previous);
+  return log.str();
+}
+
+TEST(TsdDetections, FramesInStringOrderReadAsNumbersWithoutAWarning) {
+  // Frames 0..11 as PyYAML writes them: '0', '1', '10', '11', '2', …, '9'.
+  std::string text;
+  for (const char* key : {"0", "1", "10", "11", "2", "3", "4", "5", "6", "7", "8", "9"})
+    text += fmt::format("'{}':\n- [plate, [{}.0, 1.0, 2.0, 2.0], 0.5]\n", key, key);
+  std::istringstream in(text);
+  CameraDetections d;
+  EXPECT_EQ(LoggedWarnings([&] { d = ReadTsdDetections(in, "cam.yolodetections.yaml"); }), "");
+  ASSERT_EQ(d.frames.size(), 12u);
+  for (int f = 0; f < 12; ++f) {
+    ASSERT_EQ(d.frames[f].size(), 1u) << f;
+    EXPECT_EQ(d.frames[f][0].x_centre_px, f) << "frame " << f << " holds another frame's detection";
+  }
+}
+
+TEST(TsdDetections, FramesNotListedAreEmptyAndSaidSo) {
+  std::istringstream in("'0': []\n'1': []\n'5':\n- [plate, [1, 1, 2, 2], 0.5]\n'2': []\n'9': []\n");
+  CameraDetections d;
+  const std::string log = LoggedWarnings([&] { d = ReadTsdDetections(in, "cam.yolodetections.yaml"); });
+  EXPECT_EQ(log, "cam.yolodetections.yaml: 5 of 10 frames are not listed (3-4, 6-8); read as frames without "
+                 "detections\n");
+  ASSERT_EQ(d.frames.size(), 10u);
+  EXPECT_EQ(d.NumDetections(), 1u);
+  EXPECT_EQ(d.frames[5].size(), 1u);
 }
 
 TEST(TsdDetections, RoundTripKeepsEveryFrameAndExactNumbers) {
