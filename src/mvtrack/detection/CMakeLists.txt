@@ -18,6 +18,9 @@ mvtrack_add_test(NAME detection_test
 mvtrack_add_test(NAME video_detection_test
   SRCS video_detection_test.cc
   LINK mvtrack_detection mvtrack_image opencv_videoio opencv_imgproc)
+mvtrack_add_test(NAME onnx_metadata_test
+  SRCS onnx_metadata_test.cc
+  LINK mvtrack_detection)
 mvtrack_add_test(NAME ultralytics_export_test
   SRCS ultralytics_export_test.cc
   LINK mvtrack_detection opencv_imgcodecs)

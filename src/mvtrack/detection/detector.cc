@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <fmt/ranges.h>
+
 #include "mvtrack/detection/onnx_graph_rewrite.h"
 #include "mvtrack/detection/onnx_model_info.h"
 #include "mvtrack/util/error.h"
@@ -10,25 +12,44 @@
 
 namespace mvtrack {
 
-ModelDescription DescribeOnnxModel(const std::filesystem::path& onnx_path,
-                                   const std::filesystem::path& names_file) {
-  const std::string bytes = ReadFileToString(onnx_path);
-  const OnnxModelInfo info = ParseOnnxModelInfo(bytes, onnx_path.string());
+namespace {
+
+// The largest static input side accepted (detection.imgsz goes to 8192).
+constexpr long long kMaxInputSide = 16384;
+
+ModelDescription Describe(const std::string& bytes, const std::string& source, const std::filesystem::path& names_file) {
+  const OnnxModelInfo info = ParseOnnxModelInfo(bytes, source);
   ModelDescription model;
-  model.source = onnx_path.string();
-  if (info.HasStaticInputSize())
+  model.source = source;
+  if (info.HasStaticInputSize()) {
+    // The detector allocates frames of this size: refuse what no detector has.
+    if (info.input_shape[2] > kMaxInputSide || info.input_shape[3] > kMaxInputSide)
+      throw ParseError(source, 0, fmt::format("input shape [{}]: expected a height and width of at most {} px",
+                                              fmt::join(info.input_shape, ", "), kMaxInputSide));
     model.static_input_size = cv::Size(static_cast<int>(info.input_shape[3]),
                                        static_cast<int>(info.input_shape[2]));
+  }
   if (!names_file.empty()) {
     model.class_names = ReadNamesFile(names_file);
   } else if (const auto it = info.metadata.find("names"); it != info.metadata.end()) {
-    model.class_names = ParseUltralyticsNames(it->second, onnx_path.string() + " (metadata 'names')");
+    model.class_names = ParseUltralyticsNames(it->second, source + " (metadata 'names')");
   }
   if (const auto it = info.metadata.find("mvtrack_head"); it != info.metadata.end())
     model.head_hint = it->second;
-  const OnnxRewriteReport rewrite = RewriteOnnxForOpenCv(bytes, onnx_path.string(), nullptr);
+  const OnnxRewriteReport rewrite = RewriteOnnxForOpenCv(bytes, source, nullptr);
   if (rewrite.cut_before_decode) model.head_hint = rewrite.HeadHint();
   return model;
+}
+
+}  // namespace
+
+ModelDescription DescribeOnnxModel(const std::filesystem::path& onnx_path,
+                                   const std::filesystem::path& names_file) {
+  return Describe(ReadFileToString(onnx_path), onnx_path.string(), names_file);
+}
+
+ModelDescription DescribeOnnxModelBytes(const std::string& bytes, const std::string& source_name) {
+  return Describe(bytes, source_name, {});
 }
 
 Detector::Detector(std::unique_ptr<DetectorBackend> backend, ModelDescription model,

@@ -38,8 +38,13 @@ struct ModelDescription {
 
 // Reads the input shape, `names` and `mvtrack_head` from an ONNX file's metadata, and which
 // head the load-time rewrite cuts it to; `names_file` (when non-empty) overrides the names.
+// Throws ParseError naming the file for bytes that are not an ONNX model or metadata it
+// cannot use (an input size that is not a number of pixels OpenCV can allocate).
 ModelDescription DescribeOnnxModel(const std::filesystem::path& onnx_path,
                                    const std::filesystem::path& names_file = {});
+// The same from the model's bytes (`source_name` names it in messages), names from the
+// metadata: the ONNX metadata walk, layout detection and graph rewrite without OpenCV DNN.
+ModelDescription DescribeOnnxModelBytes(const std::string& bytes, const std::string& source_name);
 
 class Detector {
  public:

@@ -1,5 +1,6 @@
 #include "mvtrack/detection/onnx_graph_rewrite.h"
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <set>
@@ -64,9 +65,16 @@ class GraphIndex {
   std::map<std::string, const TensorProto*> initializers_;
 };
 
+// A graph the rewrite recognises but whose constants contradict it (caught below and thrown as
+// a ParseError naming the file).
 [[noreturn]] void Malformed(const std::string& what) {
   throw DataError("ONNX rewrite: " + what);
 }
+
+// Sizes the rewrite multiplies or indexes with: channels, heads, anchors. Far above any
+// detector (and small enough that products of two stay exact in int64).
+constexpr int64_t kMaxDimension = int64_t{1} << 24;
+bool PlausibleDimension(int64_t v) { return v >= 1 && v <= kMaxDimension; }
 
 std::vector<int64_t> Int64Values(const TensorProto& t) {
   if (t.data_type() != TensorProto::INT64) Malformed("constant " + t.name() + " is not int64");
@@ -159,10 +167,10 @@ std::string FindLevelConcat(const GraphIndex& index, const std::string& tensor) 
 // Channels (dimension 1) of a level Concat, read from its first Reshape's target shape.
 int64_t LevelChannels(const GraphIndex& index, const std::string& level_concat) {
   const NodeProto* reshape = index.Producer(index.Producer(level_concat)->input(0), "Reshape");
-  const TensorProto* shape = index.Constant(reshape->input(1));
+  const TensorProto* shape = reshape->input_size() >= 2 ? index.Constant(reshape->input(1)) : nullptr;
   if (!shape) return 0;
   const std::vector<int64_t> dims = Int64Values(*shape);
-  return dims.size() == 3 ? dims[1] : 0;
+  return dims.size() == 3 && PlausibleDimension(dims[1]) ? dims[1] : 0;
 }
 
 // Cuts an ultralytics head before its decode: Concat(box branch, Sigmoid(class logits)).
@@ -171,7 +179,8 @@ void CutBeforeDecode(GraphProto* graph, OnnxRewriteReport* report) {
   const NodeProto* decode = nullptr;
   for (const NodeProto& n : graph->node()) {
     if (n.op_type() != "Concat" || n.input_size() != 2 || IntAttribute(n, "axis", 0) != 1) continue;
-    if (!index.Producer(n.input(1), "Sigmoid")) continue;
+    const NodeProto* sigmoid = index.Producer(n.input(1), "Sigmoid");
+    if (!sigmoid || sigmoid->input_size() != 1) continue;
     if (decode) return;  // two candidates: not the graph we know, leave it
     decode = &n;
   }
@@ -179,11 +188,12 @@ void CutBeforeDecode(GraphProto* graph, OnnxRewriteReport* report) {
   const std::string class_logits = index.Producer(decode->input(1))->input(0);
   std::string cut;
   const NodeProto* split = index.Producer(class_logits, "Split");
-  if (split && split->output_size() == 2 && split->output(1) == class_logits) {
+  if (split && split->input_size() >= 1 && split->output_size() == 2 && split->output(1) == class_logits) {
     // 8.3: Split([1, 4*reg_max + nc, N]) into box and class logits.
     const TensorProto* sizes = split->input_size() > 1 ? index.Constant(split->input(1)) : nullptr;
     std::vector<int64_t> parts = sizes ? Int64Values(*sizes) : IntsAttribute(*split, "split");
-    if (parts.size() != 2 || FindLevelConcat(index, split->input(0)) != split->input(0)) return;
+    if (parts.size() != 2 || !PlausibleDimension(parts[0]) || FindLevelConcat(index, split->input(0)) != split->input(0))
+      return;
     cut = split->input(0);
     report->reg_max = static_cast<int>(parts[0] / 4);
   } else {
@@ -229,7 +239,7 @@ void InlineConstantIdentities(GraphProto* graph, OnnxRewriteReport* report) {
   std::vector<TensorProto> copies;
   for (int i = 0; i < graph->node_size(); ++i) {
     const NodeProto& n = graph->node(i);
-    if (n.op_type() != "Identity" || n.input_size() != 1) continue;
+    if (n.op_type() != "Identity" || n.input_size() != 1 || n.output_size() != 1) continue;
     const TensorProto* t = index.Initializer(n.input(0));
     if (!t) continue;
     copies.push_back(*t);
@@ -276,34 +286,52 @@ void FoldAttentionScales(GraphProto* graph, OnnxRewriteReport* report) {
   const GraphIndex index(*graph);  // stays valid: nodes do not move, initializers are only added
   for (int i = 0; i < graph->node_size(); ++i) {
     const NodeProto& mul = graph->node(i);
-    if (mul.op_type() != "Mul" || mul.input_size() != 2) continue;
+    if (mul.op_type() != "Mul" || mul.input_size() != 2 || mul.output_size() != 1) continue;
     const int c = index.Constant(mul.input(1)) ? 1 : index.Constant(mul.input(0)) ? 0 : -1;
     if (c < 0) continue;
-    const std::vector<float> scale = FloatValues(*index.Constant(mul.input(c)));
     const NodeProto* matmul = index.Producer(mul.input(1 - c), "MatMul");
-    const NodeProto* transpose = matmul ? index.Producer(matmul->input(0), "Transpose") : nullptr;
-    const NodeProto* split = transpose ? index.Producer(transpose->input(0), "Split") : nullptr;
-    if (scale.size() != 1 || !split || split->output(0) != transpose->input(0)) continue;
+    const NodeProto* transpose = matmul && matmul->input_size() == 2 ? index.Producer(matmul->input(0), "Transpose")
+                                                                     : nullptr;
+    const NodeProto* split = transpose && transpose->input_size() == 1 ? index.Producer(transpose->input(0), "Split")
+                                                                       : nullptr;
+    if (!split || split->input_size() < 1 || split->output_size() != 3 || split->output(0) != transpose->input(0))
+      continue;
     const NodeProto* reshape = index.Producer(split->input(0), "Reshape");
-    const NodeProto* conv = reshape ? index.Producer(reshape->input(0), "Conv") : nullptr;
+    if (!reshape || reshape->input_size() != 2) continue;
+    const NodeProto* conv = index.Producer(reshape->input(0), "Conv");
     const std::vector<int64_t> parts = IntsAttribute(*split, "split");
-    const TensorProto* shape = reshape ? index.Constant(reshape->input(1)) : nullptr;
-    if (!conv || !shape || parts.size() != 3 || IntAttribute(*split, "axis", 0) != 2 ||
+    const TensorProto* shape = index.Constant(reshape->input(1));
+    if (!conv || !shape || parts.size() != 3 || IntAttribute(*split, "axis", 0) != 2 || conv->input_size() < 2 ||
         !index.Initializer(conv->input(1)) || (conv->input_size() > 2 && !index.Initializer(conv->input(2))))
       continue;
+    // The pattern is there: from here on, constants that do not fit it are a malformed model.
+    const std::vector<float> scale = FloatValues(*index.Constant(mul.input(c)));
+    if (scale.size() != 1) continue;
     const std::vector<int64_t> dims = Int64Values(*shape);
-    const int64_t out_channels = index.Initializer(conv->input(1))->dims(0);
-    if (dims.size() != 4 || dims[1] * dims[2] != out_channels || parts[0] + parts[1] + parts[2] != dims[2])
+    const TensorProto& weight_init = *index.Initializer(conv->input(1));
+    if (dims.size() != 4 || weight_init.dims_size() < 1) continue;
+    const int64_t out_channels = weight_init.dims(0);
+    if (!PlausibleDimension(dims[1]) || !PlausibleDimension(dims[2]) || !PlausibleDimension(out_channels) ||
+        dims[1] * dims[2] != out_channels)
+      continue;
+    if (!std::all_of(parts.begin(), parts.end(), [](int64_t p) { return p >= 0 && p <= kMaxDimension; }) ||
+        parts[0] + parts[1] + parts[2] != dims[2])
       continue;
     NodeProto* conv_mut = graph->mutable_node(index.ProducerIndex(reshape->input(0)));
     TensorProto* weight = OwnInitializer(index, conv_mut, 1, graph);
     std::vector<float> w = FloatValues(*weight);
+    if (w.empty() || w.size() % static_cast<size_t>(out_channels) != 0)
+      Malformed(fmt::format("the attention's qkv weights '{}' hold {} numbers for {} output channels",
+                            weight->name(), w.size(), out_channels));
     const size_t per_row = w.size() / static_cast<size_t>(out_channels);
     std::vector<float> b;
     TensorProto* bias = nullptr;
     if (conv_mut->input_size() > 2) {
       bias = OwnInitializer(index, conv_mut, 2, graph);
       b = FloatValues(*bias);
+      if (b.size() != static_cast<size_t>(out_channels))
+        Malformed(fmt::format("the attention's qkv bias '{}' holds {} numbers for {} output channels", bias->name(),
+                              b.size(), out_channels));
     }
     for (int64_t h = 0; h < dims[1]; ++h) {
       for (int64_t r = h * dims[2]; r < h * dims[2] + parts[0]; ++r) {
@@ -362,7 +390,7 @@ OnnxRewriteReport RewriteOnnxForOpenCv(const std::string& bytes, const std::stri
     RewriteConstantSplits(graph, &report);
     FoldAttentionScales(graph, &report);
   } catch (const DataError& e) {
-    throw DataError(fmt::format("{}: {}", source_name, e.what()));
+    throw ParseError(source_name, 0, e.what());
   }
   if (rewritten) *rewritten = report.Changed() ? model.SerializeAsString() : bytes;
   return report;

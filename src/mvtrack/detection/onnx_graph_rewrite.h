@@ -38,7 +38,9 @@ struct OnnxRewriteReport {
 
 // Parses `bytes` (a serialized ModelProto), rewrites it as above and, when `rewritten` is
 // not null, serializes the result there. Throws ParseError naming `source_name` when the
-// bytes are not an ONNX model and DataError when a constant the rewrite needs is malformed.
+// bytes are not an ONNX model or a constant the rewrite needs is malformed (weights or a bias
+// that do not fit their convolution); a graph whose nodes do not form a pattern is left as
+// it is, whatever their inputs, outputs and sizes.
 OnnxRewriteReport RewriteOnnxForOpenCv(const std::string& bytes, const std::string& source_name,
                                        std::string* rewritten);
 

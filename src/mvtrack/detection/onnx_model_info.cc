@@ -1,8 +1,9 @@
 #include "mvtrack/detection/onnx_model_info.h"
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cstdint>
-#include <regex>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -12,6 +13,10 @@
 
 namespace mvtrack {
 namespace {
+
+// Class ids above this are a corrupt `names` value (ultralytics models have up to a few
+// thousand classes).
+constexpr int kMaxClassId = 100'000;
 
 // Field numbers of onnx.proto3.
 constexpr uint32_t kModelGraph = 7, kModelMetadata = 14;
@@ -216,25 +221,42 @@ std::vector<std::string> ParseUltralyticsNames(const std::string& text, const st
   if (t.size() < 2 || t.front() != '{' || t.back() != '}')
     throw ParseError(source_name, 0, fmt::format("class names: expected a dict like "
                                                  "\"{{0: 'person'}}\", got '{}'", t.substr(0, 40)));
-  // Entries `<int>: '<name>'` or `<int>: "<name>"`; names with quotes of the other kind work.
-  static const std::regex kEntry(R"(\s*(\d+)\s*:\s*(?:'([^']*)'|\"([^\"]*)\")\s*(,|$))");
-  std::map<int, std::string> by_id;
+  // Entries `<int>: '<name>'` or `<int>: "<name>"`, comma-separated (a trailing comma too);
+  // names with quotes of the other kind work. Read by hand: std::regex recurses per
+  // character and overflows the stack on a long value.
   const std::string body = t.substr(1, t.size() - 2);
-  auto it = std::sregex_iterator(body.begin(), body.end(), kEntry);
-  size_t consumed = 0;
-  for (; it != std::sregex_iterator(); ++it) {
-    if (static_cast<size_t>(it->position()) != consumed)
-      throw ParseError(source_name, 0, fmt::format("class names: cannot parse near '{}'",
-                                                   body.substr(consumed, 30)));
-    const int id = std::stoi((*it)[1]);
-    const std::string name = (*it)[2].matched ? (*it)[2].str() : (*it)[3].str();
-    if (!by_id.emplace(id, name).second)
+  const auto fail = [&](size_t at) -> void {
+    throw ParseError(source_name, 0, fmt::format("class names: cannot parse near '{}'", body.substr(at, 30)));
+  };
+  const auto skip_space = [&](size_t i) {
+    while (i < body.size() && std::isspace(static_cast<unsigned char>(body[i]))) ++i;
+    return i;
+  };
+  std::map<int, std::string> by_id;
+  size_t i = skip_space(0);
+  while (i < body.size()) {
+    const size_t entry = i;
+    int id = 0;
+    const auto [end, ec] = std::from_chars(body.data() + i, body.data() + body.size(), id);
+    if (ec == std::errc::result_out_of_range || (ec == std::errc() && (id < 0 || id > kMaxClassId)))
+      throw ParseError(source_name, 0, fmt::format("class names: class id '{}' is not in 0..{}",
+                                                   body.substr(i, std::min<size_t>(end - body.data() - i, 30)),
+                                                   kMaxClassId));
+    if (ec != std::errc() || body[i] == '-' || body[i] == '+') fail(entry);
+    i = skip_space(static_cast<size_t>(end - body.data()));
+    if (i >= body.size() || body[i] != ':') fail(entry);
+    i = skip_space(i + 1);
+    if (i >= body.size() || (body[i] != '\'' && body[i] != '"')) fail(entry);
+    const size_t close = body.find(body[i], i + 1);
+    if (close == std::string::npos) fail(entry);
+    if (!by_id.emplace(id, body.substr(i + 1, close - i - 1)).second)
       throw ParseError(source_name, 0, fmt::format("class names: duplicate id {}", id));
-    consumed = it->position() + it->length();
+    i = skip_space(close + 1);
+    if (i < body.size()) {
+      if (body[i] != ',') fail(entry);
+      i = skip_space(i + 1);
+    }
   }
-  if (Trim(body.substr(consumed)).size() > 0)
-    throw ParseError(source_name, 0, fmt::format("class names: cannot parse near '{}'",
-                                                 body.substr(consumed, 30)));
   if (by_id.empty()) throw ParseError(source_name, 0, "class names: empty dict");
   return NamesFromIdMap(by_id, source_name);
 }
@@ -251,11 +273,16 @@ std::vector<std::string> ReadNamesFile(const std::filesystem::path& path) {
       throw ParseError(path.string(), e.mark.line + 1, e.msg);
     }
     const YAML::Node names = root["names"];
-    if (names.IsSequence()) return names.as<std::vector<std::string>>();
-    if (names.IsMap()) {
-      std::map<int, std::string> by_id;
-      for (const auto& kv : names) by_id[kv.first.as<int>()] = kv.second.as<std::string>();
-      return NamesFromIdMap(by_id, path.string());
+    try {
+      if (names.IsSequence()) return names.as<std::vector<std::string>>();
+      if (names.IsMap()) {
+        std::map<int, std::string> by_id;
+        for (const auto& kv : names) by_id[kv.first.as<int>()] = kv.second.as<std::string>();
+        return NamesFromIdMap(by_id, path.string());
+      }
+    } catch (const YAML::Exception& e) {  // a name that is a list, an id that is not a number
+      throw ParseError(path.string(), e.mark.line + 1,
+                       "names: expected class names (a list, or a map from class id to name)");
     }
     throw ParseError(path.string(), 0, "names: expected a list or a map");
   }
