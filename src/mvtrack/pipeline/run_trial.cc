@@ -160,8 +160,10 @@ std::vector<StageSpec> BuildStages(const RigConfig& config, const RunTrialOption
 
 std::string SummaryNote(const std::map<std::string, std::string>& s) {
   std::string note;
-  for (const char* key : {"detections", "cameras", "rms_px", "frames", "tracklets", "mota", "idf1", "hota"}) {
+  for (const char* key : {"detections", "skipped_frames", "cameras", "rms_px", "frames", "tracklets", "mota",
+                          "idf1", "hota"}) {
     const auto it = s.find(key);
+    if (it != s.end() && std::string(key) == "skipped_frames" && it->second == "0") continue;
     if (it != s.end()) note += fmt::format("{}{}={}", note.empty() ? "" : ", ", key, it->second);
   }
   return note;
@@ -222,7 +224,14 @@ RunTrialReport RunTrial(const RigConfig& config, const fs::path& trial_dir, cons
     report.stages.push_back(outcome);
   }
   report.ok = !failed;
-  WriteRunSummary(report);
+  try {
+    WriteRunSummary(report);
+  } catch (const FileError& e) {
+    if (!failed) throw;
+    // The stage's error is the one to report (the CLI throws it); this one follows from it
+    // in a read-only folder.
+    MVTRACK_LOG_ERROR("{}: {}", report.prefix, e.what());
+  }
   return report;
 }
 
