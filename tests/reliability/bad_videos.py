@@ -144,7 +144,15 @@ def view_checks(checks, mvtrack, trial):
         if not url.startswith("http"):
             return
         base = url.rsplit("/view/", 1)[0]
-        with urllib.request.urlopen(base + "/api/trial", timeout=60) as r:
+        # The printed URL carries the run's access token; scripts send it as the cookie.
+        port = base.rsplit(":", 1)[1]
+        token = url.split("token=", 1)[1] if "token=" in url else ""
+        cookie = {"Cookie": f"mvtrack_token_{port}={token}"}
+
+        def get(path):
+            return urllib.request.urlopen(urllib.request.Request(base + path, headers=cookie), timeout=60)
+
+        with get("/api/trial") as r:
             summary = json.load(r)
         cams = {c["name"]: c for c in summary["cameras"]}
         warnings = summary.get("warnings", [])
@@ -154,7 +162,7 @@ def view_checks(checks, mvtrack, trial):
         statuses = {}
         for camera, frame in (("ceiling", 29), ("ceiling", 31), ("ceiling", 40), ("ceiling", 30), ("back", 59),
                               ("back", 5), ("table-top", 3), ("front", 59)):
-            with urllib.request.urlopen(f"{base}/api/image/{camera}/{frame}.jpg", timeout=60) as r:
+            with get(f"/api/image/{camera}/{frame}.jpg") as r:
                 body = r.read()
                 statuses[f"{camera}/{frame}"] = (r.status, body[:2] == b"\xff\xd8")
         checks.check(all(s == (200, True) for s in statuses.values()),
