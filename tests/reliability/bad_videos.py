@@ -34,6 +34,8 @@ import urllib.request
 
 import yaml
 
+from checks import Checks  # tests/reliability/checks.py, beside this script
+
 PREFIX = "s930t01"
 OT = PREFIX + ".mocap.objecttracking"
 FRAMES = 60
@@ -120,19 +122,6 @@ def cut(path, fraction):
 def load(path):
     with open(path) as f:
         return {int(k): v or [] for k, v in yaml.safe_load(f).items()}
-
-
-class Checks:
-    def __init__(self):
-        self.passed = 0
-        self.failed = []
-
-    def check(self, ok, what):
-        print(("ok   " if ok else "FAIL ") + what, flush=True)
-        if ok:
-            self.passed += 1
-        else:
-            self.failed.append(what)
 
 
 def view_checks(checks, mvtrack, trial):

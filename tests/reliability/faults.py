@@ -36,6 +36,8 @@ import sys
 import tempfile
 import time
 
+from checks import Checks  # tests/reliability/checks.py, beside this script
+
 RNG = random.Random(16)
 VOLATILE = r"(^|/)\.mvtrack/|mvtrack_batch_summary\."
 
@@ -70,19 +72,6 @@ def timed_run(cmd):
     t0 = time.monotonic()
     r = sh(cmd)
     return r, time.monotonic() - t0
-
-
-class Checks:
-    def __init__(self):
-        self.passed = 0
-        self.failed = []
-
-    def check(self, ok, what):
-        print(("ok   " if ok else "FAIL ") + what, flush=True)
-        if ok:
-            self.passed += 1
-        else:
-            self.failed.append(what)
 
 
 def kill_scenario(checks, name, pristine, work, make_cmd, kills):
