@@ -12,9 +12,10 @@
 namespace mvtrack {
 namespace {
 
-// Frame indices above this are taken as a corrupt key rather than allocated (46 hours of
-// video at 60 fps).
-constexpr long long kMaxFrameIndex = 10'000'000;
+// Frame indices above this are taken as a corrupt key rather than allocated: one trial of up
+// to 9 hours at 60 fps (18 at 30). Each frame up to the highest costs an empty list, so a
+// claimed 10 million frames cost 280 MB and seconds before anything is read.
+constexpr long long kMaxFrameIndex = 2'000'000;
 // The writer hands the stream this much text at a time.
 constexpr size_t kWriteChunkBytes = 1 << 20;
 
