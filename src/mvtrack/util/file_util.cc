@@ -21,6 +21,18 @@ std::string WriteFailure(const std::filesystem::path& path) {
                   : fmt::format("{}: write failed", path.string());
 }
 
+// Whether `pid` names a live process. A killed process whose parent died too stays a zombie
+// until something reaps it (in a container, often nothing does): a zombie writes no more.
+bool ProcessIsRunning(pid_t pid) {
+  if (::kill(pid, 0) != 0) return errno != ESRCH;
+  std::ifstream stat(fmt::format("/proc/{}/stat", pid));
+  std::string line;
+  if (!std::getline(stat, line)) return true;
+  // "pid (comm) S ...": the state follows the last ')' (comm may hold parentheses).
+  const size_t close = line.rfind(')');
+  return close == std::string::npos || close + 2 >= line.size() || (line[close + 2] != 'Z' && line[close + 2] != 'X');
+}
+
 // A process killed between writing and renaming leaves `.name.tmp<pid>`: removed by the next
 // writer of the same file once no process of that pid is alive.
 void RemoveStaleTemporaries(const std::filesystem::path& folder, const std::string& stem) {
@@ -31,7 +43,7 @@ void RemoveStaleTemporaries(const std::filesystem::path& folder, const std::stri
     const std::string digits = name.substr(stem.size());
     if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
     const pid_t pid = static_cast<pid_t>(std::stol(digits));
-    if (pid != ::getpid() && ::kill(pid, 0) != 0 && errno == ESRCH) std::filesystem::remove(entry.path(), ec);
+    if (pid != ::getpid() && !ProcessIsRunning(pid)) std::filesystem::remove(entry.path(), ec);
   }
 }
 

@@ -5,7 +5,10 @@
 #include <stdexcept>
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <fmt/format.h>
 
 #include "mvtrack/util/error.h"
 
@@ -96,6 +99,25 @@ TEST(WriteFileAtomically, RemovesTheTemporaryOfAKilledWriter) {
   EXPECT_FALSE(fs::exists(dead));
   EXPECT_TRUE(fs::exists(other)) << "only the temporaries of the file being written are touched";
   EXPECT_EQ(ReadFileToString(dir / "out.txt"), "whole");
+}
+
+TEST(WriteFileAtomically, RemovesTheTemporaryOfAKilledWriterLeftAZombie) {
+  // A writer killed with its parent stays a zombie until reaped (kill(pid, 0) still
+  // succeeds): it writes no more, so its temporary goes too. A live writer's stays.
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) ::_exit(0);
+  for (int i = 0; i < 200 && ReadFileToString(fmt::format("/proc/{}/stat", child)).find(") Z") == std::string::npos; ++i)
+    ::usleep(10000);
+  const fs::path dir = TempDir();
+  const fs::path zombie = dir / fmt::format(".out.txt.tmp{}", child);
+  const fs::path alive = dir / fmt::format(".out.txt.tmp{}", ::getppid());
+  std::ofstream(zombie) << "half";
+  std::ofstream(alive) << "half";
+  WriteFileAtomically(dir / "out.txt", [](std::ostream& out) { out << "whole"; });
+  EXPECT_FALSE(fs::exists(zombie));
+  EXPECT_TRUE(fs::exists(alive));
+  ::waitpid(child, nullptr, 0);
 }
 
 TEST(StagedFile, ReadOnlyTargetIsNotReplaced) {
