@@ -34,6 +34,8 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
   cost.setConstant(kInf);
   std::vector<int>& per_detection = scratch->candidates_per_detection;
   per_detection.assign(nd, 0);
+  std::vector<double>& min_log_det = scratch->min_log_det;  // per track, over its candidates
+  min_log_det.assign(nt, kInf);
   // True while every track and every detection has at most one candidate: then the only
   // assignment with the most pairs is "each track its candidate", which is what
   // MinCostAssignment returns, without solving.
@@ -49,6 +51,7 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
       if (!(d2 <= gate_chi2)) continue;
       // Negative log-likelihood: pure Mahalanobis distance would favour uncertain tracks.
       cost(t, d) = d2 + log_det;
+      min_log_det[t] = std::min(min_log_det[t], log_det);
       any = true;
       if (++candidates > 1 || ++per_detection[d] > 1) disjoint = false;
       if (disjoint) result[t] = d;
@@ -72,16 +75,8 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
   Eigen::MatrixXd& augmented = scratch->augmented;
   augmented.setConstant(nt, nd + nt, kInf);
   augmented.leftCols(nd) = cost;
-  for (int t = 0; t < nt; ++t) {
-    double min_log_det = kInf;
-    for (int d = 0; d < nd; ++d)
-      if (std::isfinite(cost(t, d))) {
-        double d2 = 0.0, log_det = 0.0;
-        PixelMahalanobis(tracks[t].pixel, detections[d].pixel, detections[d].sigma_px, &d2, &log_det);
-        min_log_det = std::min(min_log_det, log_det);
-      }
-    if (std::isfinite(min_log_det)) augmented(t, nd + t) = gate_chi2 + min_log_det;
-  }
+  for (int t = 0; t < nt; ++t)
+    if (std::isfinite(min_log_det[t])) augmented(t, nd + t) = gate_chi2 + min_log_det[t];
   result = MinCostAssignment(augmented);
   for (int& r : result)
     if (r >= nd) r = -1;

@@ -26,6 +26,7 @@ std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussia
 struct AssociationScratch {
   Eigen::MatrixXd cost;
   Eigen::MatrixXd augmented;  // cost plus one "unassigned" column per track
+  std::vector<double> min_log_det;
   std::vector<int> candidates_per_detection;
 };
 

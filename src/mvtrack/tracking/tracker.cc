@@ -41,11 +41,12 @@ void ForEachCameraClassRun(const std::vector<PixelObservation>& obs, F&& f) {
 // clustered across cameras and the clusters matched to the tracks in 3D; every member of a
 // matched cluster updates its track.
 void Tracker::AssociateMultiView(const std::vector<PixelObservation>& obs, std::vector<char>* used) {
+  // Every detection of the class here (the buffer Initiate later fills with the unused ones).
   std::vector<std::vector<int>>& by_class = unused_by_class_;
   by_class.resize(classes_.size());
   for (std::vector<int>& c : by_class) c.clear();
   for (size_t o = 0; o < obs.size(); ++o) by_class[obs[o].class_index].push_back(static_cast<int>(o));
-  std::vector<Gaussian3> positions;
+  std::vector<Gaussian3>& positions = track_positions_;
   for (size_t cls = 0; cls < classes_.size(); ++cls) {
     if (by_class[cls].size() < 2) continue;
     members_.clear();

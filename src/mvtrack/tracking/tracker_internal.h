@@ -105,6 +105,7 @@ class Tracker {
   std::vector<int> ray_obs_;
   std::vector<Eigen::Vector3d> positions_;
   std::vector<std::vector<int>> unused_by_class_;
+  std::vector<Gaussian3> track_positions_;
   std::vector<InitiationRay> initiation_rays_;
   std::vector<PixelObservation> run_obs_;  // multi-view: a camera's detections the clusters left
   std::vector<int> run_index_;
