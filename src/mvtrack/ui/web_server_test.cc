@@ -51,7 +51,9 @@ class WebServerTest : public ::testing::Test {
   std::string HostLine() const { return "Host: 127.0.0.1:" + std::to_string(port_) + "\r\n"; }
   std::string CookieLine() const { return "Cookie: " + server_->CookieHeader() + "\r\n"; }
   std::string OriginLine() const { return "Origin: http://127.0.0.1:" + std::to_string(port_) + "\r\n"; }
-  void TearDown() override {
+  void TearDown() override { StopServer(); }
+  void StopServer() {
+    if (!thread_.joinable()) return;
     server_->Stop();
     thread_.join();
   }
@@ -228,6 +230,9 @@ TEST_F(WebServerTest, TheLogNeverShowsAToken) {
   const std::string wrong = NewAccessToken();
   EXPECT_EQ(stranger_->Get(("/annotate/?a=1&token=" + server_->token()).c_str())->status, 303);
   EXPECT_EQ(stranger_->Get(("/annotate/?token=" + wrong + "&b=2").c_str())->status, 403);
+  // A request is logged after its response is sent, on its worker: only once the server has
+  // stopped (its workers joined) is every line in, and the sink safe to remove.
+  StopServer();
   SetLogLevel(level);
   spdlog::default_logger()->sinks().pop_back();
   const std::string text = log.str();
