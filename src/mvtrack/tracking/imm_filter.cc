@@ -73,6 +73,13 @@ MotionModels MakeMotionModels(const TrackerOptions& options, double dt_s) {
   move.process_noise.bottomLeftCorner<3, 3>() = qa * dt_s * dt_s / 2.0 * i3;
   move.process_noise.bottomRightCorner<3, 3>() = qa * dt_s * i3;
 
+  if (!options.rest_model) {
+    // One model: the constant-velocity one, in slot 0 (a single model always sits there).
+    m.models[0] = move;
+    m.num_models = 1;
+    m.switch_probability.setIdentity();
+    return m;
+  }
   const double p_rm = SwitchProbability(options.rest_to_move_rate_per_s, dt_s);
   const double p_mr = SwitchProbability(options.move_to_rest_rate_per_s, dt_s);
   m.switch_probability << 1.0 - p_rm, p_rm, p_mr, 1.0 - p_mr;

@@ -27,6 +27,26 @@ TEST(MotionModels, SiUnitsAndAnyFps) {
   EXPECT_NEAR(paper.models[0].process_noise(0, 0), 0.1, 1e-15);
 }
 
+TEST(MotionModels, WithoutTheRestModelOneConstantVelocityModelRemains) {
+  TrackerOptions o;
+  o.rest_model = false;
+  const double dt = 0.25;
+  const MotionModels one = MakeMotionModels(o, dt);
+  ASSERT_EQ(one.num_models, 1);
+  const MotionModels two = MakeMotionModels(TrackerOptions{}, dt);
+  EXPECT_TRUE(one.models[0].transition.isApprox(two.models[kMoveModel].transition));
+  EXPECT_TRUE(one.models[0].process_noise.isApprox(two.models[kMoveModel].process_noise));
+  // A track moving at 1 m/s along x is predicted 0.25 m on, its velocity kept.
+  const ImmState start = MakeInitialState(one, o, Eigen::Vector3d(1.0, 2.0, 0.8), 0.01 * Eigen::Matrix3d::Identity());
+  ImmState s = start;
+  s.models[0].mean.tail<3>() << 1.0, 0.0, 0.0;
+  ImmPredict(one, &s);
+  EXPECT_NEAR(s.models[0].mean(0), 1.25, 1e-12);
+  EXPECT_NEAR(s.models[0].mean(3), 1.0, 1e-12);
+  EXPECT_EQ(MostProbableModel(s), 0);
+  EXPECT_TRUE(s.Combined().mean.isApprox(s.models[0].mean));
+}
+
 TEST(MotionModels, BlockPredictEqualsTheMatrixProducts) {
   // A full, asymmetric-looking (but symmetric) covariance and a non-zero velocity.
   Gaussian6 g;

@@ -29,6 +29,10 @@ struct TrackerOptions {
   double robust_dof = 4.0;
 
   // Motion (IMM of a resting and a constant-velocity model), SI units.
+  // Two motion models (IMM: resting and moving) or one constant-velocity model (false):
+  // objects that lie still between uses (tableware) need the first; people never stand quite
+  // still, and a resting model that wins for a few frames holds a walking person back.
+  bool rest_model = true;
   double rest_position_noise_m_per_sqrt_s = 0.002;
   double move_acceleration_noise_m_per_s2 = 3.0;
   // Model switching rates: the 30 fps per-frame probabilities 0.01 and 0.02 as rates.
@@ -94,6 +98,7 @@ struct TrackerOptions {
     v("box_sigma_fraction", box_sigma_fraction, "box-centre noise per box size sqrt(w h), added in quadrature to sigma_px [px/px]");
     v("confidence_exponent", confidence_exponent, "noise grows as (2 - confidence)^this (paper 4.5)");
     v("robust_dof", robust_dof, "Student-t degrees of freedom of the update: outlying boxes pull less (0: Gaussian)");
+    v("rest_model", rest_model, "two motion models, resting and moving (IMM); false: one constant-velocity model (people)");
     v("rest_position_noise_m_per_sqrt_s", rest_position_noise_m_per_sqrt_s, "random-walk density of a resting object [m/sqrt(s)]");
     v("move_acceleration_noise_m_per_s2", move_acceleration_noise_m_per_s2, "white acceleration of a moving object [m/s^2]");
     v("rest_to_move_rate_per_s", rest_to_move_rate_per_s, "rate of switching from resting to moving [1/s]");
