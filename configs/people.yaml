@@ -39,16 +39,31 @@ tracking:
   # The tracked pixel: the box centre (CMC's truth is the body's centroid); `bottom` tracks
   # the box's bottom centre, the feet on the floor, for ground-plane work (WILDTRACK).
   measured_point: centre
-  sigma_px: 16.0
+  # A detector's box centre wanders in proportion to the box: on CMC's Faster R-CNN boxes its
+  # distance from the projected body centre has a median absolute deviation of 0.044 (x) and
+  # 0.06 (y) of the box height, about 0.08 sqrt(w h) for a person's box (w ~ 0.36 h).
+  sigma_px: 2.0
+  box_sigma_fraction: 0.08
   gate_chi2: 20.0
-  move_acceleration_noise_m_per_s2: 1.0
+  # People never stand quite still: one constant-velocity model, no resting model (which,
+  # winning for a few frames, holds a walking person back and hands them to a neighbour).
+  rest_model: false
+  # Walking is smooth: speed changes by about 0.5 m/s within a second.
+  move_acceleration_noise_m_per_s2: 0.5
   initial_position_sigma_m: 0.2
   initial_velocity_sigma_m_per_s: 1.0
   initial_move_probability: 0.5
   init_ray_distance_m: 0.3
+  # Three sigmas of a person's box centre (about 20 px at 1080p).
+  init_max_reprojection_px: 60.0
   new_track_min_distance_m: 0.5
   new_track_relaxed_distance_m: 0.5
-  merge_distance_m: 0.5
+  # Two tracks closer than this for merge_after_s are one person: two people's centres are
+  # never this close for long (shoulder to shoulder they are 0.35 m or more apart).
+  merge_distance_m: 0.3
+  # One camera alone fixes a far person only poorly (along its ray): a second must confirm
+  # the track within a second, in which a walker covers about a metre.
+  max_single_camera_s: 1.0
   # The centre of a person's box is about half their height above the floor: held there with
   # this sigma, one camera fixes a person's position (along its ray) and association is not
   # left to the images alone. 0 switches it off.

@@ -4,7 +4,7 @@
 #
 #   -DMVTRACK=<binary> -DDATA_DIR=<shared data> -DWORK_DIR=<build folder> -DCASE=<name>
 #   -DMIN_MOTA=<x> -DMIN_IDF1=<y> -DMAX_MOTA=<x> -DMAX_IDF1=<y>
-# CASE: cmc1, cmc2, wildtrack, wildtrack-multiview (our tracker), cmc1-baseline, cmc2-baseline (the CMC authors'
+# CASE: cmc1, cmc2, wildtrack, wildtrack-preset (our tracker), cmc1-baseline, cmc2-baseline (the CMC authors'
 # own tracker output EST_J_*, scored by our evaluator).
 # Prints "SKIPPED: ..." (ctest SKIP_REGULAR_EXPRESSION) when the shared data is absent.
 
@@ -68,9 +68,15 @@ else()
   endif()
   run_checked(${MVTRACK} convert wildtrack --annotations ${unpacked}/annotations_positions
               --calibrations ${unpacked}/calibrations ${trial})
-  if(CASE STREQUAL "wildtrack-multiview")
-    # The multi-view association (clusters across cameras matched in 3D), as a user sets it.
-    file(APPEND ${trial}/rig.yaml "tracking: {association: multi_view}\n")
+  if(CASE STREQUAL "wildtrack-preset")
+    # The people preset as it is, without the importer's settings for annotated boxes
+    # (three cameras to start a track, association camera by camera).
+    file(READ ${trial}/rig.yaml rig_yaml)
+    string(REGEX REPLACE "\ntracking:\n(  [^\n]*\n)*" "\n" rig_yaml "${rig_yaml}")
+    if(rig_yaml MATCHES "\ntracking:")
+      message(FATAL_ERROR "could not remove the tracking section of ${trial}/rig.yaml")
+    endif()
+    file(WRITE ${trial}/rig.yaml "${rig_yaml}")
   endif()
   run_checked(${MVTRACK} track ${trial} --config ${trial}/rig.yaml)
   # WILDTRACK's standard: ground-plane distance, 1 m.

@@ -177,6 +177,14 @@ ImportedTrial ImportWildtrackTrial(const WildtrackImportOptions& options) {
   area.outline = {"ul", "ur", "lr", "ll"};
   trial.rig.scene.landmarks = {area};
   trial.rig.scene.classes = {{kPersonClass, false, kPersonSizeM}};
+  // The detections are the dataset's annotated boxes, not a detector's: no false boxes and
+  // the box of the person's 3D cylinder in every view. The people preset is made for a real
+  // detector (three cameras to start a track, association camera by camera); for annotations
+  // two agreeing cameras are proof enough (a person near the area's edge or hidden in the
+  // other views is seen by two), and exact boxes of seven views are grouped across cameras
+  // and matched in 3D (`association: multi_view`, README "Data from elsewhere").
+  trial.rig.sections["tracking"]["association"] = "multi_view";
+  trial.rig.sections["tracking"]["multi_class_min_cameras"] = 2;
   FinishImportedTrial(&trial);
   return trial;
 }
