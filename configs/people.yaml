@@ -44,6 +44,9 @@ tracking:
   # 0.06 (y) of the box height, about 0.08 sqrt(w h) for a person's box (w ~ 0.36 h).
   sigma_px: 2.0
   box_sigma_fraction: 0.08
+  # A real detector's low confidence marks a doubtful box (merged or partial, in a crowd),
+  # not a noisier one: it counts less, but is gated on the box's noise above alone.
+  confidence_widens_gate: false
   gate_chi2: 20.0
   # People never stand quite still: one constant-velocity model, no resting model (which,
   # winning for a few frames, holds a walking person back and hands them to a neighbour).

@@ -47,8 +47,10 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
     int candidates = 0;
     for (int d = 0; d < nd; ++d) {
       double d2 = 0.0, log_det = 0.0;
-      PixelMahalanobis(lin, detections[d].pixel, detections[d].sigma_px, &d2, &log_det);
+      PixelMahalanobis(lin, detections[d].pixel, detections[d].GateSigmaPx(), &d2, &log_det);
       if (!(d2 <= gate_chi2)) continue;
+      if (detections[d].sigma_px != detections[d].GateSigmaPx())
+        PixelMahalanobis(lin, detections[d].pixel, detections[d].sigma_px, &d2, &log_det);
       // Negative log-likelihood: pure Mahalanobis distance would favour uncertain tracks.
       cost(t, d) = d2 + log_det;
       min_log_det[t] = std::min(min_log_det[t], log_det);

@@ -17,7 +17,9 @@
 namespace mvtrack {
 
 // For each track (row), the index of its detection or -1. Pairs with a squared Mahalanobis
-// distance above gate_chi2, and tracks the camera cannot see, are never assigned.
+// distance above gate_chi2 (with the detection's GateSigmaPx: its confidence does not widen
+// the gate), and tracks the camera cannot see, are never assigned; among the rest the cost
+// is the negative log-likelihood with sigma_px.
 std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussian6>& tracks,
                                  std::span<const PixelObservation> detections, double gate_chi2);
 

@@ -54,6 +54,27 @@ TEST(AssociateGlobal, AMissingDetectionLeavesItsTrackUnassigned) {
   EXPECT_EQ(AssociateGlobal(cam, tracks, dets, 30.0), (std::vector<int>{0, 1}));
 }
 
+TEST(AssociateGlobal, ALowConfidenceDoesNotWidenTheGate) {
+  // A box 6 geometric sigmas from the track: outside a 13.8 gate (3.7 sigmas) even when its
+  // low confidence made its sigma_px 20 times larger (which would put it at 0.3 sigma).
+  const Camera cam = test::RingCameras(4)[0];
+  const Eigen::Vector3d a(0.8, -0.8, 0.8);
+  const Eigen::Vector2d pa = *cam.ProjectWorld(a);
+  PixelObservation far{0, 0, pa + Eigen::Vector2d(6.0, 0.0), 20.0};
+  far.gate_sigma_px = 1.0;
+  EXPECT_EQ(AssociateGlobal(cam, {At(a, 1e-6)}, std::vector<PixelObservation>{far}, 13.8), (std::vector<int>{-1}));
+  // Within the geometric gate the confident box wins over the unconfident one, though the
+  // unconfident one is nearer in its own (wide) sigma.
+  PixelObservation confident{0, 0, pa + Eigen::Vector2d(2.0, 0.0), 1.0};
+  PixelObservation unconfident{0, 0, pa + Eigen::Vector2d(1.0, 0.0), 20.0};
+  unconfident.gate_sigma_px = 1.0;
+  EXPECT_EQ(AssociateGlobal(cam, {At(a, 1e-6)}, std::vector<PixelObservation>{unconfident, confident}, 13.8),
+            (std::vector<int>{1}));
+  // Without a gate sigma of its own the box gates on sigma_px, as before.
+  far.gate_sigma_px = 0.0;
+  EXPECT_EQ(AssociateGlobal(cam, {At(a, 1e-6)}, std::vector<PixelObservation>{far}, 13.8), (std::vector<int>{0}));
+}
+
 TEST(AssociateGlobal, TracksBehindTheCameraAreNeverAssigned) {
   const Camera cam = test::RingCameras(4)[0];
   const Eigen::Vector3d behind = cam.centre_in_world() + (cam.centre_in_world() - Eigen::Vector3d(0.8, -0.8, 0.75));

@@ -66,8 +66,10 @@ void DetectionSource::Frame(int frame, std::vector<PixelObservation>* out, Detec
       o.class_index = class_index;
       o.pixel = Eigen::Vector2d(x, y);
       const double box_px = std::sqrt(std::max(0.0, d.width_px) * std::max(0.0, d.height_px));
-      o.sigma_px = MeasurementSigmaPx(std::hypot(options_.sigma_px, box_fraction * box_px),
-                                      std::clamp(d.confidence, 0.0, 1.0), options_.confidence_exponent);
+      const double geometric_sigma_px = std::hypot(options_.sigma_px, box_fraction * box_px);
+      o.sigma_px =
+          MeasurementSigmaPx(geometric_sigma_px, std::clamp(d.confidence, 0.0, 1.0), options_.confidence_exponent);
+      o.gate_sigma_px = options_.confidence_widens_gate || options_.paper_mode ? o.sigma_px : geometric_sigma_px;
       out->push_back(o);
     }
     // Stable insertion sort by class: a camera sees a few dozen detections per frame, and

@@ -24,6 +24,10 @@ struct TrackerOptions {
   double sigma_px = 0.35;
   double box_sigma_fraction = 0.0;
   double confidence_exponent = 10.0;
+  // The paper's model: a low confidence means a noisier box, so its gate widens with its
+  // sigma. False: a real detector's low confidence means a doubtful box (a crowd's merged or
+  // partial boxes), which counts less in the update but is gated on its geometric noise.
+  bool confidence_widens_gate = true;
   // Heavy-tailed (Student-t) update: a detection with a large innovation has its noise
   // inflated by (dof + d²) / (dof + 2). 0 = plain Gaussian update.
   double robust_dof = 4.0;
@@ -97,6 +101,7 @@ struct TrackerOptions {
     v("sigma_px", sigma_px, "box-centre noise of a confident detection, size-independent part [px]");
     v("box_sigma_fraction", box_sigma_fraction, "box-centre noise per box size sqrt(w h), added in quadrature to sigma_px [px/px]");
     v("confidence_exponent", confidence_exponent, "noise grows as (2 - confidence)^this (paper 4.5)");
+    v("confidence_widens_gate", confidence_widens_gate, "the association's gate widens with a low confidence's noise too (false: gated on sigma_px and box_sigma_fraction alone)");
     v("robust_dof", robust_dof, "Student-t degrees of freedom of the update: outlying boxes pull less (0: Gaussian)");
     v("rest_model", rest_model, "two motion models, resting and moving (IMM); false: one constant-velocity model (people)");
     v("rest_position_noise_m_per_sqrt_s", rest_position_noise_m_per_sqrt_s, "random-walk density of a resting object [m/sqrt(s)]");
