@@ -35,7 +35,7 @@ EXTERNAL_NAMES = {
     "Ceres::ceres": "Ceres", "PkgConfig::LIBYAML": "libyaml", "PkgConfig::TOMLPLUSPLUS": "toml++",
     "PkgConfig::CPPHTTPLIB": "cpp-httplib", "nlohmann_json::nlohmann_json": "nlohmann-json",
     "CLI11::CLI11": "CLI11", "Threads::Threads": "threads", "${OpenCV_LIBS}": "OpenCV",
-    "PkgConfig::CAIRO": "Cairo",
+    "PkgConfig::CAIRO": "Cairo", "PkgConfig::TINYXML2": "tinyxml2",
 }
 
 

@@ -15,6 +15,7 @@ PACKAGES=(
   libyaml-cpp-dev libyaml-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev libtomlplusplus-dev
   libcpp-httplib-dev nlohmann-json3-dev
+  libtinyxml2-dev  # OpenCV FileStorage XML without OpenCV's parser, which aborts on malformed files
   python3-yaml snakemake
   chromium  # end-to-end tests of the web apps (tests/e2e, driven by playwright-core)
 )

@@ -26,6 +26,7 @@ mvtrack_add_library(NAME mvtrack_io
     imported_trial.cc
     mot.cc
     motive_csv.cc
+    opencv_storage.cc
     reference_trajectories.cc
     rig_cameras.cc
     scene_config.cc
@@ -38,7 +39,7 @@ mvtrack_add_library(NAME mvtrack_io
     wildtrack_import.cc
     yaml_util.cc
   PUBLIC_LINK mvtrack_camera mvtrack_util yaml-cpp
-  PRIVATE_LINK PkgConfig::LIBYAML opencv_core PkgConfig::TOMLPLUSPLUS)
+  PRIVATE_LINK PkgConfig::LIBYAML opencv_core PkgConfig::TOMLPLUSPLUS PkgConfig::TINYXML2)
 
 mvtrack_add_test(NAME io_test
   SRCS scene_config_test.cc trial_test.cc
@@ -48,5 +49,5 @@ mvtrack_add_test(NAME io_test
 
 mvtrack_add_test(NAME io_interop_test
   SRCS calibration_import_test.cc calibration_errors_test.cc dataset_import_test.cc mot_test.cc
-    ultralytics_labels_test.cc
+    opencv_storage_test.cc ultralytics_labels_test.cc
   LINK mvtrack_io opencv_calib3d)

@@ -117,7 +117,7 @@ TEST(OpenCvCalibrationPair, FolderPairsByNameAndNamesWhatIsMissing) {
     ReadOpenCvCalibrationPairs(dir, options);
     ADD_FAILURE() << "no error";
   } catch (const ParseError& e) {
-    EXPECT_NE(std::string(e.what()).find("extr_B.xml: rvec: expected a vector of 3 numbers"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("extr_B.xml:3: rvec: expected a vector of 3 numbers"), std::string::npos)
         << e.what();
   }
   fs::remove_all(dir);

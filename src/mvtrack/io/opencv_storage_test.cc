@@ -1,0 +1,227 @@
+// Our FileStorage parser against OpenCV's own: files written by cv::FileStorage (the honest
+// reference, in each flavour) must read as the tree OpenCV reads from them; malformed files
+// must give ParseErrors naming the file and line.
+
+#include "mvtrack/io/opencv_storage.h"
+
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "mvtrack/util/error.h"
+
+namespace mvtrack {
+namespace {
+
+using Kind = StorageNode::Kind;
+
+// A file with every kind of node a calibration uses, as OpenCV writes it.
+std::string WrittenByOpenCv(int format) {
+  cv::FileStorage fs(".txt", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | format);
+  fs << "image_width" << 1920 << "scale" << 1.0 / 3.0 << "tiny" << -2.5e-300;
+  fs << "not_a_number" << std::numeric_limits<double>::quiet_NaN();
+  fs << "camera_name" << "cam 1" << "digits" << "123" << "plain" << "CVLab1";
+  fs << "camera_matrix" << (cv::Mat_<double>(3, 3) << 1743.4478759765625, 0, 934.52020263671875, 0, 1735.15661621,
+                            444.39877319335938, 0, 0, 1);
+  fs << "distortion_coefficients" << (cv::Mat_<float>(1, 5) << 0.1f, -0.25f, 1e-3f, 0, 3.3f);
+  fs << "ids" << (cv::Mat_<int>(2, 2) << 1, -2, 300, 4);
+  fs << "one" << (cv::Mat_<double>(1, 1) << 2.5);
+  fs << "list" << "[" << 1 << 2.5 << "a b" << "]";
+  fs << "cameras" << "[" << "{" << "camera_name" << "a" << "rvec" << "[" << 0.1 << 0.2 << 0.3 << "]" << "}";
+  fs << "{" << "camera_name" << "b" << "}" << "]";
+  fs << "nested" << "{" << "x" << 1 << "rows" << "[" << "[" << 1 << 2 << "]" << "[" << 3 << 4 << "]" << "]" << "}";
+  return fs.releaseAndGetString();
+}
+
+// Fails the test where `ours` differs from OpenCV's node `theirs`.
+void ExpectSameTree(const cv::FileNode& theirs, const StorageNode& ours, const std::string& path) {
+  SCOPED_TRACE(path);
+  if (theirs.isMap()) {
+    ASSERT_EQ(ours.kind, Kind::kMap);
+    std::vector<std::string> keys;
+    for (const std::string& key : theirs.keys())
+      if (key != "type_id") keys.push_back(key);  // OpenCV's JSON keeps a matrix's type as a key
+    ASSERT_EQ(ours.keys, keys);
+    for (size_t i = 0; i < keys.size(); ++i) ExpectSameTree(theirs[keys[i]], ours.items[i], path + "." + keys[i]);
+  } else if (theirs.isSeq()) {
+    ASSERT_EQ(ours.kind, Kind::kSeq);
+    ASSERT_EQ(ours.items.size(), theirs.size());
+    for (size_t i = 0; i < theirs.size(); ++i)
+      ExpectSameTree(theirs[static_cast<int>(i)], ours.items[i], path + "[" + std::to_string(i) + "]");
+  } else if (theirs.isInt()) {
+    ASSERT_EQ(ours.kind, Kind::kInt);
+    EXPECT_EQ(ours.integer, static_cast<int>(theirs));
+  } else if (theirs.isReal()) {
+    ASSERT_EQ(ours.kind, Kind::kReal);
+    const double expected = static_cast<double>(theirs);
+    if (std::isnan(expected)) {
+      EXPECT_TRUE(std::isnan(ours.real));
+    } else {
+      EXPECT_EQ(ours.real, expected);
+    }
+  } else if (theirs.isString()) {
+    ASSERT_EQ(ours.kind, Kind::kString);
+    EXPECT_EQ(ours.text, static_cast<std::string>(theirs));
+  } else {
+    FAIL() << "OpenCV node of type " << theirs.type();
+  }
+}
+
+void ExpectSameMatrix(const cv::FileNode& theirs, const StorageNode& ours, const std::string& key) {
+  cv::Mat m;
+  theirs >> m;
+  m.convertTo(m, CV_64F);
+  const StorageMatrix read = ReadStorageMatrix(ours, "file", key);
+  ASSERT_EQ(read.rows, m.rows) << key;
+  ASSERT_EQ(read.cols, m.cols) << key;
+  for (int r = 0; r < m.rows; ++r)
+    for (int c = 0; c < m.cols; ++c) EXPECT_EQ(read.values[r * m.cols + c], m.at<double>(r, c)) << key;
+}
+
+TEST(OpenCvStorage, ReadsWhatCvFileStorageWritesAsOpenCvReadsIt) {
+  for (const int format : {cv::FileStorage::FORMAT_YAML, cv::FileStorage::FORMAT_XML, cv::FileStorage::FORMAT_JSON}) {
+    const std::string text = WrittenByOpenCv(format);
+    SCOPED_TRACE(text);
+    const cv::FileStorage theirs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    const StorageNode ours = ParseOpenCvStorage(text, "calib");
+    ExpectSameTree(theirs.root(), ours, "root");
+    for (const char* key : {"camera_matrix", "distortion_coefficients", "ids", "one"}) {
+      ASSERT_NE(ours.Find(key), nullptr) << key;
+      EXPECT_EQ(ours.Find(key)->type_id, "opencv-matrix") << key;
+      ExpectSameMatrix(theirs[key], *ours.Find(key), key);
+    }
+    const StorageMatrix list = ReadStorageMatrix(*ours.Find("nested")->Find("rows"), "calib", "rows");
+    EXPECT_EQ(list.rows, 2);
+    EXPECT_EQ(list.cols, 2);
+    EXPECT_EQ(list.values, (std::vector<double>{1, 2, 3, 4}));
+    EXPECT_EQ(ours.Find("camera_name")->text, "cam 1");
+    EXPECT_EQ(ours.Find("digits")->kind, Kind::kString);
+  }
+}
+
+TEST(OpenCvStorage, MatrixElementsAreStoredAsTheirTypeAsOpenCvDoes) {
+  // Rounded (ties to even) and saturated into u, rounded to float for f: OpenCV's own read.
+  const std::string text =
+      "%YAML:1.0\n---\n"
+      "u: !!opencv-matrix\n  rows: 1\n  cols: 5\n  dt: u\n  data: [300, -5, 3.5, 2.5, 7]\n"
+      "f: !!opencv-matrix\n  rows: 2\n  cols: 1\n  dt: f\n  data: [0.1, 1.0000000001]\n"
+      "s: !!opencv-matrix\n  rows: 1\n  cols: 2\n  dt: s\n  data: [-40000, 1.4]\n"
+      "i: !!opencv-matrix\n  rows: 1\n  cols: 1\n  dt: \"1i\"\n  data: [ -7 ]\n";
+  const cv::FileStorage theirs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+  const StorageNode ours = ParseOpenCvStorage(text, "m.yml");
+  for (const char* key : {"u", "f", "s", "i"}) ExpectSameMatrix(theirs[key], *ours.Find(key), key);
+}
+
+TEST(OpenCvStorage, ReadsWildtrackXmlLayout) {
+  // As WILDTRACK ships them: data over several lines, a list of numbers without type_id.
+  const std::string intrinsics = R"(<?xml version="1.0"?>
+<opencv_storage>
+<camera_matrix type_id="opencv-matrix">
+  <rows>3</rows>
+  <cols>3</cols>
+  <dt>d</dt>
+  <data>1743.4478759765625 0.0 934.5202026367188 0.0 1735.1566162109375 444.3987731933594 0.0 0.0 1.0</data></camera_matrix>
+<distortion_coefficients type_id="opencv-matrix">
+  <rows>5</rows>
+  <cols>1</cols>
+  <dt>d</dt>
+  <data>
+    0 0 
+    0 0
+    0</data></distortion_coefficients>
+</opencv_storage>
+)";
+  const StorageNode root = ParseOpenCvStorage(intrinsics, "intr_CVLab1.xml");
+  const StorageMatrix k = ReadStorageMatrix(*root.Find("camera_matrix"), "intr_CVLab1.xml", "camera_matrix");
+  EXPECT_EQ(root.Find("camera_matrix")->line, 3);
+  EXPECT_EQ(k.rows, 3);
+  EXPECT_EQ(k.values[0], 1743.4478759765625);
+  EXPECT_EQ(k.values[5], 444.3987731933594);
+  const StorageMatrix dist =
+      ReadStorageMatrix(*root.Find("distortion_coefficients"), "intr_CVLab1.xml", "distortion_coefficients");
+  EXPECT_EQ(dist.rows, 5);
+  EXPECT_EQ(dist.values, std::vector<double>(5, 0.0));
+
+  const std::string extrinsics = "<?xml version=\"1.0\"?>\n<opencv_storage>\n  <rvec>\n"
+                                 "    1.759099006652832 0.46710100769996643 -0.331699013710022\n   </rvec> \n"
+                                 "  <tvec>\n    -525.8941650390625 45.40763473510742 986.7235107421875\n  </tvec>\n"
+                                 "</opencv_storage>\n";
+  const StorageNode pose = ParseOpenCvStorage(extrinsics, "extr_CVLab1.xml");
+  const StorageMatrix tvec = ReadStorageMatrix(*pose.Find("tvec"), "extr_CVLab1.xml", "tvec");
+  EXPECT_EQ(tvec.rows, 1);
+  EXPECT_EQ(tvec.values, (std::vector<double>{-525.8941650390625, 45.40763473510742, 986.7235107421875}));
+}
+
+struct Malformed {
+  std::string text;
+  int line;
+  std::string fragment;
+};
+
+void ExpectParseError(const std::function<void()>& read, const Malformed& c, const std::string& source) {
+  try {
+    read();
+    ADD_FAILURE() << "no error for:\n" << c.text;
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.file(), source) << e.what();
+    EXPECT_EQ(e.line(), c.line) << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.fragment), std::string::npos)
+        << "expected '" << c.fragment << "' in: " << e.what();
+  }
+}
+
+const std::string kXmlHead = "<?xml version=\"1.0\"?>\n<opencv_storage>\n";
+
+TEST(OpenCvStorage, MalformedFilesGiveParseErrorsWithFileAndLine) {
+  const std::vector<Malformed> cases = {
+      {"", 0, "empty file"},
+      {"%YAML:1.0\n---\na: [1, 2\n", 4, "not a valid OpenCV FileStorage file: invalid YAML"},
+      // The file that made OpenCV 4.6's parser throw std::length_error; yaml-cpp reads ":dt d"
+      // on as a plain scalar into the next line, whose ':' it refuses.
+      {"%YAML:1.0\n---\nm: !!opencv-matrix\n   rows: 3\n   :dt d\n   data: [1]\n", 6, "invalid YAML: illegal map value"},
+      {"%YAML:1.0\n---\na: 1\nb: 2\na: 3\n", 5, "key 'a' listed twice (first at line 3)"},
+      {"a: &x [1, 2]\nb: *x\n", 2, "YAML aliases (*name) are not supported"},
+      {"- 1\n- 2\n", 1, "expected a map of keys at the top level"},
+      {"? [1, 2]\n: 3\n", 1, "expected a key, got a list or map"},
+      {"a: " + std::string(40, '[') + std::string(40, ']') + "\n", 1, "nested deeper than 32 levels"},
+      {"a: [" + [] { std::string s; for (int i = 0; i < 100001; ++i) s += "0,"; return s; }() + "0]\n", 1,
+       "more than 100000 values"},
+      {kXmlHead + "<a>1</b>\n</opencv_storage>\n", 3, "invalid XML: XML_ERROR_MISMATCHED_ELEMENT"},
+      {"<?xml version=\"1.0\"?>\n<storage><a>1</a></storage>\n", 2, "expected the root element <opencv_storage>"},
+      {kXmlHead + "<a>1</a>\n<b>2</b>\n<a>3</a>\n</opencv_storage>\n", 5, "key 'a' listed twice (first at line 3)"},
+      {kXmlHead + "<m>\n<_>1</_>\n<x>2</x>\n</m>\n</opencv_storage>\n", 3, "<m> mixes list items <_> with keys"},
+      {kXmlHead + "<m>1 2<x>2</x></m>\n</opencv_storage>\n", 3, "<m> mixes text with elements"},
+      {kXmlHead + "<camera_name>\"cam 1</camera_name>\n</opencv_storage>\n", 3, "a string opened with \" is not closed"},
+      {kXmlHead + [] { std::string s; for (int i = 0; i < 40; ++i) s += "<_>"; for (int i = 0; i < 40; ++i) s += "</_>"; return "<a>" + s + "</a>\n"; }() +
+           "</opencv_storage>\n",
+       3, "nested deeper than 32 levels"},
+  };
+  for (const Malformed& c : cases) ExpectParseError([&] { ParseOpenCvStorage(c.text, "calib.yml"); }, c, "calib.yml");
+}
+
+TEST(OpenCvStorage, MalformedMatricesNameTheKeyAndLine) {
+  const std::string head = "%YAML:1.0\n---\nm: !!opencv-matrix\n  rows: 3\n";
+  const std::vector<Malformed> cases = {
+      {head + "  cols: 1\n  dt: d\n  data: [1, 2]\n", 3, "m: rows 3 x cols 1 does not match 2 data values (at most 64"},
+      {head + "  cols: 1000000\n  dt: d\n  data: [1, 2, 3]\n", 3, "m: rows 3 x cols 1000000 does not match"},
+      {head + "  cols: q\n  dt: d\n  data: [1, 2, 3]\n", 3, "m: expected an opencv-matrix (rows, cols, dt, data)"},
+      {head + "  cols: 1\n  data: [1, 2, 3]\n", 3, "m: expected an opencv-matrix (rows, cols, dt, data)"},
+      {head + "  cols: 1\n  dt: 3d\n  data: [1, 2, 3]\n", 6, "m: expected a single-channel matrix, got dt '3d'"},
+      {head + "  cols: 1\n  dt: x\n  data: [1, 2, 3]\n", 6, "m: dt: expected an OpenCV element type"},
+      {head + "  cols: 1\n  dt: d\n  data: [1, two, 3]\n", 7, "m: data: expected numbers, got 'two'"},
+      {head + "  cols: 1\n  dt: d\n  data: [1, .Nan, 3]\n", 3, "m: element 1: expected a finite number, got nan"},
+      {head + "  cols: 1\n  dt: d\n  data: [1, 1e999, 3]\n", 3, "m: element 1: expected a finite number, got inf"},
+      {"m: [[1, 2], [3]]\n", 1, "m: rows of unequal length"},
+      {"m: [[1, 2], 3]\n", 1, "m: expected numbers"},
+      {"m: hello\n", 1, "m: expected a matrix"},
+  };
+  for (const Malformed& c : cases)
+    ExpectParseError([&] { ReadStorageMatrix(*ParseOpenCvStorage(c.text, "m.yml").Find("m"), "m.yml", "m"); }, c,
+                     "m.yml");
+}
+
+}  // namespace
+}  // namespace mvtrack
