@@ -7,6 +7,7 @@
 
 #include "mvtrack/io/calibration_import.h"
 #include "mvtrack/util/error.h"
+#include "mvtrack/util/file_util.h"
 
 namespace mvtrack {
 namespace {
@@ -135,6 +136,37 @@ TEST(CalibrationImport, TomlErrorsCarryLineAndColumn) {
   } catch (const ParseError& e) {
     EXPECT_EQ(e.line(), 7);
     EXPECT_NE(std::string(e.what()).find("a.toml:7: column"), std::string::npos) << e.what();
+  }
+}
+
+// Files on which OpenCV 4.6's own FileStorage parser (which this reader used before) read a
+// null pointer (SEGV; `mvtrack convert calibration` died with signal 11): NUL bytes in the
+// XML declaration, a file cut after an attribute's '=' and a 20-byte unclosed declaration
+// (found from no seeds at all). Found by the opencv_calibration fuzzer within seconds of
+// every run; reproducers in fuzz/regressions/opencv_calibration/.
+// And the first finding, a corrupt matrix size, now invalid YAML before any size is read.
+TEST(OpenCvCalibrationRegressions, FilesThatCrashedOpenCvsParserAreParseErrorsWithLine) {
+  const std::filesystem::path dir = std::filesystem::path(MVTRACK_SOURCE_DIR) / "fuzz/regressions/opencv_calibration";
+  const struct {
+    const char* name;
+    int line;
+    const char* fragment;
+  } cases[] = {
+      {"xml_nul_in_declaration.xml", 1, "not a valid OpenCV FileStorage file: invalid XML: XML_ERROR_PARSING_DECLARATION"},
+      {"xml_cut_in_attribute.xml", 6, "not a valid OpenCV FileStorage file: invalid XML: XML_ERROR_PARSING_ATTRIBUTE"},
+      {"xml_declaration_cut_after_equals.xml", 1,
+       "not a valid OpenCV FileStorage file: invalid XML: XML_ERROR_PARSING_DECLARATION"},
+      {"huge_matrix_size.yml", 61, "not a valid OpenCV FileStorage file: invalid YAML: end of map not found"},
+  };
+  for (const auto& c : cases) {
+    try {
+      ReadOpenCvCalibration(ReadFileToString(dir / c.name), c.name, {});
+      ADD_FAILURE() << "no error for " << c.name;
+    } catch (const ParseError& e) {
+      EXPECT_EQ(e.file(), c.name);
+      EXPECT_EQ(e.line(), c.line) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.fragment), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -1,0 +1,2 @@
+<?xmlXXXXX
+XXXXXXxX=
