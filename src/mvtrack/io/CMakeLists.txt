@@ -26,6 +26,7 @@ mvtrack_add_library(NAME mvtrack_io
     imported_trial.cc
     mot.cc
     motive_csv.cc
+    opencv_matrix.cc
     opencv_storage.cc
     reference_trajectories.cc
     rig_cameras.cc
@@ -49,5 +50,5 @@ mvtrack_add_test(NAME io_test
 
 mvtrack_add_test(NAME io_interop_test
   SRCS calibration_import_test.cc calibration_errors_test.cc dataset_import_test.cc mot_test.cc
-    opencv_storage_test.cc ultralytics_labels_test.cc
+    opencv_matrix_test.cc opencv_storage_test.cc ultralytics_labels_test.cc
   LINK mvtrack_io opencv_calib3d)

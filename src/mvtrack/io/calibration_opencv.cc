@@ -10,6 +10,7 @@
 
 #include "mvtrack/io/calibration_import.h"
 #include "mvtrack/io/calibration_util.h"
+#include "mvtrack/io/opencv_matrix.h"
 #include "mvtrack/io/opencv_storage.h"
 #include "mvtrack/util/error.h"
 

@@ -1,8 +1,8 @@
 #include "mvtrack/io/opencv_storage.h"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
-#include <cmath>
 #include <limits>
 #include <sstream>
 #include <unordered_map>
@@ -25,13 +25,15 @@ using Kind = StorageNode::Kind;
 // numbers; the limits keep a hostile file from costing more than a few megabytes.
 constexpr int kMaxDepth = 32;
 constexpr size_t kMaxNodes = 100000;
-// OpenCV allocates rows x cols before it reads `data`; a calibration matrix has at most a
-// few dozen numbers.
-constexpr int kMaxMatrixElements = 64;
 constexpr const char* kInvalid = "not a valid OpenCV FileStorage file";
 
+// A leading '+' is allowed (from_chars takes none), "+-1" is not a number.
+const char* SkipPlus(const std::string& s) {
+  return s.data() + (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+' ? 1 : 0);
+}
+
 bool ParseInteger(const std::string& s, long long* value) {
-  const char* begin = s.data() + (s.size() > 1 && s[0] == '+' ? 1 : 0);
+  const char* begin = SkipPlus(s);
   const char* end = s.data() + s.size();
   const auto [ptr, ec] = std::from_chars(begin, end, *value);
   return ec == std::errc() && ptr == end;
@@ -48,7 +50,7 @@ bool ParseReal(const std::string& s, double* value) {
     if (sign && lower[0] == '-') *value = -*value;
     return true;
   }
-  const char* begin = s.data() + (sign && s[0] == '+' ? 1 : 0);
+  const char* begin = SkipPlus(s);
   const char* end = s.data() + s.size();
   const auto [ptr, ec] = std::from_chars(begin, end, *value);
   if (ptr != end || begin == end) return false;
@@ -190,8 +192,8 @@ class YamlTreeHandler : public YAML::EventHandler {
     if (tree_.ExpectsKey()) throw ParseError(source_, Line(mark), "expected a key, got a list or map");
     const std::string yaml_prefix = "tag:yaml.org,2002:";
     const std::string type_id = tag.rfind(yaml_prefix, 0) == 0 ? tag.substr(yaml_prefix.size())
-                                : tag == "?" || tag == "!"  ? std::string()
-                                                            : tag;
+                                : tag == "?" || tag == "!"     ? std::string()
+                                                               : tag;
     tree_.Open(kind, Line(mark), type_id);
   }
 
@@ -218,18 +220,24 @@ StorageNode ParseYaml(std::string text, const std::string& source) {
     YAML::Parser parser(in);
     if (!parser.HandleNextDocument(handler)) throw ParseError(source, 0, "empty file: expected a map of keys");
   } catch (const YAML::Exception& e) {
-    throw ParseError(source, e.mark.line >= 0 ? e.mark.line + 1 : 0, fmt::format("{}: invalid YAML: {}", kInvalid, Printable(e.msg)));
+    throw ParseError(source, e.mark.line >= 0 ? e.mark.line + 1 : 0,
+                     fmt::format("{}: invalid YAML: {}", kInvalid, Printable(e.msg)));
   }
   return handler.TakeRoot();
 }
 
 // An XML element's text as OpenCV reads it: whitespace-separated tokens, a "quoted" one
-// holding spaces; each a number or a string.
-void AddXmlTokens(const std::string& text, int line, const std::string& source, std::vector<StorageNode>* tokens) {
-  size_t i = 0;
+// holding spaces; each a number or a string, with its own line (tinyxml2 gives a text the
+// line of its first non-blank character).
+void AddXmlTokens(const std::string& text, int first_line, const std::string& source,
+                  std::vector<StorageNode>* tokens) {
+  size_t i = 0, counted = std::min(text.find_first_not_of(" \t\r\n"), text.size());
+  int line = first_line;
   while (true) {
     i = text.find_first_not_of(" \t\r\n", i);
     if (i == std::string::npos) return;
+    line += static_cast<int>(std::count(text.begin() + counted, text.begin() + i, '\n'));
+    counted = i;
     if (tokens->size() >= kMaxNodes)
       throw ParseError(source, line, fmt::format("{}: more than {} values", kInvalid, kMaxNodes));
     if (text[i] == '"') {
@@ -283,7 +291,8 @@ void AddXmlContent(const tinyxml2::XMLElement& element, const std::string& sourc
 
 void AddXmlElement(const tinyxml2::XMLElement& element, const std::string& source, TreeBuilder* tree, int depth) {
   if (depth > kMaxDepth)
-    throw ParseError(source, element.GetLineNum(), fmt::format("{}: nested deeper than {} levels", kInvalid, kMaxDepth));
+    throw ParseError(source, element.GetLineNum(),
+                     fmt::format("{}: nested deeper than {} levels", kInvalid, kMaxDepth));
   if (tree->InMap()) tree->Key(element.Name(), element.GetLineNum());
   AddXmlContent(element, source, tree, depth);
 }
@@ -294,99 +303,14 @@ StorageNode ParseXml(const std::string& text, const std::string& source) {
     throw ParseError(source, doc.ErrorLineNum(), fmt::format("{}: invalid XML: {}", kInvalid, doc.ErrorName()));
   const tinyxml2::XMLElement* root = doc.RootElement();
   if (!root || std::string(root->Name()) != "opencv_storage")
-    throw ParseError(source, root ? root->GetLineNum() : 0, fmt::format("{}: expected the root element <opencv_storage>", kInvalid));
+    throw ParseError(source, root ? root->GetLineNum() : 0,
+                     fmt::format("{}: expected the root element <opencv_storage>", kInvalid));
   TreeBuilder tree(source);
   tree.Open(Kind::kMap, root->GetLineNum(), "");
   for (const tinyxml2::XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement())
     AddXmlElement(*e, source, &tree, 1);
   tree.Close();
   return tree.TakeRoot();
-}
-
-// OpenCV's element types (dt): the range of the integer ones; 'f' rounds to float.
-struct ElementType {
-  char symbol;
-  double lowest;
-  double highest;
-};
-constexpr ElementType kElementTypes[] = {
-    {'u', 0, 255}, {'c', -128, 127}, {'w', 0, 65535}, {'s', -32768, 32767},
-    {'i', -2147483648.0, 2147483647.0}, {'f', 0, 0}, {'d', 0, 0}};
-
-// dt of a single-channel matrix ("d", "1d"); ParseError for another or several channels.
-char ReadElementType(const StorageNode& dt, const std::string& source, const std::string& key) {
-  const std::string& s = dt.text;
-  size_t digits = 0;
-  while (digits < s.size() && std::isdigit(static_cast<unsigned char>(s[digits]))) ++digits;
-  const bool known = dt.kind == Kind::kString && s.size() == digits + 1 &&
-                     std::any_of(std::begin(kElementTypes), std::end(kElementTypes),
-                                 [&](const ElementType& t) { return t.symbol == s.back(); });
-  if (!known)
-    throw ParseError(source, dt.line, fmt::format("{}: dt: expected an OpenCV element type (u, c, w, s, i, f or d), got '{}'",
-                                                  key, dt.text));
-  if (digits > 0 && s.substr(0, digits) != "1")
-    throw ParseError(source, dt.line, fmt::format("{}: expected a single-channel matrix, got dt '{}'", key, s));
-  return s.back();
-}
-
-// `value` stored as OpenCV stores it in an element of type `symbol` (rounded, saturated).
-double AsElement(double value, char symbol) {
-  if (symbol == 'd') return value;
-  if (symbol == 'f') return static_cast<double>(static_cast<float>(value));
-  for (const ElementType& t : kElementTypes)
-    if (t.symbol == symbol) return std::clamp(std::nearbyint(value), t.lowest, t.highest);
-  MVTRACK_CHECK(false);
-  return value;
-}
-
-StorageMatrix ReadMatrixMap(const StorageNode& node, const std::string& source, const std::string& key) {
-  const StorageNode *rows = node.Find("rows"), *cols = node.Find("cols"), *dt = node.Find("dt"),
-                    *data = node.Find("data");
-  if (!rows || !cols || !dt || rows->kind != Kind::kInt || cols->kind != Kind::kInt ||
-      (data && data->kind != Kind::kSeq && !data->IsNumber()))
-    throw ParseError(source, node.line, fmt::format("{}: expected an opencv-matrix (rows, cols, dt, data)", key));
-  std::vector<const StorageNode*> numbers;
-  if (data && data->kind == Kind::kSeq) {
-    for (const StorageNode& x : data->items) numbers.push_back(&x);
-  } else if (data) {
-    numbers.push_back(data);  // OpenCV's XML writes a 1x1 matrix's data as one number
-  }
-  const long long r = rows->integer, c = cols->integer;
-  if (r < 1 || c < 1 || r > kMaxMatrixElements || c > kMaxMatrixElements || r * c > kMaxMatrixElements ||
-      static_cast<size_t>(r * c) != numbers.size())
-    throw ParseError(source, node.line,
-                     fmt::format("{}: rows {} x cols {} does not match {} data values (at most {} expected)", key, r, c,
-                                 numbers.size(), kMaxMatrixElements));
-  const char symbol = ReadElementType(*dt, source, key);
-  StorageMatrix m;
-  m.rows = static_cast<int>(r);
-  m.cols = static_cast<int>(c);
-  for (const StorageNode* x : numbers) {
-    if (!x->IsNumber())
-      throw ParseError(source, x->line, fmt::format("{}: data: expected numbers, got '{}'", key, x->text));
-    m.values.push_back(std::isfinite(x->real) ? AsElement(x->real, symbol) : x->real);
-  }
-  return m;
-}
-
-// A list of numbers is one row, a list of lists of numbers one row per list.
-StorageMatrix ReadMatrixList(const StorageNode& node, const std::string& source, const std::string& key) {
-  StorageMatrix m;
-  const bool nested = !node.items.empty() && node.items[0].kind == Kind::kSeq;
-  for (const StorageNode& item : node.items) {
-    const std::vector<StorageNode>& row = nested ? item.items : node.items;
-    if (nested && item.kind != Kind::kSeq) throw ParseError(source, item.line, fmt::format("{}: expected numbers", key));
-    if (nested && m.rows > 0 && static_cast<int>(row.size()) != m.cols)
-      throw ParseError(source, item.line, fmt::format("{}: rows of unequal length", key));
-    for (const StorageNode& x : row) {
-      if (!x.IsNumber()) throw ParseError(source, x.line, fmt::format("{}: expected numbers", key));
-      m.values.push_back(x.real);
-    }
-    m.rows += 1;
-    m.cols = static_cast<int>(row.size());
-    if (!nested) break;
-  }
-  return m;
 }
 
 }  // namespace
@@ -406,22 +330,6 @@ StorageNode ParseOpenCvStorage(const std::string& text, const std::string& sourc
     throw ParseError(source, root.line, fmt::format("{}: expected a map of keys at the top level", kInvalid));
   root.line = 0;  // a key missing at the top level is missing from the whole file
   return root;
-}
-
-StorageMatrix ReadStorageMatrix(const StorageNode& node, const std::string& source, const std::string& key) {
-  StorageMatrix m;
-  if (node.kind == Kind::kMap) {
-    m = ReadMatrixMap(node, source, key);
-  } else if (node.kind == Kind::kSeq) {
-    m = ReadMatrixList(node, source, key);
-  } else {
-    throw ParseError(source, node.line, fmt::format("{}: expected a matrix", key));
-  }
-  for (size_t i = 0; i < m.values.size(); ++i)
-    if (!std::isfinite(m.values[i]))
-      throw ParseError(source, node.line,
-                       fmt::format("{}: element {}: expected a finite number, got {}", key, i, m.values[i]));
-  return m;
 }
 
 }  // namespace mvtrack

@@ -1,6 +1,6 @@
 #pragma once
 // OpenCV FileStorage documents read without OpenCV's parser (internal to the io module).
-// OpenCV 4.6's cv::FileStorage parser aborts the process on some malformed files, so
+// OpenCV 4.6's cv::FileStorage parser reads a null pointer (SEGV) on some malformed XML, so
 // untrusted bytes go to yaml-cpp (the YAML flavour, "%YAML:1.0" and !!opencv-matrix, and the
 // JSON flavour, which yaml-cpp reads as YAML) or tinyxml2 (the XML flavour, <opencv_storage>
 // with type_id="opencv-matrix" elements and whitespace-separated number lists), which build
@@ -14,13 +14,13 @@ namespace mvtrack {
 struct StorageNode {
   enum class Kind { kNone, kInt, kReal, kString, kSeq, kMap };
   Kind kind = Kind::kNone;
-  int line = 0;         // 1-based line in the file where the node starts; 0 for the top-level map
-  std::string type_id;  // "opencv-matrix" for a matrix (YAML tag, XML attribute or JSON key)
-  std::string text;     // a scalar as written (a string's value, a number's digits)
-  double real = 0;      // kInt and kReal
-  long long integer = 0;                  // kInt
-  std::vector<std::string> keys;          // kMap: the keys, in file order, each once
-  std::vector<StorageNode> items;         // kSeq: the items; kMap: the value of keys[i]
+  int line = 0;                    // 1-based line in the file where the node starts; 0 for the top-level map
+  std::string type_id;             // "opencv-matrix" for a matrix (YAML tag, XML attribute or JSON key)
+  std::string text;                // a scalar as written (a string's value, a number's digits)
+  double real = 0;                 // kInt and kReal
+  long long integer = 0;           // kInt
+  std::vector<std::string> keys;   // kMap: the keys, in file order, each once
+  std::vector<StorageNode> items;  // kSeq: the items; kMap: the value of keys[i]
 
   bool IsNumber() const { return kind == Kind::kInt || kind == Kind::kReal; }
   // The value of `key` in a map; nullptr when it is absent, empty (a key without a value,
@@ -35,17 +35,5 @@ struct StorageNode {
 // an XML element mixing list items <_> with keys, nesting deeper than 32 levels or more than
 // 100,000 values (a calibration holds a few hundred).
 StorageNode ParseOpenCvStorage(const std::string& text, const std::string& source);
-
-struct StorageMatrix {
-  int rows = 0;
-  int cols = 0;
-  std::vector<double> values;  // row-major, rows * cols, all finite
-};
-
-// The numbers of a matrix node: an opencv-matrix map (rows, cols, dt, data; single channel,
-// at most 64 numbers, data holding rows x cols of them, converted to dt's type as OpenCV
-// does), a list of numbers (1 x n) or a list of equally long lists (n x m). Throws
-// ParseError(source, line, "<key>: ...") otherwise, and for a number that is not finite.
-StorageMatrix ReadStorageMatrix(const StorageNode& node, const std::string& source, const std::string& key);
 
 }  // namespace mvtrack

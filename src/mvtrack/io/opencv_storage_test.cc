@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include "mvtrack/io/opencv_matrix.h"
 #include "mvtrack/util/error.h"
 
 namespace mvtrack {
@@ -37,6 +38,8 @@ std::string WrittenByOpenCv(int format) {
 }
 
 // Fails the test where `ours` differs from OpenCV's node `theirs`.
+const std::string kXmlHeadForScalars = "<?xml version=\"1.0\"?>\n<opencv_storage>\n";
+
 void ExpectSameTree(const cv::FileNode& theirs, const StorageNode& ours, const std::string& path) {
   SCOPED_TRACE(path);
   if (theirs.isMap()) {
@@ -70,17 +73,6 @@ void ExpectSameTree(const cv::FileNode& theirs, const StorageNode& ours, const s
   }
 }
 
-void ExpectSameMatrix(const cv::FileNode& theirs, const StorageNode& ours, const std::string& key) {
-  cv::Mat m;
-  theirs >> m;
-  m.convertTo(m, CV_64F);
-  const StorageMatrix read = ReadStorageMatrix(ours, "file", key);
-  ASSERT_EQ(read.rows, m.rows) << key;
-  ASSERT_EQ(read.cols, m.cols) << key;
-  for (int r = 0; r < m.rows; ++r)
-    for (int c = 0; c < m.cols; ++c) EXPECT_EQ(read.values[r * m.cols + c], m.at<double>(r, c)) << key;
-}
-
 TEST(OpenCvStorage, ReadsWhatCvFileStorageWritesAsOpenCvReadsIt) {
   for (const int format : {cv::FileStorage::FORMAT_YAML, cv::FileStorage::FORMAT_XML, cv::FileStorage::FORMAT_JSON}) {
     const std::string text = WrittenByOpenCv(format);
@@ -91,28 +83,21 @@ TEST(OpenCvStorage, ReadsWhatCvFileStorageWritesAsOpenCvReadsIt) {
     for (const char* key : {"camera_matrix", "distortion_coefficients", "ids", "one"}) {
       ASSERT_NE(ours.Find(key), nullptr) << key;
       EXPECT_EQ(ours.Find(key)->type_id, "opencv-matrix") << key;
-      ExpectSameMatrix(theirs[key], *ours.Find(key), key);
     }
-    const StorageMatrix list = ReadStorageMatrix(*ours.Find("nested")->Find("rows"), "calib", "rows");
-    EXPECT_EQ(list.rows, 2);
-    EXPECT_EQ(list.cols, 2);
-    EXPECT_EQ(list.values, (std::vector<double>{1, 2, 3, 4}));
     EXPECT_EQ(ours.Find("camera_name")->text, "cam 1");
     EXPECT_EQ(ours.Find("digits")->kind, Kind::kString);
   }
 }
 
-TEST(OpenCvStorage, MatrixElementsAreStoredAsTheirTypeAsOpenCvDoes) {
-  // Rounded (ties to even) and saturated into u, rounded to float for f: OpenCV's own read.
-  const std::string text =
-      "%YAML:1.0\n---\n"
-      "u: !!opencv-matrix\n  rows: 1\n  cols: 5\n  dt: u\n  data: [300, -5, 3.5, 2.5, 7]\n"
-      "f: !!opencv-matrix\n  rows: 2\n  cols: 1\n  dt: f\n  data: [0.1, 1.0000000001]\n"
-      "s: !!opencv-matrix\n  rows: 1\n  cols: 2\n  dt: s\n  data: [-40000, 1.4]\n"
-      "i: !!opencv-matrix\n  rows: 1\n  cols: 1\n  dt: \"1i\"\n  data: [ -7 ]\n";
-  const cv::FileStorage theirs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
-  const StorageNode ours = ParseOpenCvStorage(text, "m.yml");
-  for (const char* key : {"u", "f", "s", "i"}) ExpectSameMatrix(theirs[key], *ours.Find(key), key);
+TEST(OpenCvStorage, ScalarsAreNumbersOrStringsAsOpenCvReadsThem) {
+  for (const std::string& text : std::vector<std::string>{"%YAML:1.0\n---\na: +1\nb: -0.\nc: .Inf\nd: -.Inf\ne: 1e5\nf: \"12\"\ng: abc\n"
+                                 "h: [ 1, 2.5e-3, x, -7 ]\n",
+                                 kXmlHeadForScalars + "<a>+1</a><b>-0.</b><c>.Inf</c><d>-.Inf</d><e>1e5</e><f>\"12\"</f>"
+                                                      "<g>abc</g><h>1 2.5e-3 x -7</h></opencv_storage>\n"}) {
+    SCOPED_TRACE(text);
+    const cv::FileStorage theirs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    ExpectSameTree(theirs.root(), ParseOpenCvStorage(text, "s"), "root");
+  }
 }
 
 TEST(OpenCvStorage, ReadsWildtrackXmlLayout) {
@@ -200,27 +185,6 @@ TEST(OpenCvStorage, MalformedFilesGiveParseErrorsWithFileAndLine) {
        3, "nested deeper than 32 levels"},
   };
   for (const Malformed& c : cases) ExpectParseError([&] { ParseOpenCvStorage(c.text, "calib.yml"); }, c, "calib.yml");
-}
-
-TEST(OpenCvStorage, MalformedMatricesNameTheKeyAndLine) {
-  const std::string head = "%YAML:1.0\n---\nm: !!opencv-matrix\n  rows: 3\n";
-  const std::vector<Malformed> cases = {
-      {head + "  cols: 1\n  dt: d\n  data: [1, 2]\n", 3, "m: rows 3 x cols 1 does not match 2 data values (at most 64"},
-      {head + "  cols: 1000000\n  dt: d\n  data: [1, 2, 3]\n", 3, "m: rows 3 x cols 1000000 does not match"},
-      {head + "  cols: q\n  dt: d\n  data: [1, 2, 3]\n", 3, "m: expected an opencv-matrix (rows, cols, dt, data)"},
-      {head + "  cols: 1\n  data: [1, 2, 3]\n", 3, "m: expected an opencv-matrix (rows, cols, dt, data)"},
-      {head + "  cols: 1\n  dt: 3d\n  data: [1, 2, 3]\n", 6, "m: expected a single-channel matrix, got dt '3d'"},
-      {head + "  cols: 1\n  dt: x\n  data: [1, 2, 3]\n", 6, "m: dt: expected an OpenCV element type"},
-      {head + "  cols: 1\n  dt: d\n  data: [1, two, 3]\n", 7, "m: data: expected numbers, got 'two'"},
-      {head + "  cols: 1\n  dt: d\n  data: [1, .Nan, 3]\n", 3, "m: element 1: expected a finite number, got nan"},
-      {head + "  cols: 1\n  dt: d\n  data: [1, 1e999, 3]\n", 3, "m: element 1: expected a finite number, got inf"},
-      {"m: [[1, 2], [3]]\n", 1, "m: rows of unequal length"},
-      {"m: [[1, 2], 3]\n", 1, "m: expected numbers"},
-      {"m: hello\n", 1, "m: expected a matrix"},
-  };
-  for (const Malformed& c : cases)
-    ExpectParseError([&] { ReadStorageMatrix(*ParseOpenCvStorage(c.text, "m.yml").Find("m"), "m.yml", "m"); }, c,
-                     "m.yml");
 }
 
 }  // namespace
