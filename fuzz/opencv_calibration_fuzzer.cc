@@ -1,4 +1,5 @@
-// libFuzzer harness: the OpenCV FileStorage calibration reader (XML, YAML and JSON).
+// libFuzzer harness: the OpenCV FileStorage calibration reader (XML, YAML and JSON), which
+// parses with io/opencv_storage.h (yaml-cpp, tinyxml2), not OpenCV's parser.
 #include "fuzz_harness.h"
 #include "mvtrack/io/calibration_import.h"
 

@@ -67,8 +67,9 @@ struct CalibrationReadOptions {
 };
 
 // Each reader throws ParseError naming the file and the key (TOML: also line and column;
-// text: line) for a missing key, a matrix of the wrong size, NaN/inf, a non-number,
-// a camera matrix that is not upper triangular with positive focal lengths, duplicate names.
+// OpenCV FileStorage and text: line) for a missing key, a matrix of the wrong size, NaN/inf,
+// a non-number, a camera matrix that is not upper triangular with positive focal lengths,
+// duplicate names.
 std::vector<ImportedCamera> ReadOpenCvCalibration(const std::string& text, const std::string& source_name,
                                                   const CalibrationReadOptions& options);
 std::vector<ImportedCamera> ReadTomlCalibration(const std::string& text, const std::string& source_name,
