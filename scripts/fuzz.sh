@@ -28,11 +28,7 @@ CC=clang CXX=clang++ cmake -S . -B "$B" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMV
 cmake --build "$B" -j "$(nproc)" --target fuzz_all
 harnesses=("$@")
 if ((${#harnesses[@]} == 0)); then
-  # opencv_calibration runs only when named: OpenCV 4.6's FileStorage parser aborts the harness
-  # process on some malformed files (std::terminate inside libopencv_core under the sanitizers;
-  # the mvtrack binary gets an exception it reports as a parse error, tests/data/bad has two),
-  # so a short run would stop on OpenCV's bug rather than ours.
-  mapfile -t harnesses < <(cd fuzz/corpus && ls -d */ | tr -d / | grep -v '^opencv_calibration$')
+  mapfile -t harnesses < <(cd fuzz/corpus && ls -d */ | tr -d /)
 fi
 mkdir -p "$B/findings"
 report="$B/fuzz_report.md"
