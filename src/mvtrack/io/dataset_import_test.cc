@@ -14,6 +14,7 @@
 #include "mvtrack/io/cmc_import.h"
 #include "mvtrack/io/trial.h"
 #include "mvtrack/io/wildtrack_import.h"
+#include "mvtrack/io/wildtrack_xml_test_data.h"
 #include "mvtrack/util/error.h"
 
 namespace mvtrack {
@@ -33,38 +34,9 @@ void WriteText(const fs::path& path, const std::string& text) {
   std::ofstream(path) << text;
 }
 
-// WILDTRACK's CVLab1 extrinsics (rvec; tvec in cm) and a plain camera matrix.
-const char* kIntrinsicsXml = R"(<?xml version="1.0"?>
-<opencv_storage>
-<camera_matrix type_id="opencv-matrix">
-  <rows>3</rows>
-  <cols>3</cols>
-  <dt>d</dt>
-  <data>1743.4478759765625 0.0 934.5202026367188 0.0 1735.1566162109375 444.3987731933594 0.0 0.0 1.0</data></camera_matrix>
-<distortion_coefficients type_id="opencv-matrix">
-  <rows>5</rows>
-  <cols>1</cols>
-  <dt>d</dt>
-  <data>
-    0 0
-    0 0
-    0</data></distortion_coefficients>
-</opencv_storage>
-)";
-const char* kExtrinsicsXml = R"(<?xml version="1.0"?>
-<opencv_storage>
-  <rvec>
-    1.759099006652832 0.46710100769996643 -0.331699013710022
-   </rvec>
-  <tvec>
-    -525.8941650390625 45.40763473510742 986.7235107421875
-  </tvec>
-</opencv_storage>
-)";
-
 TEST(OpenCvCalibrationPair, WildtrackXmlInCentimetresProjectsLikeOpenCv) {
   const ImportedCamera c =
-      ReadOpenCvCalibrationPair(kIntrinsicsXml, "intr_CVLab1.xml", kExtrinsicsXml, "extr_CVLab1.xml", "CVLab1", 0.01);
+      ReadOpenCvCalibrationPair(test::kWildtrackIntrinsicsXml, "intr_CVLab1.xml", test::kWildtrackExtrinsicsXml, "extr_CVLab1.xml", "CVLab1", 0.01);
   EXPECT_EQ(c.name, "CVLab1");
   EXPECT_FALSE(c.image_size_known);
   EXPECT_DOUBLE_EQ(c.intrinsics.fx, 1743.4478759765625);
@@ -87,11 +59,11 @@ TEST(OpenCvCalibrationPair, WildtrackXmlInCentimetresProjectsLikeOpenCv) {
 
 TEST(OpenCvCalibrationPair, FolderPairsByNameAndNamesWhatIsMissing) {
   const fs::path dir = FreshDir("pairs");
-  WriteText(dir / "intrinsic_zero/intr_B.xml", kIntrinsicsXml);
-  WriteText(dir / "intrinsic_zero/intr_A.xml", kIntrinsicsXml);
-  WriteText(dir / "intrinsic_original/intr_A.xml", kIntrinsicsXml);
-  WriteText(dir / "extrinsic/extr_A.xml", kExtrinsicsXml);
-  WriteText(dir / "extrinsic/extr_B.xml", kExtrinsicsXml);
+  WriteText(dir / "intrinsic_zero/intr_B.xml", test::kWildtrackIntrinsicsXml);
+  WriteText(dir / "intrinsic_zero/intr_A.xml", test::kWildtrackIntrinsicsXml);
+  WriteText(dir / "intrinsic_original/intr_A.xml", test::kWildtrackIntrinsicsXml);
+  WriteText(dir / "extrinsic/extr_A.xml", test::kWildtrackExtrinsicsXml);
+  WriteText(dir / "extrinsic/extr_B.xml", test::kWildtrackExtrinsicsXml);
   CalibrationReadOptions options;
   options.metres_per_unit = 0.01;
   // intr_A twice (zero and original): the folder must be chosen.
@@ -102,7 +74,7 @@ TEST(OpenCvCalibrationPair, FolderPairsByNameAndNamesWhatIsMissing) {
   EXPECT_EQ(cameras[0].name, "A");
   EXPECT_EQ(cameras[1].name, "B");
   EXPECT_EQ(GuessCalibrationFormat(dir), CalibrationFormat::kOpenCvPairs);
-  WriteText(dir / "extrinsic/extr_C.xml", kExtrinsicsXml);
+  WriteText(dir / "extrinsic/extr_C.xml", test::kWildtrackExtrinsicsXml);
   try {
     ReadOpenCvCalibrationPairs(dir, options);
     ADD_FAILURE() << "no error";
@@ -254,9 +226,9 @@ const char* kAnnotationFrame0 = R"([
 TEST(WildtrackImport, BoxesAsDetectionsGroundTruthFromPositionId) {
   const fs::path dir = FreshDir("wildtrack");
   for (const char* cam : {"CVLab1", "CVLab2"}) {
-    WriteText(dir / "calibrations/intrinsic_zero" / (std::string("intr_") + cam + ".xml"), kIntrinsicsXml);
-    WriteText(dir / "calibrations/intrinsic_original" / (std::string("intr_") + cam + ".xml"), kIntrinsicsXml);
-    WriteText(dir / "calibrations/extrinsic" / (std::string("extr_") + cam + ".xml"), kExtrinsicsXml);
+    WriteText(dir / "calibrations/intrinsic_zero" / (std::string("intr_") + cam + ".xml"), test::kWildtrackIntrinsicsXml);
+    WriteText(dir / "calibrations/intrinsic_original" / (std::string("intr_") + cam + ".xml"), test::kWildtrackIntrinsicsXml);
+    WriteText(dir / "calibrations/extrinsic" / (std::string("extr_") + cam + ".xml"), test::kWildtrackExtrinsicsXml);
   }
   WriteText(dir / "annotations_positions/00000000.json", kAnnotationFrame0);
   WriteText(dir / "annotations_positions/00000010.json", "[]");

@@ -83,9 +83,14 @@ std::string YamlScalar(std::string_view text) {
   return quoted;
 }
 
+std::string_view WithoutLeadingPlus(std::string_view text) {
+  if (text.size() > 1 && text[0] == '+' && text[1] != '+' && text[1] != '-') text.remove_prefix(1);
+  return text;
+}
+
 std::optional<double> TryParseDouble(std::string_view text) {
   // from_chars rejects a leading '+', which YAML and CSV writers may emit.
-  if (!text.empty() && text[0] == '+') text.remove_prefix(1);
+  text = WithoutLeadingPlus(text);
   if (text.empty()) return std::nullopt;
   double value = 0.0;
   const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
@@ -94,7 +99,7 @@ std::optional<double> TryParseDouble(std::string_view text) {
 }
 
 std::optional<long long> TryParseInteger(std::string_view text) {
-  if (!text.empty() && text[0] == '+') text.remove_prefix(1);
+  text = WithoutLeadingPlus(text);
   if (text.empty()) return std::nullopt;
   long long value = 0;
   const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);

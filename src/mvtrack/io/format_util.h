@@ -24,6 +24,10 @@ void AppendDouble17(fmt::memory_buffer& out, double value);
 // and not a YAML 1.1 boolean/null word), else double-quoted with escapes.
 std::string YamlScalar(std::string_view text);
 
+// `text` without a leading '+' (which from_chars does not take) unless another sign follows:
+// "+-1" and "++1" stay, and are then no number.
+std::string_view WithoutLeadingPlus(std::string_view text);
+
 // Parses the whole of `text` as a number (decimal or exponent form, optional sign); nullopt
 // for anything else, including YAML's ".inf"/".nan" spellings. May return non-finite values
 // for "inf"/"nan": callers reject those with their own message.

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <charconv>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <unordered_map>
 
@@ -14,6 +15,7 @@
 #include <yaml-cpp/mark.h>
 #include <yaml-cpp/parser.h>
 
+#include "mvtrack/io/format_util.h"
 #include "mvtrack/util/error.h"
 
 namespace mvtrack {
@@ -27,18 +29,6 @@ constexpr int kMaxDepth = 32;
 constexpr size_t kMaxNodes = 100000;
 constexpr const char* kInvalid = "not a valid OpenCV FileStorage file";
 
-// A leading '+' is allowed (from_chars takes none), "+-1" is not a number.
-const char* SkipPlus(const std::string& s) {
-  return s.data() + (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+' ? 1 : 0);
-}
-
-bool ParseInteger(const std::string& s, long long* value) {
-  const char* begin = SkipPlus(s);
-  const char* end = s.data() + s.size();
-  const auto [ptr, ec] = std::from_chars(begin, end, *value);
-  return ec == std::errc() && ptr == end;
-}
-
 // Numbers as OpenCV writes them ("1.5e+03", "0.", ".Nan", "-.Inf") and as people do ("nan").
 bool ParseReal(const std::string& s, double* value) {
   std::string lower(s);
@@ -50,18 +40,20 @@ bool ParseReal(const std::string& s, double* value) {
     if (sign && lower[0] == '-') *value = -*value;
     return true;
   }
-  const char* begin = SkipPlus(s);
-  const char* end = s.data() + s.size();
-  const auto [ptr, ec] = std::from_chars(begin, end, *value);
-  if (ptr != end || begin == end) return false;
-  if (ec == std::errc::result_out_of_range) {  // 1e999 is infinite, 1e-999 zero
-    const size_t e = lower.find('e');
-    const bool tiny = e != std::string::npos && e + 1 < lower.size() && lower[e + 1] == '-';
-    *value = tiny ? 0.0 : std::numeric_limits<double>::infinity();
-    if (s[0] == '-') *value = -*value;
+  if (const std::optional<double> parsed = TryParseDouble(s)) {
+    *value = *parsed;
     return true;
   }
-  return ec == std::errc();
+  // Beyond double's range (TryParseDouble refuses it): OpenCV reads 1e999 as infinite, 1e-999 as zero.
+  const std::string_view digits = WithoutLeadingPlus(s);
+  const char* end = digits.data() + digits.size();
+  const auto [ptr, ec] = std::from_chars(digits.data(), end, *value);
+  if (ptr != end || digits.empty() || ec != std::errc::result_out_of_range) return false;
+  const size_t e = lower.find('e');
+  const bool tiny = e != std::string::npos && e + 1 < lower.size() && lower[e + 1] == '-';
+  *value = tiny ? 0.0 : std::numeric_limits<double>::infinity();
+  if (s[0] == '-') *value = -*value;
+  return true;
 }
 
 // A scalar: a number when it reads as one and was not quoted, else a string.
@@ -71,7 +63,8 @@ StorageNode Scalar(const std::string& value, bool quoted, int line) {
   node.text = value;
   node.kind = Kind::kString;
   if (quoted) return node;
-  if (ParseInteger(value, &node.integer)) {
+  if (const std::optional<long long> integer = TryParseInteger(value)) {
+    node.integer = *integer;
     node.kind = Kind::kInt;
     node.real = static_cast<double>(node.integer);
   } else if (ParseReal(value, &node.real)) {

@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "mvtrack/io/opencv_matrix.h"
+#include "mvtrack/io/wildtrack_xml_test_data.h"
 #include "mvtrack/util/error.h"
 
 namespace mvtrack {
@@ -101,25 +102,7 @@ TEST(OpenCvStorage, ScalarsAreNumbersOrStringsAsOpenCvReadsThem) {
 }
 
 TEST(OpenCvStorage, ReadsWildtrackXmlLayout) {
-  // As WILDTRACK ships them: data over several lines, a list of numbers without type_id.
-  const std::string intrinsics = R"(<?xml version="1.0"?>
-<opencv_storage>
-<camera_matrix type_id="opencv-matrix">
-  <rows>3</rows>
-  <cols>3</cols>
-  <dt>d</dt>
-  <data>1743.4478759765625 0.0 934.5202026367188 0.0 1735.1566162109375 444.3987731933594 0.0 0.0 1.0</data></camera_matrix>
-<distortion_coefficients type_id="opencv-matrix">
-  <rows>5</rows>
-  <cols>1</cols>
-  <dt>d</dt>
-  <data>
-    0 0 
-    0 0
-    0</data></distortion_coefficients>
-</opencv_storage>
-)";
-  const StorageNode root = ParseOpenCvStorage(intrinsics, "intr_CVLab1.xml");
+  const StorageNode root = ParseOpenCvStorage(test::kWildtrackIntrinsicsXml, "intr_CVLab1.xml");
   const StorageMatrix k = ReadStorageMatrix(*root.Find("camera_matrix"), "intr_CVLab1.xml", "camera_matrix");
   EXPECT_EQ(root.Find("camera_matrix")->line, 3);
   EXPECT_EQ(k.rows, 3);
@@ -130,11 +113,7 @@ TEST(OpenCvStorage, ReadsWildtrackXmlLayout) {
   EXPECT_EQ(dist.rows, 5);
   EXPECT_EQ(dist.values, std::vector<double>(5, 0.0));
 
-  const std::string extrinsics = "<?xml version=\"1.0\"?>\n<opencv_storage>\n  <rvec>\n"
-                                 "    1.759099006652832 0.46710100769996643 -0.331699013710022\n   </rvec> \n"
-                                 "  <tvec>\n    -525.8941650390625 45.40763473510742 986.7235107421875\n  </tvec>\n"
-                                 "</opencv_storage>\n";
-  const StorageNode pose = ParseOpenCvStorage(extrinsics, "extr_CVLab1.xml");
+  const StorageNode pose = ParseOpenCvStorage(test::kWildtrackExtrinsicsXml, "extr_CVLab1.xml");
   const StorageMatrix tvec = ReadStorageMatrix(*pose.Find("tvec"), "extr_CVLab1.xml", "tvec");
   EXPECT_EQ(tvec.rows, 1);
   EXPECT_EQ(tvec.values, (std::vector<double>{-525.8941650390625, 45.40763473510742, 986.7235107421875}));
