@@ -177,6 +177,13 @@ def identity_split():
     return model(nodes, [("x", [1, 4])], [("a", [1, 3]), ("b", [1, 1])], [zeros], [("names", "{0: 'a'}")])
 
 
+def split_sizes(raw):
+    """A Split whose sizes constant is an INT64 tensor with `raw` as its raw_data."""
+    sizes = node("Constant", [], ["sizes"], attrs=[attr_tensor("value", tensor("sizes", [2], INT64, raw=raw))])
+    nodes = [sizes, node("Split", ["x", "sizes"], ["a", "b"], attrs=[attr_int("axis", 1)])]
+    return model(nodes, [("x", [1, 4])], [("a", [1, 3]), ("b", [1, 1])])
+
+
 def metadata_static(names=None, input_shape=(1, 3, 64, 96)):
     nodes = [node("Relu", ["images"], ["output0"])]
     meta = ULTRALYTICS_META if names is None else [("names", names)] + ULTRALYTICS_META[1:]
@@ -297,7 +304,12 @@ def main():
         "names_id_out_of_range.onnx": metadata_static(names="{99999999999: 'a'}"),
         "input_size_absurd.onnx": metadata_static(input_shape=(1, 3, 1 << 40, 1 << 40)),
     }
-    for name, data in {"attention_bias_shorter_than_conv.onnx": attention(bias_length=3), **found_by_review}.items():
+    found_by_fuzzer = {  # CI's 10 s run (UBSan: memcpy to the null data of an empty vector) and its kin
+        "split_sizes_without_data.onnx": split_sizes(b""),
+        "split_sizes_cut_mid_value.onnx": split_sizes(b"\x03" + b"\x00" * 6),
+    }
+    for name, data in {"attention_bias_shorter_than_conv.onnx": attention(bias_length=3), **found_by_review,
+                       **found_by_fuzzer}.items():
         with open(os.path.join(regressions, name), "wb") as f:
             f.write(data)
         print(f"regressions/{name}: {len(data)} bytes")

@@ -6,6 +6,9 @@
 # coverage, result) and writes it to build-fuzz/fuzz_report.md; exits 1 on any finding.
 #   bash scripts/fuzz.sh [SECONDS] [HARNESS ...]     e.g. bash scripts/fuzz.sh 600 rig_config
 #   MVTRACK_SKIP_APT=1  skip installing clang
+#   MVTRACK_FUZZ_SEED=N  libFuzzer's -seed (default 0: a new random seed each run). CI sets 1, so
+#                        that its short run is the same run every time and a red CI is reproducible
+#                        (bash scripts/fuzz.sh 10 with MVTRACK_FUZZ_SEED=1); long runs keep exploring.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_EACH=${1:-30}
@@ -44,13 +47,18 @@ for h in "${harnesses[@]}"; do
   log="$B/findings/$h.log"
   result=clean
   if [[ -d "fuzz/regressions/$h" ]] && compgen -G "fuzz/regressions/$h/*" >/dev/null; then
-    "$exe" -runs=0 fuzz/regressions/"$h"/* >"$log.regressions" 2>&1 || { result="regression failed"; status=1; }
+    if ! "$exe" -runs=0 fuzz/regressions/"$h"/* >"$log.regressions" 2>&1; then
+      result="regression failed"; status=1
+      echo "== $h: regression failed =="; tail -n 60 "$log.regressions"
+    fi
   fi
-  if ! "$exe" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  if ! "$exe" -seed="${MVTRACK_FUZZ_SEED:-0}" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
        -print_final_stats=1 -artifact_prefix="$B/findings/$h-" "$corpus" "fuzz/corpus/$h" >"$log" 2>&1; then
     result="FINDING (see $log)"; status=1
+    # The sanitizer's report, for a CI log that is all one sees of a finding.
+    echo "== $h: finding =="; grep -v -E '^#[0-9]+\s' "$log" | tail -n 60
   fi
-  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -n 1 || echo "?")
   cov=$(grep -oE 'cov: [0-9]+' "$log" | tail -1 | grep -oE '[0-9]+' || echo "?")
   files=$(find "$corpus" -type f | wc -l)
   printf '| %s | %s | %s | %s | %s | %s |\n' "$h" "$SECONDS_EACH" "$execs" "$cov" "$files" "$result" | tee -a "$report"

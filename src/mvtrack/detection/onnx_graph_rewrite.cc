@@ -76,20 +76,30 @@ class GraphIndex {
 constexpr int64_t kMaxDimension = int64_t{1} << 24;
 bool PlausibleDimension(int64_t v) { return v >= 1 && v <= kMaxDimension; }
 
+// The little-endian numbers of a tensor's raw_data (ONNX's layout). An empty raw_data gives an
+// empty vector without touching memcpy: a null destination is undefined even for 0 bytes (the
+// fuzzer's UBSan finding on a Split whose sizes constant held no data).
+template <typename T>
+std::vector<T> RawValues(const TensorProto& t) {
+  const std::string& raw = t.raw_data();
+  if (raw.size() % sizeof(T) != 0)
+    Malformed(fmt::format("constant {} holds {} bytes, not a whole number of {}-byte values", t.name(), raw.size(),
+                          sizeof(T)));
+  std::vector<T> v(raw.size() / sizeof(T));
+  if (!v.empty()) std::memcpy(v.data(), raw.data(), raw.size());
+  return v;
+}
+
 std::vector<int64_t> Int64Values(const TensorProto& t) {
   if (t.data_type() != TensorProto::INT64) Malformed("constant " + t.name() + " is not int64");
   if (t.int64_data_size() > 0) return {t.int64_data().begin(), t.int64_data().end()};
-  std::vector<int64_t> v(t.raw_data().size() / sizeof(int64_t));
-  std::memcpy(v.data(), t.raw_data().data(), v.size() * sizeof(int64_t));
-  return v;
+  return RawValues<int64_t>(t);
 }
 
 std::vector<float> FloatValues(const TensorProto& t) {
   if (t.data_type() != TensorProto::FLOAT) Malformed("constant " + t.name() + " is not float");
   if (t.float_data_size() > 0) return {t.float_data().begin(), t.float_data().end()};
-  std::vector<float> v(t.raw_data().size() / sizeof(float));
-  std::memcpy(v.data(), t.raw_data().data(), v.size() * sizeof(float));
-  return v;
+  return RawValues<float>(t);
 }
 
 void SetFloatValues(const std::vector<float>& v, TensorProto* t) {

@@ -110,5 +110,15 @@ TEST(OnnxMetadataRegressions, NamesAndInputSizeOfAnyLength) {
         << bad;
 }
 
+// Found by CI's 10 s run (UBSan, "null pointer passed as argument 1"): a Split whose sizes
+// constant is an INT64 tensor without data copied 0 bytes into an empty vector's null data. An
+// empty constant now gives an empty split list; raw data that stops inside a number is refused.
+TEST(OnnxMetadataRegressions, SplitSizesWithoutWholeValues) {
+  const OnnxRewriteReport empty = Rewrite(Regression("split_sizes_without_data.onnx"));
+  EXPECT_EQ(empty.splits_rewritten, 1);
+  EXPECT_EQ(ParseErrorOf([&] { Rewrite(Regression("split_sizes_cut_mid_value.onnx")); }),
+            "seed.onnx: ONNX rewrite: constant sizes holds 7 bytes, not a whole number of 8-byte values");
+}
+
 }  // namespace
 }  // namespace mvtrack
