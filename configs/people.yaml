@@ -48,6 +48,11 @@ tracking:
   # not a noisier one: it counts less, but is gated on the box's noise above alone.
   confidence_widens_gate: false
   gate_chi2: 20.0
+  # Of two people on one camera's ray the nearer has the taller box: boxes' heights are
+  # compared with a person's (size_m, 1.7 m) projected at each track. Adults' heights vary by
+  # about 10 %, a detector's box height by about as much (CMC: 8.5 % about the projected
+  # height), and occluders cut boxes short: 20 %.
+  box_height_log_sigma: 0.2
   # People never stand quite still: one constant-velocity model, no resting model (which,
   # winning for a few frames, holds a walking person back and hands them to a neighbour).
   rest_model: false

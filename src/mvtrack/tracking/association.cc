@@ -9,6 +9,10 @@
 #include "mvtrack/util/assignment.h"
 
 namespace mvtrack {
+namespace {
+// The box-height term's truncation (two sigmas squared): see AssociateGlobal in the header.
+constexpr double kBoxHeightCostCap = 4.0;
+}  // namespace
 
 std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussian6>& tracks,
                                  std::span<const PixelObservation> detections, double gate_chi2) {
@@ -22,7 +26,8 @@ std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussia
 }
 
 void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const PixelObservation> detections,
-                     double gate_chi2, AssociationScratch* scratch, std::vector<int>* match) {
+                     double gate_chi2, AssociationScratch* scratch, std::vector<int>* match,
+                     double box_height_log_sigma) {
   const int nt = static_cast<int>(tracks.size());
   const int nd = static_cast<int>(detections.size());
   std::vector<int>& result = *match;
@@ -53,6 +58,10 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
         PixelMahalanobis(lin, detections[d].pixel, detections[d].sigma_px, &d2, &log_det);
       // Negative log-likelihood: pure Mahalanobis distance would favour uncertain tracks.
       cost(t, d) = d2 + log_det;
+      if (box_height_log_sigma > 0.0 && tracks[t].predicted_height_px > 0.0 && detections[d].box_height_px > 0.0) {
+        const double z = std::log(detections[d].box_height_px / tracks[t].predicted_height_px) / box_height_log_sigma;
+        cost(t, d) += std::min(z * z, kBoxHeightCostCap);
+      }
       min_log_det[t] = std::min(min_log_det[t], log_det);
       any = true;
       if (++candidates > 1 || ++per_detection[d] > 1) disjoint = false;
@@ -82,6 +91,16 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
   result = MinCostAssignment(augmented);
   for (int& r : result)
     if (r >= nd) r = -1;
+}
+
+double PredictedBoxHeightPx(const Camera& camera, const Eigen::Vector3d& point_in_world, double height_m,
+                            bool point_is_bottom) {
+  if (!(height_m > 0.0)) return 0.0;
+  Eigen::Vector3d bottom = point_in_world;
+  if (!point_is_bottom) bottom.z() -= 0.5 * height_m;
+  const auto bottom_px = camera.ProjectWorld(bottom);
+  const auto top_px = camera.ProjectWorld(bottom + Eigen::Vector3d(0.0, 0.0, height_m));
+  return bottom_px && top_px ? (*top_px - *bottom_px).norm() : 0.0;
 }
 
 std::vector<int> AssociateNearestRay(const std::vector<Ray>& rays, const std::vector<Eigen::Vector3d>& track_positions,

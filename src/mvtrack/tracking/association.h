@@ -37,12 +37,23 @@ struct AssociationScratch {
 struct LinearisedTrack {
   bool visible = false;
   PixelInnovation pixel;
+  double predicted_height_px = 0.0;  // its class's box height there (0: no height term)
 };
 
 // Same on tracks already linearised in the camera, writing into *match (resized to the number
-// of tracks).
+// of tracks). With box_height_log_sigma > 0, a pair whose track has a predicted_height_px and
+// whose detection a box_height_px costs min(z², 4) more, z = ln(box / predicted) / sigma (the
+// gate stays on the pixel alone).
 void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const PixelObservation> detections,
-                     double gate_chi2, AssociationScratch* scratch, std::vector<int>* match);
+                     double gate_chi2, AssociationScratch* scratch, std::vector<int>* match,
+                     double box_height_log_sigma = 0.0);
+
+// The height in `camera`'s image of an upright object `height_m` tall whose measured point is
+// `point_in_world`: its centre (the object spans half its height below and above) or, with
+// point_is_bottom, its bottom. The distance between the projections of its bottom and top;
+// 0 when height_m is not positive or either end is not in front of the camera.
+double PredictedBoxHeightPx(const Camera& camera, const Eigen::Vector3d& point_in_world, double height_m,
+                            bool point_is_bottom);
 
 // The paper's rule: each detection goes to the track whose position is nearest to its ray
 // (in front of the camera), when nearer than max_distance_m. Several detections may go to

@@ -83,6 +83,70 @@ TEST(AssociateGlobal, TracksBehindTheCameraAreNeverAssigned) {
   EXPECT_EQ(match, (std::vector<int>{-1}));
 }
 
+// Two people on nearly one ray of the camera, the near one 1.5 m closer: their box centres
+// fall a few pixels apart but the near one's box is about twice as tall. The pixels alone pair
+// each track with the other's box; with the box-height term each gets its own.
+TEST(AssociateGlobal, BoxHeightsTellApartTwoPeopleOnOneRay) {
+  const Camera cam = test::RingCameras(4)[0];
+  const Eigen::Vector3d far(0.8, -0.8, 0.85);
+  const Eigen::Vector3d to_cam = (cam.centre_in_world() - far).normalized();
+  const Eigen::Vector3d side = to_cam.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d near = far + 1.5 * to_cam + 0.1 * side;
+  const double far_h = PredictedBoxHeightPx(cam, far, 1.7, false), near_h = PredictedBoxHeightPx(cam, near, 1.7, false);
+  ASSERT_GT(near_h, 1.8 * far_h);
+  std::vector<LinearisedTrack> tracks(2);
+  for (int t = 0; t < 2; ++t) {
+    tracks[t].visible = LinearisePixel(cam, At(t == 0 ? far : near, 1e-6), &tracks[t].pixel);
+    ASSERT_TRUE(tracks[t].visible);
+    tracks[t].predicted_height_px = t == 0 ? far_h : near_h;
+  }
+  // Each box 1.5 sigma from its own track's pixel towards the other's: nearer the other track.
+  const Eigen::Vector2d pf = tracks[0].pixel.predicted_px, pn = tracks[1].pixel.predicted_px;
+  ASSERT_GT((pn - pf).norm(), 10.0);
+  const double sigma_px = 0.4 * (pn - pf).norm();
+  PixelObservation far_box{0, 0, pf + 0.6 * (pn - pf), sigma_px}, near_box{0, 0, pn + 0.6 * (pf - pn), sigma_px};
+  far_box.box_height_px = 1.05 * far_h;
+  near_box.box_height_px = 0.95 * near_h;
+  const std::vector<PixelObservation> dets = {far_box, near_box};
+  AssociationScratch scratch;
+  std::vector<int> match;
+  AssociateGlobal(tracks, dets, 13.8, &scratch, &match);
+  EXPECT_EQ(match, (std::vector<int>{1, 0}));
+  AssociateGlobal(tracks, dets, 13.8, &scratch, &match, /*box_height_log_sigma=*/0.2);
+  EXPECT_EQ(match, (std::vector<int>{0, 1}));
+  // Truncated: the near person's box cut to a tenth of its height by an occluder costs at most
+  // 4 more (two sigmas), so it still goes to the near track, the only one it is near.
+  near_box.box_height_px = 0.1 * near_h;
+  near_box.pixel = pn;
+  AssociateGlobal(tracks, std::vector<PixelObservation>{near_box}, 13.8, &scratch, &match, 0.2);
+  EXPECT_EQ(match, (std::vector<int>{-1, 0}));
+  // Without box heights (0) or predicted heights the term is off.
+  std::vector<PixelObservation> no_heights = dets;
+  for (PixelObservation& d : no_heights) d.box_height_px = 0.0;
+  AssociateGlobal(tracks, no_heights, 13.8, &scratch, &match, 0.2);
+  EXPECT_EQ(match, (std::vector<int>{1, 0}));
+  for (LinearisedTrack& t : tracks) t.predicted_height_px = 0.0;
+  AssociateGlobal(tracks, dets, 13.8, &scratch, &match, 0.2);
+  EXPECT_EQ(match, (std::vector<int>{1, 0}));
+}
+
+TEST(PredictedBoxHeightPx, ProjectsTheUprightExtent) {
+  const Camera cam = test::RingCameras(4)[0];
+  const Eigen::Vector3d centre(0.8, -0.8, 0.85);
+  const double h = PredictedBoxHeightPx(cam, centre, 1.7, false);
+  const Eigen::Vector2d top = *cam.ProjectWorld(Eigen::Vector3d(0.8, -0.8, 1.7));
+  const Eigen::Vector2d bottom = *cam.ProjectWorld(Eigen::Vector3d(0.8, -0.8, 0.0));
+  EXPECT_NEAR(h, (top - bottom).norm(), 1e-9);
+  // The bottom centre on the floor spans the same extent.
+  EXPECT_NEAR(PredictedBoxHeightPx(cam, Eigen::Vector3d(0.8, -0.8, 0.0), 1.7, true), h, 1e-9);
+  // About focal length x height / depth for a camera 3.4 m away looking down at it.
+  const double depth = cam.Depth(centre);
+  EXPECT_NEAR(h, cam.intrinsics().fy * 1.7 / depth, 0.15 * h);
+  EXPECT_EQ(PredictedBoxHeightPx(cam, centre, 0.0, false), 0.0);
+  const Eigen::Vector3d behind = cam.centre_in_world() + (cam.centre_in_world() - centre);
+  EXPECT_EQ(PredictedBoxHeightPx(cam, behind, 1.7, false), 0.0);
+}
+
 TEST(AssociateNearestRay, PicksTheNearestTrackInFront) {
   const Ray ray{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX()};
   const std::vector<Eigen::Vector3d> tracks = {{1, 0.05, 0}, {2, 0.02, 0}, {-1, 0, 0}, {3, 0.5, 0}};

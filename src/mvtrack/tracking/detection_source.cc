@@ -69,6 +69,7 @@ void DetectionSource::Frame(int frame, std::vector<PixelObservation>* out, Detec
       const double geometric_sigma_px = std::hypot(options_.sigma_px, box_fraction * box_px);
       o.sigma_px =
           MeasurementSigmaPx(geometric_sigma_px, std::clamp(d.confidence, 0.0, 1.0), options_.confidence_exponent);
+      o.box_height_px = std::max(0.0, d.height_px);
       o.gate_sigma_px = options_.confidence_widens_gate || options_.paper_mode ? o.sigma_px : geometric_sigma_px;
       out->push_back(o);
     }

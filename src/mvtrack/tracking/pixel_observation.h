@@ -17,6 +17,7 @@ struct PixelObservation {
   // a box count less, not a box far from a track more likely to be its object (a widened gate
   // let a crowd's merged and partial boxes 100-300 px away into a person's track on CMC2).
   double gate_sigma_px = 0.0;
+  double box_height_px = 0.0;  // the detection's box height (0: unknown)
 
   double GateSigmaPx() const { return gate_sigma_px > 0.0 ? gate_sigma_px : sigma_px; }
 };

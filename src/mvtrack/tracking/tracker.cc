@@ -118,6 +118,11 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
     linearised.resize(members.size());
     for (size_t m = 0; m < members.size(); ++m)
       linearised[m].visible = LinearisePixel(cam, alive_[members[m]].state.CombinedPosition(), &linearised[m].pixel);
+    if (options_.box_height_log_sigma > 0.0)
+      for (size_t m = 0; m < members.size(); ++m)
+        linearised[m].predicted_height_px =
+            linearised[m].visible ? PredictedBoxHeightPx(cam, alive_[members[m]].state.CombinedPosition().mean, classes_[cls].size_m.z(),
+                                                         options_.measured_point == "bottom") : 0.0;
     // After the multi-view pass only the detections its clusters left are candidates.
     std::span<const PixelObservation> candidates(obs.data() + begin, end - begin);
     if (multi_view) {
@@ -131,7 +136,8 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
       if (run_obs_.empty()) return;
       candidates = std::span<const PixelObservation>(run_obs_);
     }
-    AssociateGlobal(linearised, candidates, options_.gate_chi2, &association_scratch_, &match_);
+    AssociateGlobal(linearised, candidates, options_.gate_chi2, &association_scratch_, &match_,
+                    options_.box_height_log_sigma);
     for (size_t m = 0; m < members.size(); ++m) {
       if (match_[m] < 0) continue;
       const size_t o = multi_view ? run_index_[match_[m]] : begin + match_[m];

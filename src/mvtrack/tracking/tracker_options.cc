@@ -19,6 +19,8 @@ void TrackerOptions::Check() const {
   MVTRACK_CHECK_OPTION(move_to_rest_rate_per_s > 0.0, "tracking.move_to_rest_rate_per_s must be > 0, got {}", move_to_rest_rate_per_s);
   MVTRACK_CHECK_OPTION(initial_position_sigma_m > 0.0 && initial_velocity_sigma_m_per_s > 0.0, "tracking initial sigmas must be > 0");
   MVTRACK_CHECK_OPTION(initial_move_probability > 0.0 && initial_move_probability < 1.0, "tracking.initial_move_probability must be in (0, 1)");
+  MVTRACK_CHECK_OPTION(box_height_log_sigma >= 0.0, "tracking.box_height_log_sigma must be >= 0 (0: off), got {}",
+                       box_height_log_sigma);
   MVTRACK_CHECK_OPTION(gate_chi2 > 0.0, "tracking.gate_chi2 must be > 0, got {}", gate_chi2);
   MVTRACK_CHECK_OPTION(association == "per_camera" || association == "multi_view",
                        "tracking.association must be 'per_camera' or 'multi_view', got '{}'", association);

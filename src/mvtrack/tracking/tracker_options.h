@@ -48,6 +48,13 @@ struct TrackerOptions {
 
   // Association: chi-square gate on the pixel innovation (2 dof; 13.8 = 99.9 %).
   double gate_chi2 = 13.8;
+  // 0: off. Else the per-camera association also compares each box's height with the height
+  // its class (size_m z, standing upright on its bottom) would have at the track, as a
+  // log-ratio with this standard deviation: of two people on one camera's ray, the nearer has
+  // the taller box. The term is truncated at two sigmas, so a box cut short by an occluder or
+  // the image edge counts no worse than a 2-sigma one. For upright objects (people); a flat
+  // plate's box height depends on the view, not on its size_m.
+  double box_height_log_sigma = 0.0;
   // per_camera: each camera's detections matched to the tracks in the image; multi_view:
   // detections first clustered across cameras and matched in 3D (crowds of one class), the
   // rest per camera. Gate on the 3D distance (3 dof; 16.3 = 99.9 %).
@@ -112,6 +119,7 @@ struct TrackerOptions {
     v("initial_velocity_sigma_m_per_s", initial_velocity_sigma_m_per_s, "velocity uncertainty of a new track [m/s]");
     v("initial_move_probability", initial_move_probability, "probability that a new track is moving [0..1]");
     v("gate_chi2", gate_chi2, "chi-square gate on the pixel innovation (2 dof; 13.8 = 99.9 %)");
+    v("box_height_log_sigma", box_height_log_sigma, "0: off; else boxes' heights are compared with their class's size_m height projected at each track (log-ratio sigma; upright objects such as people)");
     v("association", association, "per_camera (each camera's detections in the image) or multi_view (clustered across cameras, matched in 3D, then per camera)");
     v("multi_view_gate_chi2", multi_view_gate_chi2, "multi_view: chi-square gate on the 3D track-cluster distance (3 dof; 16.3 = 99.9 %)");
     v("hold_depth_with_one_camera", hold_depth_with_one_camera, "a frame with one camera moves a track only across that camera's ray, never along it");
