@@ -21,10 +21,24 @@ void Tracker::EndInvalidTracks(int frame) {
   }
 }
 
+namespace {
+
+// The filtered position of `t` at `frame` (its birth position before it was born).
+Eigen::Vector3d FilteredPositionAt(const Track& t, int frame) {
+  const size_t k = static_cast<size_t>(std::clamp(frame - t.birth_frame, 0, static_cast<int>(t.steps.size()) - 1));
+  const std::array<double, 6>& mean = t.steps[k].filtered.mean;
+  return Eigen::Vector3d(mean[0], mean[1], mean[2]);
+}
+
+}  // namespace
+
 // Two tracks of one class closer than the class's duplicate distance: a young one (born
 // within young_track_s) is deleted at once; tracks of any age that stay that close for
-// merge_after_s are one object, and the one measured by two cameras in fewer frames ends,
-// keeping its part before they met.
+// merge_after_s are one object. Which one ends, keeping its part before they met: the one
+// that came there, when one of them moved by more than the duplicate distance beyond the
+// other's movement in the merge_after_s before they met and since (a carried object's track
+// that slid onto a resting object of its class must not take the resting one's identity);
+// otherwise the one measured by two cameras in fewer frames.
 void Tracker::MergeDuplicates(int frame) {
   std::vector<Eigen::Vector3d>& positions = positions_;
   positions.clear();
@@ -58,8 +72,16 @@ void Tracker::MergeDuplicates(int frame) {
       continue;
     }
     if (frame - a.close_since_frame < merge_after_frames_) continue;
-    Track& loser = (a.num_multi_camera_frames < b.num_multi_camera_frames ||
-                    (a.num_multi_camera_frames == b.num_multi_camera_frames && a.id > b.id)) ? a : b;
+    const int since = a.close_since_frame - merge_after_frames_;
+    const double moved_a = (positions[i] - FilteredPositionAt(a, since)).norm();
+    const double moved_b = (positions[nearest] - FilteredPositionAt(b, since)).norm();
+    const bool a_arrived = moved_a > moved_b + limit, b_arrived = moved_b > moved_a + limit;
+    Track& loser = a_arrived ? a
+                   : b_arrived ? b
+                   : (a.num_multi_camera_frames < b.num_multi_camera_frames ||
+                      (a.num_multi_camera_frames == b.num_multi_camera_frames && a.id > b.id))
+                       ? a
+                       : b;
     loser.keep_until_frame = std::max(loser.birth_frame, a.close_since_frame - 1);
     ++report_.tracks_merged;
   }

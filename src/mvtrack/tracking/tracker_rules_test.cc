@@ -73,6 +73,35 @@ TEST(TrackerRules, DuplicateDistanceDependsOnTheClass) {
   EXPECT_EQ(r.tracklets.size(), 1u);
 }
 
+// A plate carried onto another (stacked): the two tracks are one place's duplicates after a
+// second. The carried plate's track is the better supported one (the resting plate appears 1 s
+// later), but it is the one that came there: it ends where they met, and the resting plate's
+// track keeps its identity to the end (on the independent simulator a carried plate's track
+// slid onto a resting plate and took its identity; s951t01's IDF1 0.807 -> 0.884).
+TEST(TrackerRules, TheTrackThatArrivesIsTheDuplicateThatEnds) {
+  const auto cameras = test::RingCameras(5);
+  const Eigen::Vector3d a(0.4, -0.8, 0.8), b(0.9, -0.8, 0.8);
+  auto dets = test::ProjectObjects(
+      cameras, {{"plate", test::RestMoveRest(a, b, 100, 130, kFrames)}, {"plate", Still(b)}}, kFrames, 0.3, 5);
+  const int first_b_frame = 30;
+  for (auto& cam : dets)
+    for (int f = 0; f < first_b_frame; ++f)
+      cam.frames[f].erase(cam.frames[f].begin() + 1, cam.frames[f].end());  // b is not there yet
+  TrackerOptions options;
+  options.link.enabled = false;
+  const TrackerResult r = TrackObjects(cameras, dets, Classes(), options);
+  ASSERT_EQ(r.tracklets.size(), 2u);
+  EXPECT_EQ(r.report.tracks_merged, 1);
+  const Tracklet& carried = r.tracklets[0].points.front().frame == 0 ? r.tracklets[0] : r.tracklets[1];
+  const Tracklet& resting = &carried == &r.tracklets[0] ? r.tracklets[1] : r.tracklets[0];
+  EXPECT_NEAR(resting.points.front().frame, first_b_frame, 15);
+  EXPECT_EQ(resting.points.back().frame, kFrames - 1);
+  EXPECT_LT((resting.points.back().position_in_world - b).norm(), 0.02);
+  // The carried plate's track keeps its part until they met (it reached b at frame 130).
+  EXPECT_GT(carried.points.back().frame, 110);
+  EXPECT_LT(carried.points.back().frame, 140);
+}
+
 TEST(TrackerRules, AOneCameraGhostNeverBecomesATrack) {
   const auto cameras = test::RingCameras(5);
   auto dets = test::ProjectObjects(cameras, {{"cereal", Still({0.8, -0.8, 0.8})}}, kFrames, 0.5, 8);
