@@ -36,6 +36,11 @@ detection: {}
 # people values (durations in seconds, tracking volume) go here too.
 tracking:
   min_confidence: 0.3
+  # People in a crowd overlap in a view: two boxes of one class overlapping by more than 0.7
+  # are two people behind each other as often as a duplicate (a detector's own NMS has chosen
+  # already; annotations hold both: WILDTRACK with the preset alone 0.804 / 0.845 keeping them,
+  # 0.774 / 0.833 suppressing them). Kept.
+  duplicate_box_iou: 1.0
   # The tracked pixel: the box centre (CMC's truth is the body's centroid); `bottom` tracks
   # the box's bottom centre, the feet on the floor, for ground-plane work (WILDTRACK).
   measured_point: centre

@@ -3,8 +3,8 @@
 # (salt/sugar and the salad utensils merged, as the paper scores). Each test unpacks its
 # tarball into the build folder and is skipped (with a message) when the data is absent.
 # Floors: issue 14's bars where met (s951t01 MOTA >= 0.90, s952t01 MOTA >= 0.75) and what
-# a little below what the tracker reaches today elsewhere (IDF1 0.884 and 0.576 with tracklet
-# linking, 0.802 / 0.529 without; the bar for s951t01 is 0.90, not met yet).
+# a little below what the tracker reaches today elsewhere (IDF1 0.871 and 0.613 with tracklet
+# linking, 0.788 / 0.543 without; the bar for s951t01 is 0.90, not met yet).
 set(MVTRACK_EXTERNAL_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder holding the shared data from elsewhere (independent-sim/, real/)")
 
@@ -17,5 +17,5 @@ function(mvtrack_independent_sim_test trial min_mota min_idf1)
   set_tests_properties(independent_sim.${trial} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: " TIMEOUT 600)
 endfunction()
 
-mvtrack_independent_sim_test(s951t01 0.90 0.86)
-mvtrack_independent_sim_test(s952t01 0.75 0.55)
+mvtrack_independent_sim_test(s951t01 0.90 0.85)
+mvtrack_independent_sim_test(s952t01 0.75 0.58)

@@ -23,10 +23,10 @@ void RunTrackCommand(const TrackCommandOptions& options) {
 
   const TrackerReport& r = report.result.report;
   std::cout << fmt::format("{} frames, {} cameras{}: {} detections, {} used, rejected {} low-confidence, {} invalid, "
-                           "{} unknown class\n",
+                           "{} unknown class, {} duplicate boxes\n",
                            r.num_frames, r.num_cameras, tracker_options.paper_mode ? " (paper mode)" : "",
                            r.detections.total, r.detections_used, r.detections.low_confidence, r.detections.invalid,
-                           r.detections.unknown_class);
+                           r.detections.unknown_class, r.detections.duplicate);
   std::cout << fmt::format("{} tracklets ({} started, {} duplicates deleted, {} too short, {} linked onto an earlier "
                            "one) in {:.2f} s ({:.0f} frames/s)\n",
                            report.result.tracklets.size(), r.tracks_started, r.tracks_deleted_as_duplicates,

@@ -29,6 +29,56 @@ DetectionSource::DetectionSource(const std::vector<Camera>& cameras, const std::
   }
 }
 
+namespace {
+
+double IntersectionOverUnion(double ax0, double ay0, double ax1, double ay1, double bx0, double by0, double bx1,
+                             double by1) {
+  const double iw = std::min(ax1, bx1) - std::max(ax0, bx0), ih = std::min(ay1, by1) - std::max(ay0, by0);
+  if (iw <= 0.0 || ih <= 0.0) return 0.0;
+  const double inter = iw * ih;
+  const double uni = (ax1 - ax0) * (ay1 - ay0) + (bx1 - bx0) * (by1 - by0) - inter;
+  return uni > 0.0 ? inter / uni : 0.0;
+}
+
+}  // namespace
+
+// Greedy NMS per tracked class over the camera's observations out[first..]: in order of
+// confidence (ties: input order), a box overlapping a kept one of its class by more than
+// duplicate_box_iou is dropped.
+void DetectionSource::SuppressDuplicates(size_t first, std::vector<PixelObservation>* out,
+                                         DetectionCounts* counts) const {
+  const int n = static_cast<int>(out->size() - first);
+  if (n < 2) return;
+  order_.resize(n);
+  for (int i = 0; i < n; ++i) order_[i] = i;
+  std::stable_sort(order_.begin(), order_.end(),
+                   [&](int a, int b) { return boxes_[a].confidence > boxes_[b].confidence; });
+  drop_.assign(n, 0);
+  bool any = false;
+  for (int a = 0; a < n; ++a) {
+    const int i = order_[a];
+    if (drop_[i]) continue;
+    const Box& bi = boxes_[i];
+    for (int b = a + 1; b < n; ++b) {
+      const int j = order_[b];
+      if (drop_[j] || (*out)[first + j].class_index != (*out)[first + i].class_index) continue;
+      const Box& bj = boxes_[j];
+      if (IntersectionOverUnion(bi.x0, bi.y0, bi.x1, bi.y1, bj.x0, bj.y0, bj.x1, bj.y1) > options_.duplicate_box_iou)
+        drop_[j] = 1, any = true;
+    }
+  }
+  if (!any) return;
+  size_t keep = first;
+  for (int i = 0; i < n; ++i) {
+    if (drop_[i]) {
+      ++counts->duplicate;
+      continue;
+    }
+    (*out)[keep++] = (*out)[first + i];
+  }
+  out->resize(keep);
+}
+
 void DetectionSource::Frame(int frame, std::vector<PixelObservation>* out, DetectionCounts* counts) const {
   out->clear();
   const bool bottom = options_.measured_point == "bottom";
@@ -41,6 +91,7 @@ void DetectionSource::Frame(int frame, std::vector<PixelObservation>* out, Detec
     const double margin_x = options_.max_outside_fraction * intr.width_px;
     const double margin_y = options_.max_outside_fraction * intr.height_px;
     const size_t first = out->size();
+    boxes_.clear();
     for (const Detection& d : frames[frame]) {
       ++counts->total;
       const int class_index = (d.class_id >= 0 && d.class_id < static_cast<int>(class_map_[c].size()))
@@ -72,7 +123,10 @@ void DetectionSource::Frame(int frame, std::vector<PixelObservation>* out, Detec
       o.box_height_px = std::max(0.0, d.height_px);
       o.gate_sigma_px = options_.confidence_widens_gate || options_.paper_mode ? o.sigma_px : geometric_sigma_px;
       out->push_back(o);
+      boxes_.push_back({d.x_centre_px - 0.5 * d.width_px, d.y_centre_px - 0.5 * d.height_px,
+                        d.x_centre_px + 0.5 * d.width_px, d.y_centre_px + 0.5 * d.height_px, d.confidence});
     }
+    if (options_.duplicate_box_iou < 1.0 && !options_.paper_mode) SuppressDuplicates(first, out, counts);
     // Stable insertion sort by class: a camera sees a few dozen detections per frame, and
     // std::stable_sort would allocate a buffer every call.
     for (size_t i = first + 1; i < out->size(); ++i) {

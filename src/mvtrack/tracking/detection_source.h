@@ -24,6 +24,7 @@ struct DetectionCounts {
   int64_t low_confidence = 0;
   int64_t invalid = 0;  // NaN / infinite values, far outside the image, not back-projectable
   int64_t unknown_class = 0;
+  int64_t duplicate = 0;  // overlapping a more confident box of its class (tracking.duplicate_box_iou)
 };
 
 class DetectionSource {
@@ -41,12 +42,23 @@ class DetectionSource {
   void Frame(int frame, std::vector<PixelObservation>* out, DetectionCounts* counts) const;
 
  private:
+  void SuppressDuplicates(size_t first, std::vector<PixelObservation>* out, DetectionCounts* counts) const;
+
+ private:
   const std::vector<Camera>& cameras_;
   const std::vector<CameraDetections>& detections_;
   TrackerOptions options_;
   std::vector<std::vector<int>> class_map_;  // per camera: class_id → tracked class or -1
   std::vector<std::string> unknown_classes_;
   int num_frames_ = 0;
+  // Per accepted observation of the camera being read: its box and confidence (for the
+  // duplicate suppression), reused between calls.
+  struct Box {
+    double x0, y0, x1, y1, confidence;
+  };
+  mutable std::vector<Box> boxes_;
+  mutable std::vector<int> order_;
+  mutable std::vector<char> drop_;
 };
 
 }  // namespace mvtrack

@@ -41,5 +41,42 @@ TEST(DetectionSource, NoiseGrowsWithTheBoxAndTheGateWithTheConfidenceOnlyWhenAsk
   EXPECT_NEAR(obs[1].GateSigmaPx(), obs[1].sigma_px, 1e-9);
 }
 
+// Boxes of one class overlapping by more than duplicate_box_iou are one detection, as a
+// detector's NMS would leave them: the more confident is kept wherever it is listed.
+TEST(DetectionSource, DuplicateBoxesOfAClassAreOneDetection) {
+  const std::vector<Camera> cameras = test::RingCameras(1);
+  const SceneConfig scene = test::MakeScene({{"plate", false}, {"cup", false}});
+  CameraDetections dets;
+  const int plate = dets.InternClass("plate"), cup = dets.InternClass("cup");
+  // 100 x 100 boxes: 5 px apart (IoU 0.90), 40 px apart (IoU 0.43), and a cup on the first.
+  dets.frames = {{{plate, 505, 300, 100, 100, 0.6},
+                  {plate, 500, 300, 100, 100, 0.9},
+                  {plate, 540, 300, 100, 100, 0.8},
+                  {cup, 500, 300, 100, 100, 0.7}}};
+  const std::vector<CameraDetections> per_camera = {dets};
+  std::vector<PixelObservation> obs;
+  DetectionCounts counts;
+  DetectionSource(cameras, per_camera, scene, TrackerOptions()).Frame(0, &obs, &counts);
+  ASSERT_EQ(obs.size(), 3u);
+  EXPECT_EQ(counts.duplicate, 1);
+  // Sorted by class, then input order: the 0.9 plate, the 0.8 plate, the cup.
+  EXPECT_EQ(obs[0].pixel.x(), 500.0);
+  EXPECT_EQ(obs[1].pixel.x(), 540.0);
+  EXPECT_EQ(obs[2].pixel.x(), 500.0);
+  EXPECT_EQ(obs[2].class_index, scene.TrackedClassIndex("cup"));
+  // A lower threshold takes the 0.43 one too; 1 keeps every box.
+  TrackerOptions options;
+  options.duplicate_box_iou = 0.4;
+  counts = {};
+  DetectionSource(cameras, per_camera, scene, options).Frame(0, &obs, &counts);
+  EXPECT_EQ(obs.size(), 2u);
+  EXPECT_EQ(counts.duplicate, 2);
+  options.duplicate_box_iou = 1.0;
+  counts = {};
+  DetectionSource(cameras, per_camera, scene, options).Frame(0, &obs, &counts);
+  EXPECT_EQ(obs.size(), 4u);
+  EXPECT_EQ(counts.duplicate, 0);
+}
+
 }  // namespace
 }  // namespace mvtrack

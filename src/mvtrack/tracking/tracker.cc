@@ -311,6 +311,7 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   result.report.detections.low_confidence = counts.low_confidence;
   result.report.detections.invalid += counts.invalid;
   result.report.detections.unknown_class = counts.unknown_class;
+  result.report.detections.duplicate = counts.duplicate;
   result.report.unknown_classes = source.unknown_classes();
   result.report.num_frames = source.num_frames();
   result.report.num_cameras = static_cast<int>(cameras.size());

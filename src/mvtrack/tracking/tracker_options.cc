@@ -12,6 +12,8 @@ void TrackerOptions::Check() const {
   MVTRACK_CHECK_OPTION(sigma_px > 0.0, "tracking.sigma_px must be > 0, got {}", sigma_px);
   MVTRACK_CHECK_OPTION(box_sigma_fraction >= 0.0, "tracking.box_sigma_fraction must be >= 0, got {}", box_sigma_fraction);
   MVTRACK_CHECK_OPTION(confidence_exponent >= 0.0, "tracking.confidence_exponent must be >= 0, got {}", confidence_exponent);
+  MVTRACK_CHECK_OPTION(duplicate_box_iou > 0.0 && duplicate_box_iou <= 1.0,
+                       "tracking.duplicate_box_iou must be in (0, 1] (1: off), got {}", duplicate_box_iou);
   MVTRACK_CHECK_OPTION(robust_dof >= 0.0, "tracking.robust_dof must be >= 0 (0: Gaussian), got {}", robust_dof);
   MVTRACK_CHECK_OPTION(rest_position_noise_m_per_sqrt_s > 0.0, "tracking.rest_position_noise_m_per_sqrt_s must be > 0");
   MVTRACK_CHECK_OPTION(move_acceleration_noise_m_per_s2 > 0.0, "tracking.move_acceleration_noise_m_per_s2 must be > 0");

@@ -16,6 +16,12 @@ struct TrackerOptions {
   static constexpr const char* kSection = "tracking";  // rig config section
   // Input filtering.
   double min_confidence = 0.5;
+  // Boxes of one tracked class in one camera and frame that overlap more than this (IoU) are
+  // one detection, the more confident kept: what a detector's NMS does (ultralytics' default
+  // 0.7), for detection files from tools that skip it or merge two detectors' outputs. A
+  // duplicate box otherwise goes to a second, uncertain track nearby (a carried plate's track
+  // took a resting plate's duplicate box 200 px away on the independent simulator). 1: off.
+  double duplicate_box_iou = 0.7;
   double max_outside_fraction = 0.25;
   std::string measured_point = "centre";
 
@@ -103,6 +109,7 @@ struct TrackerOptions {
   template <typename V>
   void VisitFields(V& v) {
     v("min_confidence", min_confidence, "detections below this confidence are ignored [0..1]");
+    v("duplicate_box_iou", duplicate_box_iou, "boxes of one class, camera and frame overlapping more than this (IoU) are one detection, the more confident kept (a detector's NMS; 1: off)");
     v("max_outside_fraction", max_outside_fraction, "a measured point further outside the image than this fraction of its size is rejected");
     v("measured_point", measured_point, "pixel of a box that is tracked: centre, or bottom (its bottom centre, e.g. feet on the floor)");
     v("sigma_px", sigma_px, "box-centre noise of a confident detection, size-independent part [px]");

@@ -89,6 +89,7 @@ TEST(TrackerRules, TheTrackThatArrivesIsTheDuplicateThatEnds) {
       cam.frames[f].erase(cam.frames[f].begin() + 1, cam.frames[f].end());  // b is not there yet
   TrackerOptions options;
   options.link.enabled = false;
+  options.duplicate_box_iou = 1.0;  // both plates' boxes kept: two tracks that meet
   const TrackerResult r = TrackObjects(cameras, dets, Classes(), options);
   ASSERT_EQ(r.tracklets.size(), 2u);
   EXPECT_EQ(r.report.tracks_merged, 1);
