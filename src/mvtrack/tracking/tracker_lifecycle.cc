@@ -25,6 +25,7 @@ namespace {
 
 // The filtered position of `t` at `frame` (its birth position before it was born).
 Eigen::Vector3d FilteredPositionAt(const Track& t, int frame) {
+  if (t.steps.empty()) return t.state.CombinedPosition().mean;
   const size_t k = static_cast<size_t>(std::clamp(frame - t.birth_frame, 0, static_cast<int>(t.steps.size()) - 1));
   const std::array<double, 6>& mean = t.steps[k].filtered.mean;
   return Eigen::Vector3d(mean[0], mean[1], mean[2]);
