@@ -36,11 +36,12 @@ mvtrack_real_data_test(cmc2-baseline 0.933 0.962 0.943 0.972)
 #              box-size noise, one motion model, the 0.3 m merge distance and the geometric
 #              gate, 0.860 / 0.511 before the box-height term; CMC2's IDF1 swings by +-0.08
 #              with any small change, e.g. 0.478 with box_height_log_sigma 0.15)
-#   WILDTRACK  0.876 / 0.861  (bar 0.85 / 0.80: met) with the settings `convert wildtrack`
-#              writes for annotated boxes (multi_view, two cameras to start a track);
+#   WILDTRACK  0.907 / 0.898  (bar 0.85 / 0.80: met) with the settings `convert wildtrack`
+#              writes for annotated boxes (multi_view, two cameras to start a track, the
+#              boxes' bottom centres tracked; 0.876 / 0.861 with their centres);
 #              the preset alone (wildtrack-preset) 0.804 / 0.845 (0.772 / 0.820 before the
 #              box-height term)
 mvtrack_real_data_test(cmc1 0.97 0.97)
 mvtrack_real_data_test(cmc2 0.85 0.48)
-mvtrack_real_data_test(wildtrack 0.85 0.83)
+mvtrack_real_data_test(wildtrack 0.88 0.87)
 mvtrack_real_data_test(wildtrack-preset 0.78 0.82)

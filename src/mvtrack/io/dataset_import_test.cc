@@ -258,6 +258,8 @@ TEST(WildtrackImport, BoxesAsDetectionsGroundTruthFromPositionId) {
   // Annotated boxes: matched across cameras in 3D, two cameras start a track.
   EXPECT_EQ(trial.rig.sections.at("tracking")["association"].as<std::string>(), "multi_view");
   EXPECT_EQ(trial.rig.sections.at("tracking")["multi_class_min_cameras"].as<int>(), 2);
+  // Ground-plane truth: the boxes' bottom centres are tracked.
+  EXPECT_EQ(trial.rig.sections.at("tracking")["measured_point"].as<std::string>(), "bottom");
 
   options.max_frames = 1;
   EXPECT_EQ(ImportWildtrackTrial(options).detections.at("CVLab1").frames.size(), 1u);

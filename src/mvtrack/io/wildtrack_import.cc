@@ -185,6 +185,11 @@ ImportedTrial ImportWildtrackTrial(const WildtrackImportOptions& options) {
   // and matched in 3D (`association: multi_view`, README "Data from elsewhere").
   trial.rig.sections["tracking"]["association"] = "multi_view";
   trial.rig.sections["tracking"]["multi_class_min_cameras"] = 2;
+  // The truth is where each person stands (a ground-grid position) and each box is that of a
+  // cylinder standing there: a box's bottom centre is the image of the ground point, its centre
+  // is not quite the image of any one point. Tracked on the floor (the height prior then holds
+  // tracks at z = 0).
+  trial.rig.sections["tracking"]["measured_point"] = "bottom";
   FinishImportedTrial(&trial);
   return trial;
 }
