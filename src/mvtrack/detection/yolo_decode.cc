@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "mvtrack/io/detections.h"
 #include "mvtrack/util/error.h"
 
 namespace mvtrack {
@@ -261,16 +262,7 @@ std::vector<YoloBox> DecodeYoloOutput(const cv::Mat& output, YoloLayout layout,
   return boxes;
 }
 
-float BoxIou(const YoloBox& a, const YoloBox& b) {
-  const float ix = std::min(a.x_centre_px + a.width_px / 2, b.x_centre_px + b.width_px / 2) -
-                   std::max(a.x_centre_px - a.width_px / 2, b.x_centre_px - b.width_px / 2);
-  const float iy = std::min(a.y_centre_px + a.height_px / 2, b.y_centre_px + b.height_px / 2) -
-                   std::max(a.y_centre_px - a.height_px / 2, b.y_centre_px - b.height_px / 2);
-  if (ix <= 0.f || iy <= 0.f) return 0.f;
-  const float inter = ix * iy;
-  const float uni = a.width_px * a.height_px + b.width_px * b.height_px - inter;
-  return uni > 0.f ? inter / uni : 0.f;
-}
+float BoxIou(const YoloBox& a, const YoloBox& b) { return CentreBoxIou(a, b); }
 
 std::vector<YoloBox> NonMaxSuppression(std::vector<YoloBox> boxes, float iou_threshold,
                                        int max_detections, bool class_agnostic) {

@@ -4,6 +4,7 @@
 // `[class, [x_centre, y_centre, w, h], conf]` in pixels. The reader streams (libyaml
 // events): a 5,400-frame file of ~15 MB reads at well over 30 MB/s on one core.
 
+#include <algorithm>
 #include <filesystem>
 #include <iosfwd>
 #include <string>
@@ -19,6 +20,21 @@ struct Detection {
   double height_px = 0.0;
   double confidence = 0.0;  // in [0, 1]
 };
+
+// Intersection over union of two centre-size boxes: any type with x_centre_px, y_centre_px,
+// width_px and height_px (Detection, the detector's YoloBox), computed in that type's scalar.
+template <typename Box>
+auto CentreBoxIou(const Box& a, const Box& b) {
+  using T = decltype(a.width_px);
+  const T ix = std::min(a.x_centre_px + a.width_px / 2, b.x_centre_px + b.width_px / 2) -
+               std::max(a.x_centre_px - a.width_px / 2, b.x_centre_px - b.width_px / 2);
+  const T iy = std::min(a.y_centre_px + a.height_px / 2, b.y_centre_px + b.height_px / 2) -
+               std::max(a.y_centre_px - a.height_px / 2, b.y_centre_px - b.height_px / 2);
+  if (ix <= T(0) || iy <= T(0)) return T(0);
+  const T inter = ix * iy;
+  const T uni = a.width_px * a.height_px + b.width_px * b.height_px - inter;
+  return uni > T(0) ? inter / uni : T(0);
+}
 
 struct CameraDetections {
   // Class names in order of first appearance; Detection::class_id indexes this.

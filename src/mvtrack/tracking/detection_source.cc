@@ -29,19 +29,6 @@ DetectionSource::DetectionSource(const std::vector<Camera>& cameras, const std::
   }
 }
 
-namespace {
-
-double IntersectionOverUnion(double ax0, double ay0, double ax1, double ay1, double bx0, double by0, double bx1,
-                             double by1) {
-  const double iw = std::min(ax1, bx1) - std::max(ax0, bx0), ih = std::min(ay1, by1) - std::max(ay0, by0);
-  if (iw <= 0.0 || ih <= 0.0) return 0.0;
-  const double inter = iw * ih;
-  const double uni = (ax1 - ax0) * (ay1 - ay0) + (bx1 - bx0) * (by1 - by0) - inter;
-  return uni > 0.0 ? inter / uni : 0.0;
-}
-
-}  // namespace
-
 // Greedy NMS per tracked class over the camera's observations out[first..]: in order of
 // confidence (ties: input order), a box overlapping a kept one of its class by more than
 // duplicate_box_iou is dropped.
@@ -52,19 +39,16 @@ void DetectionSource::SuppressDuplicates(size_t first, std::vector<PixelObservat
   order_.resize(n);
   for (int i = 0; i < n; ++i) order_[i] = i;
   std::stable_sort(order_.begin(), order_.end(),
-                   [&](int a, int b) { return boxes_[a].confidence > boxes_[b].confidence; });
+                   [&](int a, int b) { return boxes_[a]->confidence > boxes_[b]->confidence; });
   drop_.assign(n, 0);
   bool any = false;
   for (int a = 0; a < n; ++a) {
     const int i = order_[a];
     if (drop_[i]) continue;
-    const Box& bi = boxes_[i];
     for (int b = a + 1; b < n; ++b) {
       const int j = order_[b];
       if (drop_[j] || (*out)[first + j].class_index != (*out)[first + i].class_index) continue;
-      const Box& bj = boxes_[j];
-      if (IntersectionOverUnion(bi.x0, bi.y0, bi.x1, bi.y1, bj.x0, bj.y0, bj.x1, bj.y1) > options_.duplicate_box_iou)
-        drop_[j] = 1, any = true;
+      if (CentreBoxIou(*boxes_[i], *boxes_[j]) > options_.duplicate_box_iou) drop_[j] = 1, any = true;
     }
   }
   if (!any) return;
@@ -123,8 +107,7 @@ void DetectionSource::Frame(int frame, std::vector<PixelObservation>* out, Detec
       o.box_height_px = std::max(0.0, d.height_px);
       o.gate_sigma_px = options_.confidence_widens_gate || options_.paper_mode ? o.sigma_px : geometric_sigma_px;
       out->push_back(o);
-      boxes_.push_back({d.x_centre_px - 0.5 * d.width_px, d.y_centre_px - 0.5 * d.height_px,
-                        d.x_centre_px + 0.5 * d.width_px, d.y_centre_px + 0.5 * d.height_px, d.confidence});
+      boxes_.push_back(&d);
     }
     if (options_.duplicate_box_iou < 1.0 && !options_.paper_mode) SuppressDuplicates(first, out, counts);
     // Stable insertion sort by class: a camera sees a few dozen detections per frame, and

@@ -44,19 +44,15 @@ class DetectionSource {
  private:
   void SuppressDuplicates(size_t first, std::vector<PixelObservation>* out, DetectionCounts* counts) const;
 
- private:
   const std::vector<Camera>& cameras_;
   const std::vector<CameraDetections>& detections_;
   TrackerOptions options_;
   std::vector<std::vector<int>> class_map_;  // per camera: class_id → tracked class or -1
   std::vector<std::string> unknown_classes_;
   int num_frames_ = 0;
-  // Per accepted observation of the camera being read: its box and confidence (for the
-  // duplicate suppression), reused between calls.
-  struct Box {
-    double x0, y0, x1, y1, confidence;
-  };
-  mutable std::vector<Box> boxes_;
+  // Per accepted observation of the camera being read: its detection (for the duplicate
+  // suppression); buffers reused between calls.
+  mutable std::vector<const Detection*> boxes_;
   mutable std::vector<int> order_;
   mutable std::vector<char> drop_;
 };

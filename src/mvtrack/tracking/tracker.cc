@@ -116,13 +116,16 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
     // One linearisation per track and camera, at the IMM mixture's position, serves the
     // association and the update of both models.
     linearised.resize(members.size());
-    for (size_t m = 0; m < members.size(); ++m)
-      linearised[m].visible = LinearisePixel(cam, alive_[members[m]].state.CombinedPosition(), &linearised[m].pixel);
-    if (options_.box_height_log_sigma > 0.0)
-      for (size_t m = 0; m < members.size(); ++m)
-        linearised[m].predicted_height_px =
-            linearised[m].visible ? PredictedBoxHeightPx(cam, alive_[members[m]].state.CombinedPosition().mean, classes_[cls].size_m.z(),
-                                                         options_.measured_point == "bottom") : 0.0;
+    const bool box_heights = options_.box_height_log_sigma > 0.0;
+    const bool point_is_bottom = options_.measured_point == "bottom";
+    for (size_t m = 0; m < members.size(); ++m) {
+      const Gaussian3 position = alive_[members[m]].state.CombinedPosition();
+      LinearisedTrack& lin = linearised[m];
+      lin.visible = LinearisePixel(cam, position, &lin.pixel);
+      lin.predicted_height_px = box_heights && lin.visible
+                                    ? PredictedBoxHeightPx(cam, position.mean, classes_[cls].size_m.z(), point_is_bottom)
+                                    : 0.0;
+    }
     // After the multi-view pass only the detections its clusters left are candidates.
     std::span<const PixelObservation> candidates(obs.data() + begin, end - begin);
     if (multi_view) {
