@@ -20,6 +20,13 @@ const TrajectoryPoint& PointAtOrBefore(const Tracklet& t, int frame) {
   return it == t.points.begin() ? t.points.front() : *std::prev(it);
 }
 
+// The tracklet's last point two or more cameras measured, or its last point.
+const TrajectoryPoint& LastFixed(const Tracklet& t) {
+  for (auto it = t.points.rbegin(); it != t.points.rend(); ++it)
+    if (it->num_cameras >= 2) return *it;
+  return t.points.back();
+}
+
 }  // namespace
 
 void TrackletLinkOptions::Check() const {
@@ -52,12 +59,16 @@ TrackletLinkReport LinkTracklets(const TrackletLinkOptions& options, double fps,
       for (int b = 0; b < n; ++b) {
         const Tracklet& tb = all[members[b]];
         if (a == b) continue;
-        const int gap = tb.points.front().frame - ta.points.back().frame;
         // b continues a: starts after a started, ends after a ended, within the gap limits.
         if (tb.points.front().frame <= ta.points.front().frame || tb.points.back().frame <= ta.points.back().frame)
           continue;
+        // The gap counts from where two cameras last fixed a: single-camera updates and
+        // predictions after that do not show the object still there (a lost track coasts, or
+        // follows a ghost box, while the carried object is already elsewhere).
+        const TrajectoryPoint& last = LastFixed(ta);
+        const int gap = tb.points.front().frame - last.frame;
         if (gap > max_gap_frames || -gap > max_overlap_frames) continue;
-        const TrajectoryPoint& end = PointAtOrBefore(ta, tb.points.front().frame);
+        const TrajectoryPoint& end = gap >= 0 ? last : PointAtOrBefore(ta, tb.points.front().frame);
         const double d = (tb.points.front().position_in_world - end.position_in_world).norm();
         const double reach = options.distance_m + options.speed_m_per_s * std::max(0, gap) / fps;
         if (!(d <= reach)) continue;
@@ -78,7 +89,9 @@ TrackletLinkReport LinkTracklets(const TrackletLinkOptions& options, double fps,
     if (previous[i] >= 0) continue;
     Tracklet joined = std::move(all[i]);
     for (int j = next[i]; j >= 0; j = next[j]) {
-      const int start = all[j].points.front().frame;
+      // What the earlier tracklet estimated after two cameras last fixed it goes too: the
+      // link says the object was on its way to the later start by then.
+      const int start = std::min(all[j].points.front().frame, LastFixed(joined).frame + 1);
       while (!joined.points.empty() && joined.points.back().frame >= start) joined.points.pop_back();
       joined.points.insert(joined.points.end(), all[j].points.begin(), all[j].points.end());
       ++report.links;

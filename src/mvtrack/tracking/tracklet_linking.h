@@ -4,7 +4,10 @@
 // new track. A tracklet that ends and one of the same class that starts soon after, near
 // where the first one was, are joined into one tracklet: the end of each tracklet is matched
 // to the start of another by a minimum-cost assignment on their distance, relative to how
-// far the object could have gone in the gap. Only the identity changes: every point written
+// far the object could have gone in the gap. The gap counts from the earlier tracklet's last
+// point that two cameras measured: after that a lost track only coasts or follows one camera's
+// boxes (a ghost, a neighbour), while the carried object is already elsewhere, and those
+// points are dropped from the joined tracklet. Only the identity changes: every point written
 // is a point the tracker estimated (an overlap keeps the later tracklet's points), and the
 // gap stays a gap (no interpolated points).
 

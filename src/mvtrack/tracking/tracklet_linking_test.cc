@@ -8,7 +8,7 @@ namespace mvtrack {
 namespace {
 
 // A tracklet of `cls` at `x` (metres, on a line) over frames [first, last].
-Tracklet Line(int id, const std::string& cls, int first, int last, double x0, double x1) {
+Tracklet Line(int id, const std::string& cls, int first, int last, double x0, double x1, int num_cameras = 0) {
   Tracklet t;
   t.id = id;
   t.class_name = cls;
@@ -16,6 +16,7 @@ Tracklet Line(int id, const std::string& cls, int first, int last, double x0, do
     TrajectoryPoint p;
     p.frame = f;
     p.position_in_world = Eigen::Vector3d(x0 + (x1 - x0) * (f - first) / std::max(1, last - first), 0, 0.75);
+    p.num_cameras = num_cameras;
     t.points.push_back(p);
   }
   return t;
@@ -73,6 +74,27 @@ TEST(LinkTracklets, TooFarOrTooLateStaysApartAndOverlapKeepsTheLaterPoints) {
   EXPECT_EQ(off.size(), 2u);
   o.distance_m = 0.0;
   EXPECT_THROW(o.Check(), OptionError);
+}
+
+// A fork's track that lost it when it was picked up stays where it lay on one camera's boxes
+// (a ghost there) for 1.5 s, while the fork is carried 1.5 m away and found again. The gap
+// counts from the last frame two cameras fixed the first track (reach 0.2 + 1.7 s · 1 m/s),
+// and the joined tracklet leaves out the single-camera tail.
+TEST(LinkTracklets, TheGapCountsFromTheLastFrameTwoCamerasFixed) {
+  TrackletLinkOptions o;
+  Tracklet lost = Line(0, "fork", 0, 144, 0.0, 0.0, 3);
+  for (TrajectoryPoint& p : lost.points)
+    if (p.frame >= 100) p.num_cameras = p.frame % 2;  // one camera or none after frame 99
+  std::vector<Tracklet> t = {lost, Line(1, "fork", 150, 250, 1.5, 1.6, 3)};
+  EXPECT_EQ(LinkTracklets(o, 30.0, &t).links, 1);
+  ASSERT_EQ(t.size(), 1u);
+  ASSERT_EQ(t[0].points.size(), 100u + 101u);
+  EXPECT_EQ(t[0].points[99].frame, 99);
+  EXPECT_EQ(t[0].points[100].frame, 150);
+  // Measured by two cameras to its end at frame 144, the same first track is 6 frames from the
+  // start: 1.5 m is beyond 0.2 m + 0.2 s · 1 m/s, two objects.
+  std::vector<Tracklet> fixed = {Line(0, "fork", 0, 144, 0.0, 0.0, 2), Line(1, "fork", 150, 250, 1.5, 1.6, 3)};
+  EXPECT_EQ(LinkTracklets(o, 30.0, &fixed).links, 0);
 }
 
 }  // namespace
