@@ -36,6 +36,13 @@ void RunTrackCommand(const TrackCommandOptions& options) {
                            r.tracks_ended_missed, r.tracks_ended_single_camera, r.tracks_ended_outside_volume,
                            r.tracks_ended_uncertain, r.tracks_ended_behind_camera, r.tracks_merged,
                            r.detections_outside_volume);
+  if (!r.noise.configured_px_to_scale.empty()) {
+    std::string levels;
+    for (const auto& [configured_px, scale] : r.noise.configured_px_to_scale)
+      levels += fmt::format("{}{:.3g} px x {:.2f}", levels.empty() ? "" : ", ", configured_px, scale);
+    std::cout << fmt::format("pixel noise estimated from {} innovations: configured noise from {} (all: x {:.2f})\n",
+                             r.noise.samples, levels, r.noise.pooled_scale);
+  }
   for (const auto& [name, count] : r.tracklets_per_class) std::cout << fmt::format("  {}: {}\n", name, count);
   std::cout << "wrote " << report.trial.TrajectoriesPath().string() << "\n      "
             << report.trial.TrajectoriesCsvPath().string() << "\n";

@@ -18,6 +18,9 @@ struct PixelObservation {
   // let a crowd's merged and partial boxes 100-300 px away into a person's track on CMC2).
   double gate_sigma_px = 0.0;
   double box_height_px = 0.0;  // the detection's box height (0: unknown)
+  // The level of its configured sigma_px (PixelNoiseEstimator::Level) before the tracker
+  // scaled sigma_px by the estimated noise.
+  int noise_level = 0;
 
   double GateSigmaPx() const { return gate_sigma_px > 0.0 ? gate_sigma_px : sigma_px; }
 };

@@ -157,6 +157,11 @@ void Tracker::Update(const Camera& cam, const PixelInnovation& linearised, const
   }
   double d2 = 0.0, log_det = 0.0;
   PixelMahalanobis(linearised, o.pixel, o.sigma_px, &d2, &log_det);
+  // Established tracks only: a young track's own error is not the detector's noise.
+  if (estimate_noise_ && t->num_multi_camera_frames >= min_measured_frames_) {
+    const double noise_var = o.sigma_px * o.sigma_px;
+    noise_.Add(o.noise_level, d2, noise_var / (noise_var + 0.5 * linearised.hph.trace()));
+  }
   ImmPixelUpdate(linearised, o.pixel, RobustSigmaPx(o.sigma_px, d2, options_.robust_dof), &t->state);
   ++t->steps.back().num_cameras;
   if (o.camera < 64) t->cameras_this_frame |= uint64_t{1} << o.camera;
@@ -240,7 +245,19 @@ void Tracker::Initiate(int frame, const std::vector<PixelObservation>& obs, cons
   }
 }
 
-void Tracker::ProcessFrame(int frame, const std::vector<PixelObservation>& obs) {
+const std::vector<PixelObservation>& Tracker::ScaleNoise(const std::vector<PixelObservation>& observations) {
+  if (!estimate_noise_) return observations;
+  scaled_obs_ = observations;
+  for (PixelObservation& o : scaled_obs_) {
+    o.noise_level = PixelNoiseEstimator::Level(o.sigma_px);
+    if (o.gate_sigma_px > 0.0) o.gate_sigma_px *= noise_.Scale(PixelNoiseEstimator::Level(o.gate_sigma_px));
+    o.sigma_px *= noise_.Scale(o.noise_level);
+  }
+  return scaled_obs_;
+}
+
+void Tracker::ProcessFrame(int frame, const std::vector<PixelObservation>& observations) {
+  const std::vector<PixelObservation>& obs = ScaleNoise(observations);
   Predict(frame);
   std::vector<char>& used = used_;
   used.assign(obs.size(), 0);

@@ -32,6 +32,7 @@
 #include "mvtrack/io/scene_config.h"
 #include "mvtrack/io/trajectories.h"
 #include "mvtrack/tracking/detection_source.h"
+#include "mvtrack/tracking/pixel_noise_estimator.h"
 #include "mvtrack/tracking/tracker_options.h"
 #include "mvtrack/util/timer.h"
 
@@ -56,6 +57,8 @@ struct TrackerReport {
   int tracks_too_short = 0;             // measured by two cameras for less than min_measured_s
   int tracklets_linked = 0;             // joined onto an earlier tracklet of their object (link_*)
   std::map<std::string, int> tracklets_per_class;
+  // tracking.estimate_noise: the scales found for the configured pixel noise.
+  PixelNoiseEstimator::Summary noise;
   double seconds_total = 0.0;
   double seconds_smoothing = 0.0;
 };

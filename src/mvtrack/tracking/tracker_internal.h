@@ -14,6 +14,7 @@
 #include "mvtrack/tracking/ekf_update.h"
 #include "mvtrack/tracking/imm_filter.h"
 #include "mvtrack/tracking/initiation.h"
+#include "mvtrack/tracking/pixel_noise_estimator.h"
 #include "mvtrack/tracking/pixel_observation.h"
 #include "mvtrack/tracking/rts_smoother.h"
 #include "mvtrack/tracking/tracker.h"
@@ -61,7 +62,8 @@ class Tracker {
         min_measured_frames_(FramesIn(options.min_measured_s, scene.fps)),
         relax_every_frames_(FramesIn(options.relax_every_s, scene.fps)),
         young_track_frames_(FramesIn(options.young_track_s, scene.fps)),
-        merge_after_frames_(FramesIn(options.merge_after_s, scene.fps)) {
+        merge_after_frames_(FramesIn(options.merge_after_s, scene.fps)),
+        estimate_noise_(options.estimate_noise && !options.paper_mode), noise_(options.noise_estimate_samples) {
     for (const ClassConfig& c : classes_)
       prior_height_m_.push_back(options.measured_point == "bottom" ? 0.0 : 0.5 * c.size_m.z());
   }
@@ -71,6 +73,8 @@ class Tracker {
   TrackerResult TakeResult();
 
  private:
+  // The frame's observations with sigma_px scaled by the estimated noise (estimate_noise).
+  const std::vector<PixelObservation>& ScaleNoise(const std::vector<PixelObservation>& observations);
   void Predict(int frame);
   void Associate(const std::vector<PixelObservation>& obs, std::vector<char>* used);
   void AssociateMultiView(const std::vector<PixelObservation>& obs, std::vector<char>* used);
@@ -89,6 +93,8 @@ class Tracker {
   TrackingVolume volume_;
   int max_missed_frames_, max_single_camera_frames_, min_measured_frames_, relax_every_frames_, young_track_frames_,
       merge_after_frames_;
+  bool estimate_noise_;
+  PixelNoiseEstimator noise_;
   std::vector<double> prior_height_m_;  // per class: the tracked point's usual height
   std::vector<Track> alive_;  // in order of birth
   std::vector<Track> finished_;
@@ -96,6 +102,7 @@ class Tracker {
   TrackerReport report_;
 
   // Per-frame buffers, kept so the frame loop does not allocate once they have grown.
+  std::vector<PixelObservation> scaled_obs_;
   std::vector<char> used_;
   std::vector<int> members_;
   std::vector<LinearisedTrack> linearised_;

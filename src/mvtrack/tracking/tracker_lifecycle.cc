@@ -148,6 +148,7 @@ void Tracker::FinishAll() {
 TrackerResult Tracker::TakeResult() {
   std::sort(finished_.begin(), finished_.end(), [](const Track& a, const Track& b) { return a.id < b.id; });
   TrackerResult result;
+  report_.noise = noise_.Summarise();
   Timer smoothing;
   for (Track& t : finished_) {
     Tracklet out;

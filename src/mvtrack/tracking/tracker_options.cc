@@ -14,6 +14,8 @@ void TrackerOptions::Check() const {
   MVTRACK_CHECK_OPTION(confidence_exponent >= 0.0, "tracking.confidence_exponent must be >= 0, got {}", confidence_exponent);
   MVTRACK_CHECK_OPTION(duplicate_box_iou > 0.0 && duplicate_box_iou <= 1.0,
                        "tracking.duplicate_box_iou must be in (0, 1] (1: off), got {}", duplicate_box_iou);
+  MVTRACK_CHECK_OPTION(noise_estimate_samples >= 20, "tracking.noise_estimate_samples must be >= 20, got {}",
+                       noise_estimate_samples);
   MVTRACK_CHECK_OPTION(robust_dof >= 0.0, "tracking.robust_dof must be >= 0 (0: Gaussian), got {}", robust_dof);
   MVTRACK_CHECK_OPTION(rest_position_noise_m_per_sqrt_s > 0.0, "tracking.rest_position_noise_m_per_sqrt_s must be > 0");
   MVTRACK_CHECK_OPTION(move_acceleration_noise_m_per_s2 > 0.0, "tracking.move_acceleration_noise_m_per_s2 must be > 0");

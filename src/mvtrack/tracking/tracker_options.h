@@ -37,6 +37,11 @@ struct TrackerOptions {
   // Heavy-tailed (Student-t) update: a detection with a large innovation has its noise
   // inflated by (dof + d²) / (dof + 2). 0 = plain Gaussian update.
   double robust_dof = 4.0;
+  // The configured noise is a guess; detectors differ by factors of several. True: it is
+  // scaled, per noise level, until the innovations of established tracks are consistent with
+  // it (pixel_noise_estimator.h), re-estimated every noise_estimate_samples innovations.
+  bool estimate_noise = true;
+  int noise_estimate_samples = 400;
 
   // Motion (IMM of a resting and a constant-velocity model), SI units.
   // Two motion models (IMM: resting and moving) or one constant-velocity model (false):
@@ -117,6 +122,8 @@ struct TrackerOptions {
     v("confidence_exponent", confidence_exponent, "noise grows as (2 - confidence)^this (paper 4.5)");
     v("confidence_widens_gate", confidence_widens_gate, "the association's gate widens with a low confidence's noise too (false: gated on sigma_px and box_sigma_fraction alone)");
     v("robust_dof", robust_dof, "Student-t degrees of freedom of the update: outlying boxes pull less (0: Gaussian)");
+    v("estimate_noise", estimate_noise, "scale the noise above, per noise level, until established tracks' innovations fit it (the detector's real noise)");
+    v("noise_estimate_samples", noise_estimate_samples, "estimate_noise: innovations per re-estimate of a noise level's scale");
     v("rest_model", rest_model, "two motion models, resting and moving (IMM); false: one constant-velocity model (people)");
     v("rest_position_noise_m_per_sqrt_s", rest_position_noise_m_per_sqrt_s, "random-walk density of a resting object [m/sqrt(s)]");
     v("move_acceleration_noise_m_per_s2", move_acceleration_noise_m_per_s2, "white acceleration of a moving object [m/s^2]");

@@ -1,5 +1,6 @@
 #include "mvtrack/tracking/tracker.h"
 
+#include <cmath>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -166,6 +167,38 @@ TEST(Tracker, DefaultBeatsPaperModeOnTheCarriedObject) {
   ASSERT_TRUE(std::isfinite(error(p, 0, 100)));
   EXPECT_LT(error(d, 0, 100), error(p, 0, 100));
   EXPECT_LT(error(d, 100, 140), error(p, 100, 140));
+}
+
+// Boxes 3 px from their objects where the TSD preset configures 0.91 px (0.35 px at
+// confidence 0.9): the tracker finds the noise from its tracks' innovations, and each object
+// keeps one tracklet whose resting position is as good as the noise allows.
+TEST(Tracker, EstimatesAPixelNoiseLargerThanConfigured) {
+  const Scene s;
+  const auto dets = test::ProjectObjects(s.cameras, s.objects, kFrames, 3.0, 5);
+  TrackerOptions options;
+  const TrackerResult r = TrackObjects(s.cameras, dets, s.config, options);
+  ASSERT_EQ(r.report.noise.configured_px_to_scale.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.report.noise.configured_px_to_scale[0].first, 0.5);  // the level of 0.91 px
+  const double configured_px = options.sigma_px * std::pow(2.0 - 0.9, options.confidence_exponent);
+  const double estimated_px = configured_px * r.report.noise.configured_px_to_scale[0].second;
+  EXPECT_NEAR(estimated_px, 3.0, 0.45);
+  EXPECT_GT(r.report.noise.samples, 1000);
+  ASSERT_EQ(r.tracklets.size(), 4u);
+  for (const Tracklet& t : r.tracklets) {
+    EXPECT_EQ(t.points.size(), static_cast<size_t>(kFrames)) << t.class_name;
+    if (t.class_name != "cereal") EXPECT_LT(RmsToObject(t, Nearest(s, t), 30, kFrames), 0.01) << t.class_name;
+  }
+  options.estimate_noise = false;
+  const TrackerResult fixed = TrackObjects(s.cameras, dets, s.config, options);
+  EXPECT_TRUE(fixed.report.noise.configured_px_to_scale.empty());
+  EXPECT_EQ(fixed.report.noise.samples, 0);
+  // With the configured noise the resting objects' RMS is 1.2 - 1.4 cm (0.8 - 1.0 estimated):
+  // boxes believed 3 times too precise move the tracks with every box.
+  ASSERT_EQ(fixed.tracklets.size(), 4u);
+  for (size_t i = 0; i < 4; ++i)
+    if (r.tracklets[i].class_name != "cereal")
+      EXPECT_LT(RmsToObject(r.tracklets[i], Nearest(s, r.tracklets[i]), 30, kFrames),
+                RmsToObject(fixed.tracklets[i], Nearest(s, fixed.tracklets[i]), 30, kFrames));
 }
 
 }  // namespace
