@@ -186,7 +186,8 @@ TEST(Tracker, EstimatesAPixelNoiseLargerThanConfigured) {
   ASSERT_EQ(r.tracklets.size(), 4u);
   for (const Tracklet& t : r.tracklets) {
     EXPECT_EQ(t.points.size(), static_cast<size_t>(kFrames)) << t.class_name;
-    if (t.class_name != "cereal") EXPECT_LT(RmsToObject(t, Nearest(s, t), 30, kFrames), 0.01) << t.class_name;
+    if (t.class_name == "cereal") continue;
+    EXPECT_LT(RmsToObject(t, Nearest(s, t), 30, kFrames), 0.01) << t.class_name;
   }
   options.estimate_noise = false;
   const TrackerResult fixed = TrackObjects(s.cameras, dets, s.config, options);
@@ -195,10 +196,11 @@ TEST(Tracker, EstimatesAPixelNoiseLargerThanConfigured) {
   // With the configured noise the resting objects' RMS is 1.2 - 1.4 cm (0.8 - 1.0 estimated):
   // boxes believed 3 times too precise move the tracks with every box.
   ASSERT_EQ(fixed.tracklets.size(), 4u);
-  for (size_t i = 0; i < 4; ++i)
-    if (r.tracklets[i].class_name != "cereal")
-      EXPECT_LT(RmsToObject(r.tracklets[i], Nearest(s, r.tracklets[i]), 30, kFrames),
-                RmsToObject(fixed.tracklets[i], Nearest(s, fixed.tracklets[i]), 30, kFrames));
+  for (size_t i = 0; i < 4; ++i) {
+    if (r.tracklets[i].class_name == "cereal") continue;
+    EXPECT_LT(RmsToObject(r.tracklets[i], Nearest(s, r.tracklets[i]), 30, kFrames),
+              RmsToObject(fixed.tracklets[i], Nearest(s, fixed.tracklets[i]), 30, kFrames));
+  }
 }
 
 }  // namespace
