@@ -40,8 +40,16 @@ void RunTrackCommand(const TrackCommandOptions& options) {
     std::string levels;
     for (const auto& [configured_px, scale] : r.noise.configured_px_to_scale)
       levels += fmt::format("{}{:.3g} px x {:.2f}", levels.empty() ? "" : ", ", configured_px, scale);
-    std::cout << fmt::format("pixel noise estimated from {} innovations: configured noise from {} (all: x {:.2f})\n",
+    std::cout << fmt::format("pixel noise estimated from {} innovations: configured noise from {} (other levels: x {:.2f})\n",
                              r.noise.samples, levels, r.noise.pooled_scale);
+  } else if (r.noise.pooled_estimated) {
+    std::cout << fmt::format("pixel noise estimated from {} innovations: configured noise x {:.2f} (too few per level "
+                             "for levels of their own)\n",
+                             r.noise.samples, r.noise.pooled_scale);
+  } else if (tracker_options.estimate_noise && !tracker_options.paper_mode) {
+    std::cout << fmt::format("pixel noise as configured: {} innovations of established tracks that the noise "
+                             "dominates, fewer than tracking.noise_estimate_samples\n",
+                             r.noise.samples);
   }
   for (const auto& [name, count] : r.tracklets_per_class) std::cout << fmt::format("  {}: {}\n", name, count);
   std::cout << "wrote " << report.trial.TrajectoriesPath().string() << "\n      "

@@ -69,6 +69,7 @@ PixelNoiseEstimator::Summary PixelNoiseEstimator::Summarise() const {
   for (int l = 0; l < kNumLevels; ++l)
     if (levels_[l].estimated) s.configured_px_to_scale.emplace_back(std::ldexp(1.0, l - 4), levels_[l].scale);
   s.pooled_scale = all_.scale;
+  s.pooled_estimated = all_.estimated;
   s.samples = samples_;
   return s;
 }

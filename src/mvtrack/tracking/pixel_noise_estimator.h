@@ -52,10 +52,11 @@ class PixelNoiseEstimator {
   static constexpr double kMinScale = 1.0, kMaxScale = 16.0;
 
   // What was estimated, for the report: per level that was estimated, its scale; the pooled
-  // scale; the number of innovations used.
+  // scale (what the other levels use) and whether it was estimated; the innovations used.
   struct Summary {
     std::vector<std::pair<double, double>> configured_px_to_scale;  // level's sigma (2^(l-4) px), scale
     double pooled_scale = 1.0;
+    bool pooled_estimated = false;
     int64_t samples = 0;
   };
   Summary Summarise() const;

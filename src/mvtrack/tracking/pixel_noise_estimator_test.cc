@@ -35,6 +35,7 @@ TEST(PixelNoiseEstimator, ScalesConvergeToTheTrueNoisePerLevel) {
   const int la = PixelNoiseEstimator::Level(configured_a), lb = PixelNoiseEstimator::Level(configured_b);
   const int unseen = PixelNoiseEstimator::Level(4.0);
   EXPECT_DOUBLE_EQ(est.Scale(la), 1.0);
+  EXPECT_FALSE(est.Summarise().pooled_estimated);
   for (int i = 0; i < 10000; ++i) est.Add(la, D2(rng, true_a, configured_a * est.Scale(la)), 1.0);
   EXPECT_NEAR(est.Scale(la), true_a / configured_a, 0.1 * true_a / configured_a);
   // A level without samples of its own uses the pooled scale, here level a's.
@@ -52,6 +53,7 @@ TEST(PixelNoiseEstimator, ScalesConvergeToTheTrueNoisePerLevel) {
   EXPECT_DOUBLE_EQ(s.configured_px_to_scale[0].first, 0.25);
   EXPECT_DOUBLE_EQ(s.configured_px_to_scale[1].first, 16.0);
   EXPECT_EQ(s.samples, 30000);
+  EXPECT_TRUE(s.pooled_estimated);
 }
 
 // A correct configured noise stays (within the estimate's spread), and a quarter of the
