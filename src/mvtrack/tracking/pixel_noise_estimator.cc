@@ -21,7 +21,7 @@ PixelNoiseEstimator::PixelNoiseEstimator(int samples_per_estimate) : samples_per
 
 int PixelNoiseEstimator::Level(double configured_sigma_px) {
   if (!(configured_sigma_px > 0.0)) return 0;
-  const int level = static_cast<int>(std::floor(std::log2(configured_sigma_px))) + 4;
+  const int level = static_cast<int>(std::floor(std::log2(configured_sigma_px))) + kLevelOfOnePx;
   return std::clamp(level, 0, kNumLevels - 1);
 }
 
@@ -67,7 +67,7 @@ void PixelNoiseEstimator::Estimate(Pool* pool) {
 PixelNoiseEstimator::Summary PixelNoiseEstimator::Summarise() const {
   Summary s;
   for (int l = 0; l < kNumLevels; ++l)
-    if (levels_[l].estimated) s.configured_px_to_scale.emplace_back(std::ldexp(1.0, l - 4), levels_[l].scale);
+    if (levels_[l].estimated) s.configured_px_to_scale.emplace_back(std::ldexp(1.0, l - kLevelOfOnePx), levels_[l].scale);
   s.pooled_scale = all_.scale;
   s.pooled_estimated = all_.estimated;
   s.samples = samples_;

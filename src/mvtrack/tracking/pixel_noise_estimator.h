@@ -29,13 +29,14 @@ namespace mvtrack {
 class PixelNoiseEstimator {
  public:
   static constexpr int kNumLevels = 16;
+  static constexpr int kLevelOfOnePx = 4;  // level l holds configured sigmas in [2^(l-4), 2^(l-3)) px
 
   // `samples_per_estimate`: innovations a level (and the pool of all levels) collects before
   // its scale is re-estimated. Must be > 0.
   explicit PixelNoiseEstimator(int samples_per_estimate);
 
-  // The level of a configured noise sigma_px (> 0): floor(log2 sigma) + 4, clamped to
-  // [0, kNumLevels).
+  // The level of a configured noise sigma_px (> 0): floor(log2 sigma) + kLevelOfOnePx,
+  // clamped to [0, kNumLevels).
   static int Level(double configured_sigma_px);
 
   // The factor the configured noise of `level` is multiplied by: 1 until estimated.

@@ -245,19 +245,17 @@ void Tracker::Initiate(int frame, const std::vector<PixelObservation>& obs, cons
   }
 }
 
-const std::vector<PixelObservation>& Tracker::ScaleNoise(const std::vector<PixelObservation>& observations) {
-  if (!estimate_noise_) return observations;
-  scaled_obs_ = observations;
-  for (PixelObservation& o : scaled_obs_) {
+void Tracker::ScaleNoise(std::vector<PixelObservation>* observations) const {
+  for (PixelObservation& o : *observations) {
     o.noise_level = PixelNoiseEstimator::Level(o.sigma_px);
     if (o.gate_sigma_px > 0.0) o.gate_sigma_px *= noise_.Scale(PixelNoiseEstimator::Level(o.gate_sigma_px));
     o.sigma_px *= noise_.Scale(o.noise_level);
   }
-  return scaled_obs_;
 }
 
-void Tracker::ProcessFrame(int frame, const std::vector<PixelObservation>& observations) {
-  const std::vector<PixelObservation>& obs = ScaleNoise(observations);
+void Tracker::ProcessFrame(int frame, std::vector<PixelObservation>* observations) {
+  if (estimate_noise_) ScaleNoise(observations);
+  const std::vector<PixelObservation>& obs = *observations;
   Predict(frame);
   std::vector<char>& used = used_;
   used.assign(obs.size(), 0);
@@ -315,7 +313,7 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   std::vector<PixelObservation> obs;
   for (int f = 0; f < source.num_frames(); ++f) {
     source.Frame(f, &obs, &counts);
-    tracker.ProcessFrame(f, obs);
+    tracker.ProcessFrame(f, &obs);
     if (progress) progress->Update(f + 1);
   }
   if (progress) progress->Finish();

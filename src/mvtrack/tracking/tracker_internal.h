@@ -68,13 +68,15 @@ class Tracker {
       prior_height_m_.push_back(options.measured_point == "bottom" ? 0.0 : 0.5 * c.size_m.z());
   }
 
-  void ProcessFrame(int frame, const std::vector<PixelObservation>& observations);
+  // `observations` are the frame's (DetectionSource::Frame); their sigma_px is scaled in place
+  // by the estimated noise (estimate_noise).
+  void ProcessFrame(int frame, std::vector<PixelObservation>* observations);
   void FinishAll();
   TrackerResult TakeResult();
 
  private:
-  // The frame's observations with sigma_px scaled by the estimated noise (estimate_noise).
-  const std::vector<PixelObservation>& ScaleNoise(const std::vector<PixelObservation>& observations);
+  // Scales the observations' sigma_px (and gate sigma) by the estimated noise of their level.
+  void ScaleNoise(std::vector<PixelObservation>* observations) const;
   void Predict(int frame);
   void Associate(const std::vector<PixelObservation>& obs, std::vector<char>* used);
   void AssociateMultiView(const std::vector<PixelObservation>& obs, std::vector<char>* used);
@@ -102,7 +104,6 @@ class Tracker {
   TrackerReport report_;
 
   // Per-frame buffers, kept so the frame loop does not allocate once they have grown.
-  std::vector<PixelObservation> scaled_obs_;
   std::vector<char> used_;
   std::vector<int> members_;
   std::vector<LinearisedTrack> linearised_;

@@ -55,6 +55,10 @@ TrackletLinkReport LinkTracklets(const TrackletLinkOptions& options, double fps,
     Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(n, 2 * n, std::numeric_limits<double>::infinity());
     for (int a = 0; a < n; ++a) {
       const Tracklet& ta = all[members[a]];
+      // The gap counts from where two cameras last fixed a: single-camera updates and
+      // predictions after that do not show the object still there (a lost track coasts, or
+      // follows a ghost box, while the carried object is already elsewhere).
+      const TrajectoryPoint& last = LastFixed(ta);
       cost(a, n + a) = 1.0;
       for (int b = 0; b < n; ++b) {
         const Tracklet& tb = all[members[b]];
@@ -62,10 +66,6 @@ TrackletLinkReport LinkTracklets(const TrackletLinkOptions& options, double fps,
         // b continues a: starts after a started, ends after a ended, within the gap limits.
         if (tb.points.front().frame <= ta.points.front().frame || tb.points.back().frame <= ta.points.back().frame)
           continue;
-        // The gap counts from where two cameras last fixed a: single-camera updates and
-        // predictions after that do not show the object still there (a lost track coasts, or
-        // follows a ghost box, while the carried object is already elsewhere).
-        const TrajectoryPoint& last = LastFixed(ta);
         const int gap = tb.points.front().frame - last.frame;
         if (gap > max_gap_frames || -gap > max_overlap_frames) continue;
         const TrajectoryPoint& end = gap >= 0 ? last : PointAtOrBefore(ta, tb.points.front().frame);
