@@ -20,12 +20,14 @@ namespace mvtrack {
 // The `tracking:` keys link_* (TrackerOptions holds one).
 struct TrackletLinkOptions {
   bool enabled = true;
-  // Defaults for objects handled at a table: hidden by a hand or carried (at most about a
-  // walking hand's 1 m/s) for up to 10 s, coming back within 20 cm plus that reach.
+  // Defaults for objects handled at a table: hidden by a hand or carried for up to 10 s,
+  // coming back within 20 cm plus the reach of a hand moving them at up to 1.5 m/s (a fork
+  // snatched from beside the milk on the independent simulator went 2.1 m in the 1.5 s its
+  // track was lost; 1 m/s left it a second identity).
   double max_gap_s = 10.0;        // longest gap between an end and a start
   double max_overlap_s = 1.0;     // a start may come this long before the end (a duplicate born early)
   double distance_m = 0.2;        // largest end-to-start distance at no gap
-  double speed_m_per_s = 1.0;     // ... growing by this per second of gap
+  double speed_m_per_s = 1.5;     // ... growing by this per second of gap
 
   void Check() const;
 };

@@ -26,7 +26,7 @@ TEST(LinkTracklets, JoinsAnObjectLostForAWhileAndNothingElse) {
   TrackletLinkOptions o;  // 0.2 m + 1 m/s, gaps up to 10 s, 1 s overlap
   std::vector<Tracklet> t = {
       Line(0, "plate", 0, 99, 0.0, 0.0),      // a plate, carried away at frame 100 ...
-      Line(1, "plate", 160, 299, 1.5, 1.5),   // ... put down 1.5 m away 2 s later (reach 2.2 m)
+      Line(1, "plate", 160, 299, 1.5, 1.5),   // ... put down 1.5 m away 2 s later (reach 3.2 m)
       Line(2, "cup", 0, 299, 1.6, 1.6),       // another class, never joined
       Line(3, "plate", 0, 299, 6.0, 6.0),     // a second plate that stays
       Line(4, "plate", 250, 299, 6.5, 6.5),   // born 0.5 m beside the second plate while it lives (overlap 50
@@ -47,8 +47,8 @@ TEST(LinkTracklets, JoinsAnObjectLostForAWhileAndNothingElse) {
 
 TEST(LinkTracklets, TooFarOrTooLateStaysApartAndOverlapKeepsTheLaterPoints) {
   TrackletLinkOptions o;
-  // 3 m in 2 s is beyond 0.2 + 1 m/s · 2 s; a start 11 s later is beyond the gap.
-  std::vector<Tracklet> far = {Line(0, "plate", 0, 99, 0, 0), Line(1, "plate", 160, 200, 3.0, 3.0)};
+  // 3.5 m in 2 s is beyond 0.2 + 1.5 m/s · 2 s; a start 11 s later is beyond the gap.
+  std::vector<Tracklet> far = {Line(0, "plate", 0, 99, 0, 0), Line(1, "plate", 160, 200, 3.5, 3.5)};
   EXPECT_EQ(LinkTracklets(o, 30.0, &far).links, 0);
   std::vector<Tracklet> late = {Line(0, "plate", 0, 99, 0, 0), Line(1, "plate", 100 + 330, 500, 0.1, 0.1)};
   EXPECT_EQ(LinkTracklets(o, 30.0, &late).links, 0);
