@@ -58,6 +58,12 @@ tracking:
   # about 10 %, a detector's box height by about as much (CMC: 8.5 % about the projected
   # height), and occluders cut boxes short: 20 %.
   box_height_log_sigma: 0.2
+  # In a crowd a person's box is often cut at the bottom by someone nearer (or the image
+  # edge): head and shoulders only, its centre far above the body's. On CMC2 1,085 of 9,095
+  # boxes are such partial boxes (their top and centre line fit a person, their bottom does not):
+  # about 0.12. A box shorter than a person at the track is also read as cut, scored and
+  # measured by its top centre.
+  cut_box_probability: 0.12
   # People never stand quite still: one constant-velocity model, no resting model (which,
   # winning for a few frames, holds a walking person back and hands them to a neighbour).
   rest_model: false

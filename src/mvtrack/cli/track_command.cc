@@ -27,6 +27,8 @@ void RunTrackCommand(const TrackCommandOptions& options) {
                            r.num_frames, r.num_cameras, tracker_options.paper_mode ? " (paper mode)" : "",
                            r.detections.total, r.detections_used, r.detections.low_confidence, r.detections.invalid,
                            r.detections.unknown_class, r.detections.duplicate);
+  if (tracker_options.cut_box_probability > 0.0)
+    std::cout << fmt::format("{} updates read a box as cut at the bottom (its top measured)\n", r.cut_boxes_used);
   std::cout << fmt::format("{} tracklets ({} started, {} duplicates deleted, {} too short, {} linked onto an earlier "
                            "one) in {:.2f} s ({:.0f} frames/s)\n",
                            report.result.tracklets.size(), r.tracks_started, r.tracks_deleted_as_duplicates,

@@ -25,18 +25,92 @@ std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussia
   return match;
 }
 
+void KeepCutReadingsWhereOccluded(const Camera& camera, double width_over_height, const std::vector<double>& depth_m,
+                                  std::vector<LinearisedTrack>* tracks) {
+  const std::vector<LinearisedTrack>& all = *tracks;
+  const double image_bottom_px = camera.intrinsics().height_px - kImageBorderPx;
+  std::vector<char> occluded(all.size(), 0);
+  for (size_t a = 0; a < all.size(); ++a) {
+    if (!all[a].top_visible) continue;
+    bool cut = all[a].pixel.predicted_px.y() + 0.5 * all[a].predicted_height_px >= image_bottom_px;
+    for (size_t b = 0; b < all.size() && !cut; ++b) {
+      if (b == a || !all[b].visible || !(depth_m[b] < depth_m[a])) continue;
+      const double half_widths = 0.5 * width_over_height * (all[a].predicted_height_px + all[b].predicted_height_px);
+      cut = std::abs(all[a].pixel.predicted_px.x() - all[b].pixel.predicted_px.x()) < half_widths;
+    }
+    occluded[a] = cut;
+  }
+  for (size_t a = 0; a < all.size(); ++a) (*tracks)[a].top_visible = all[a].top_visible && occluded[a];
+}
+
+double CutBoxCost(double probability) {
+  if (!(probability > 0.0 && probability < 1.0)) return -1.0;
+  return 2.0 * std::log((1.0 - probability) / probability);
+}
+
+namespace {
+
+// The negative log-likelihood of `detection` for `track`, in units of a squared Mahalanobis
+// distance, with its log det S and whether the cut-box reading gave it; +infinity outside the
+// gates.
+struct PairCost {
+  double cost = std::numeric_limits<double>::infinity();
+  double log_det = 0.0;
+  bool cut = false;
+};
+
+PairCost ScorePair(const LinearisedTrack& track, const PixelObservation& detection, double gate_chi2,
+                   const BoxTerms& box) {
+  PairCost best;
+  double d2 = 0.0, log_det = 0.0;
+  PixelMahalanobis(track.pixel, detection.pixel, detection.GateSigmaPx(), &d2, &log_det);
+  const bool heights = box.height_log_sigma > 0.0 && track.predicted_height_px > 0.0 && detection.box_height_px > 0.0;
+  if (d2 <= gate_chi2) {
+    if (detection.sigma_px != detection.GateSigmaPx())
+      PixelMahalanobis(track.pixel, detection.pixel, detection.sigma_px, &d2, &log_det);
+    // Negative log-likelihood: pure Mahalanobis distance would favour uncertain tracks.
+    best.cost = d2 + log_det;
+    best.log_det = log_det;
+    if (heights) {
+      const double z = std::log(detection.box_height_px / track.predicted_height_px) / box.height_log_sigma;
+      best.cost += std::min(z * z, kBoxHeightCostCap);
+    }
+  }
+  // A box cut at the bottom keeps its top: scored there, at the prior cost of the reading.
+  if (box.cut_box_cost >= 0.0 && heights && track.top_visible && detection.top_known &&
+      detection.box_height_px < track.predicted_height_px) {
+    PixelMahalanobis(track.top, detection.top_px, detection.GateSigmaPx(), &d2, &log_det);
+    if (d2 <= gate_chi2) {
+      if (detection.sigma_px != detection.GateSigmaPx())
+        PixelMahalanobis(track.top, detection.top_px, detection.sigma_px, &d2, &log_det);
+      const double cut = d2 + log_det + box.cut_box_cost;
+      if (cut < best.cost) best = {cut, log_det, true};
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
 void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const PixelObservation> detections,
-                     double gate_chi2, AssociationScratch* scratch, std::vector<int>* match,
-                     double box_height_log_sigma) {
+                     double gate_chi2, AssociationScratch* scratch, std::vector<int>* match, const BoxTerms& box,
+                     std::vector<bool>* cut) {
   const int nt = static_cast<int>(tracks.size());
   const int nd = static_cast<int>(detections.size());
   std::vector<int>& result = *match;
   result.assign(nt, -1);
+  if (cut) cut->assign(nt, false);
   if (nt == 0 || nd == 0) return;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   Eigen::MatrixXd& cost = scratch->cost;
   if (cost.rows() != nt || cost.cols() != nd) cost.resize(nt, nd);
   cost.setConstant(kInf);
+  scratch->cut.setConstant(nt, nd, false);
+  // Which reading each track's match had, once the assignment is made.
+  const auto report_cut = [&] {
+    if (!cut) return;
+    for (int t = 0; t < nt; ++t) (*cut)[t] = result[t] >= 0 && scratch->cut(t, result[t]);
+  };
   std::vector<int>& per_detection = scratch->candidates_per_detection;
   per_detection.assign(nd, 0);
   std::vector<double>& min_log_det = scratch->min_log_det;  // per track, over its candidates
@@ -48,28 +122,23 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
   bool any = false;
   for (int t = 0; t < nt; ++t) {
     if (!tracks[t].visible) continue;
-    const PixelInnovation& lin = tracks[t].pixel;
     int candidates = 0;
     for (int d = 0; d < nd; ++d) {
-      double d2 = 0.0, log_det = 0.0;
-      PixelMahalanobis(lin, detections[d].pixel, detections[d].GateSigmaPx(), &d2, &log_det);
-      if (!(d2 <= gate_chi2)) continue;
-      if (detections[d].sigma_px != detections[d].GateSigmaPx())
-        PixelMahalanobis(lin, detections[d].pixel, detections[d].sigma_px, &d2, &log_det);
-      // Negative log-likelihood: pure Mahalanobis distance would favour uncertain tracks.
-      cost(t, d) = d2 + log_det;
-      if (box_height_log_sigma > 0.0 && tracks[t].predicted_height_px > 0.0 && detections[d].box_height_px > 0.0) {
-        const double z = std::log(detections[d].box_height_px / tracks[t].predicted_height_px) / box_height_log_sigma;
-        cost(t, d) += std::min(z * z, kBoxHeightCostCap);
-      }
-      min_log_det[t] = std::min(min_log_det[t], log_det);
+      const PairCost pair = ScorePair(tracks[t], detections[d], gate_chi2, box);
+      if (!std::isfinite(pair.cost)) continue;
+      cost(t, d) = pair.cost;
+      scratch->cut(t, d) = pair.cut;
+      min_log_det[t] = std::min(min_log_det[t], pair.log_det);
       any = true;
       if (++candidates > 1 || ++per_detection[d] > 1) disjoint = false;
       if (disjoint) result[t] = d;
     }
   }
   if (!any) return;
-  if (disjoint) return;
+  if (disjoint) {
+    report_cut();
+    return;
+  }
   if (nt == 1 || nd == 1) {
     // The common case (one object of a class in view): the best allowed entry; ties go to the
     // lowest index, as in MinCostAssignment.
@@ -77,6 +146,7 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
     cost.minCoeff(&rt, &rd);
     result.assign(nt, -1);
     result[rt] = static_cast<int>(rd);
+    report_cut();
     return;
   }
   // Global nearest neighbour: each track may also stay unassigned, at the cost of a detection
@@ -91,6 +161,7 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
   result = MinCostAssignment(augmented);
   for (int& r : result)
     if (r >= nd) r = -1;
+  report_cut();
 }
 
 double PredictedBoxHeightPx(const Camera& camera, const Eigen::Vector3d& point_in_world, double height_m,

@@ -28,6 +28,7 @@ std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussia
 struct AssociationScratch {
   Eigen::MatrixXd cost;
   Eigen::MatrixXd augmented;  // cost plus one "unassigned" column per track
+  Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> cut;  // the pair's cheaper reading: a cut box
   std::vector<double> min_log_det;
   std::vector<int> candidates_per_detection;
 };
@@ -38,15 +39,43 @@ struct LinearisedTrack {
   bool visible = false;
   PixelInnovation pixel;
   double predicted_height_px = 0.0;  // its class's box height there (0: no height term)
+  // Its top (half its class's height above the tracked point) linearised in the camera, for a
+  // box cut at the bottom; `top.linearised_at` is the tracked point, so the update applies to it.
+  bool top_visible = false;
+  PixelInnovation top;
 };
 
+// What a box's extent adds to the pixel cost (AssociateGlobal below).
+struct BoxTerms {
+  double height_log_sigma = 0.0;  // > 0: box heights compared with the predicted ones
+  double cut_box_cost = -1.0;     // >= 0: a shorter box may be cut at the bottom, at this cost
+};
+
+// Where a camera can see a track's box cut at the bottom: where the track's predicted box
+// reaches the image's bottom edge, or a nearer track's predicted box overlaps it across
+// (widths: predicted_height_px x width_over_height, the class's size_m x / z). Clears
+// `top_visible` of every other track, so that the association reads their boxes as whole:
+// without an occluder a short box is a short view, not a cut one. `depth_m` per track.
+void KeepCutReadingsWhereOccluded(const Camera& camera, double width_over_height, const std::vector<double>& depth_m,
+                                  std::vector<LinearisedTrack>* tracks);
+
+// The cost of reading a box as cut at the bottom, for a prior probability p of such boxes
+// (tracking.cut_box_probability): 2 ln((1 - p) / p), in the units of a squared Mahalanobis
+// distance; -1 (off) for p = 0.
+double CutBoxCost(double probability);
+
 // Same on tracks already linearised in the camera, writing into *match (resized to the number
-// of tracks). With box_height_log_sigma > 0, a pair whose track has a predicted_height_px and
+// of tracks). With box.height_log_sigma > 0, a pair whose track has a predicted_height_px and
 // whose detection a box_height_px costs min(z², 4) more, z = ln(box / predicted) / sigma (the
-// gate stays on the pixel alone).
+// gate stays on the pixel alone). With box.cut_box_cost >= 0 such a pair whose box is shorter
+// than predicted, whose top is known and whose track has a `top`, may also be read as a box
+// cut at the bottom:
+// its top_px against the track's top (gated alike) plus cut_box_cost, without the height term;
+// the cheaper reading counts. `cut`, when given, gets per track whether its match was read as
+// cut (the update then measures the top).
 void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const PixelObservation> detections,
                      double gate_chi2, AssociationScratch* scratch, std::vector<int>* match,
-                     double box_height_log_sigma = 0.0);
+                     const BoxTerms& box = {}, std::vector<bool>* cut = nullptr);
 
 // The height in `camera`'s image of an upright object `height_m` tall whose measured point is
 // `point_in_world`: its centre (the object spans half its height below and above) or, with

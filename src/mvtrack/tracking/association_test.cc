@@ -112,22 +112,118 @@ TEST(AssociateGlobal, BoxHeightsTellApartTwoPeopleOnOneRay) {
   std::vector<int> match;
   AssociateGlobal(tracks, dets, 13.8, &scratch, &match);
   EXPECT_EQ(match, (std::vector<int>{1, 0}));
-  AssociateGlobal(tracks, dets, 13.8, &scratch, &match, /*box_height_log_sigma=*/0.2);
+  AssociateGlobal(tracks, dets, 13.8, &scratch, &match, BoxTerms{0.2});
   EXPECT_EQ(match, (std::vector<int>{0, 1}));
   // Truncated: the near person's box cut to a tenth of its height by an occluder costs at most
   // 4 more (two sigmas), so it still goes to the near track, the only one it is near.
   near_box.box_height_px = 0.1 * near_h;
   near_box.pixel = pn;
-  AssociateGlobal(tracks, std::vector<PixelObservation>{near_box}, 13.8, &scratch, &match, 0.2);
+  AssociateGlobal(tracks, std::vector<PixelObservation>{near_box}, 13.8, &scratch, &match, BoxTerms{0.2});
   EXPECT_EQ(match, (std::vector<int>{-1, 0}));
   // Without box heights (0) or predicted heights the term is off.
   std::vector<PixelObservation> no_heights = dets;
   for (PixelObservation& d : no_heights) d.box_height_px = 0.0;
-  AssociateGlobal(tracks, no_heights, 13.8, &scratch, &match, 0.2);
+  AssociateGlobal(tracks, no_heights, 13.8, &scratch, &match, BoxTerms{0.2});
   EXPECT_EQ(match, (std::vector<int>{1, 0}));
   for (LinearisedTrack& t : tracks) t.predicted_height_px = 0.0;
-  AssociateGlobal(tracks, dets, 13.8, &scratch, &match, 0.2);
+  AssociateGlobal(tracks, dets, 13.8, &scratch, &match, BoxTerms{0.2});
   EXPECT_EQ(match, (std::vector<int>{1, 0}));
+}
+
+// A far person whose lower body a nearer one hides: the detector's box of the far person
+// holds its head and shoulders only (its centre far above the body's), the near person's box
+// is whole. Read as whole boxes, the far track takes the near person's box when that person has
+// no track of their own; read as possibly cut at the bottom, it takes its own partial box by
+// its top, and the near track keeps its whole box.
+TEST(AssociateGlobal, ABoxCutAtTheBottomIsMatchedByItsTop) {
+  const Camera cam = test::RingCameras(4)[0];
+  const Eigen::Vector3d far(0.8, -0.8, 0.85);
+  const Eigen::Vector3d to_cam = (cam.centre_in_world() - far).normalized();
+  const Eigen::Vector3d side = to_cam.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d near = far + 1.2 * to_cam + 0.15 * side;
+  const double far_h = PredictedBoxHeightPx(cam, far, 1.7, false), near_h = PredictedBoxHeightPx(cam, near, 1.7, false);
+  std::vector<LinearisedTrack> tracks(2);
+  for (int t = 0; t < 2; ++t) {
+    const Eigen::Vector3d p = t == 0 ? far : near;
+    LinearisedTrack& lin = tracks[t];
+    lin.visible = LinearisePixel(cam, At(p, 1e-6), &lin.pixel);
+    lin.top_visible = LinearisePixel(cam, At(p + Eigen::Vector3d(0, 0, 0.85), 1e-6), &lin.top);
+    lin.top.linearised_at = p;
+    ASSERT_TRUE(lin.visible && lin.top_visible);
+    lin.predicted_height_px = t == 0 ? far_h : near_h;
+  }
+  const Eigen::Vector2d far_centre = tracks[0].pixel.predicted_px, far_top = tracks[0].top.predicted_px;
+  const Eigen::Vector2d near_centre = tracks[1].pixel.predicted_px;
+  // The near box three sigmas from the far track's centre (inside its gate); the far person's
+  // partial box, 40 % of its height, hangs from its top.
+  const double sigma_px = (near_centre - far_centre).norm() / 3.0;
+  PixelObservation near_box{0, 0, near_centre, sigma_px}, partial{0, 0, far_top, sigma_px};
+  near_box.box_height_px = near_h;
+  near_box.top_px = tracks[1].top.predicted_px;
+  near_box.top_known = true;
+  partial.box_height_px = 0.4 * far_h;
+  partial.top_px = far_top;
+  partial.top_known = true;
+  partial.pixel = far_top + 0.4 * (far_centre - far_top);  // the centre of the upper 40 % of the body
+  ASSERT_GT((partial.pixel - far_centre).norm(), 4.0 * sigma_px);  // outside the far track's gate as a whole box
+  const std::vector<PixelObservation> dets = {near_box, partial};
+  AssociationScratch scratch;
+  std::vector<int> match;
+  std::vector<bool> cut;
+  const std::vector<LinearisedTrack> far_only = {tracks[0]};
+  AssociateGlobal(far_only, dets, 13.8, &scratch, &match, BoxTerms{0.2}, &cut);
+  EXPECT_EQ(match, (std::vector<int>{0}));
+  EXPECT_EQ(cut, (std::vector<bool>{false}));
+  const BoxTerms with_cut{0.2, CutBoxCost(0.12)};
+  AssociateGlobal(far_only, dets, 13.8, &scratch, &match, with_cut, &cut);
+  EXPECT_EQ(match, (std::vector<int>{1}));
+  EXPECT_EQ(cut, (std::vector<bool>{true}));
+  AssociateGlobal(tracks, dets, 13.8, &scratch, &match, with_cut, &cut);
+  EXPECT_EQ(match, (std::vector<int>{1, 0}));
+  EXPECT_EQ(cut, (std::vector<bool>{true, false}));
+  // A box taller than the track's class there is never read as cut; nor one whose top is
+  // unknown (the image's top edge cut it), nor without box heights.
+  partial.top_known = false;
+  AssociateGlobal(far_only, std::vector<PixelObservation>{partial}, 13.8, &scratch, &match, with_cut, &cut);
+  EXPECT_EQ(match, (std::vector<int>{-1}));
+  partial.top_known = true;
+  partial.box_height_px = 1.1 * far_h;
+  AssociateGlobal(far_only, std::vector<PixelObservation>{partial}, 13.8, &scratch, &match, with_cut, &cut);
+  EXPECT_EQ(match, (std::vector<int>{-1}));
+  partial.box_height_px = 0.0;
+  AssociateGlobal(far_only, std::vector<PixelObservation>{partial}, 13.8, &scratch, &match, with_cut, &cut);
+  EXPECT_EQ(match, (std::vector<int>{-1}));
+}
+
+// A box can be cut at the bottom only where something covers the bottom: a nearer track's box
+// (overlapping across) or the image's bottom edge.
+TEST(KeepCutReadingsWhereOccluded, OnlyBehindANearerTrackOrAtTheImageBottom) {
+  const Camera cam = test::RingCameras(4)[0];
+  const double w = cam.intrinsics().width_px, h = cam.intrinsics().height_px;
+  std::vector<LinearisedTrack> tracks(5);
+  const auto set = [&](int i, double u, double v, double height_px) {
+    tracks[i].visible = tracks[i].top_visible = true;
+    tracks[i].pixel.predicted_px = Eigen::Vector2d(u, v);
+    tracks[i].predicted_height_px = height_px;
+  };
+  set(0, 0.3 * w, 0.4 * h, 0.2 * h);                // far, behind track 1
+  set(1, 0.3 * w + 0.05 * h, 0.5 * h, 0.3 * h);     // nearer, its box overlapping 0's (half widths 0.075 h)
+  set(2, 0.7 * w, 0.4 * h, 0.2 * h);                // as far, nobody in front of it
+  set(3, 0.9 * w, h - 0.05 * h, 0.2 * h);           // its box runs past the image's bottom edge
+  set(4, 0.3 * w + 0.2 * h, 0.4 * h, 0.2 * h);      // behind 1 too, but beside it (0.15 h apart)
+  const std::vector<double> depth_m = {5.0, 3.0, 5.0, 4.0, 5.0};
+  KeepCutReadingsWhereOccluded(cam, 0.3, depth_m, &tracks);
+  EXPECT_TRUE(tracks[0].top_visible);
+  EXPECT_FALSE(tracks[1].top_visible);
+  EXPECT_FALSE(tracks[2].top_visible);
+  EXPECT_TRUE(tracks[3].top_visible);
+  EXPECT_FALSE(tracks[4].top_visible);
+}
+
+TEST(CutBoxCost, IsTheLogPriorOddsOfTheReading) {
+  EXPECT_NEAR(CutBoxCost(0.5), 0.0, 1e-12);
+  EXPECT_NEAR(CutBoxCost(0.12), 2.0 * std::log(0.88 / 0.12), 1e-12);
+  EXPECT_EQ(CutBoxCost(0.0), -1.0);
 }
 
 TEST(PredictedBoxHeightPx, ProjectsTheUprightExtent) {

@@ -105,6 +105,10 @@ void DetectionSource::Frame(int frame, std::vector<PixelObservation>* out, Detec
       o.sigma_px =
           MeasurementSigmaPx(geometric_sigma_px, std::clamp(d.confidence, 0.0, 1.0), options_.confidence_exponent);
       o.box_height_px = std::max(0.0, d.height_px);
+      if (!bottom) {
+        o.top_px = Eigen::Vector2d(x, d.y_centre_px - 0.5 * o.box_height_px);
+        o.top_known = o.top_px.y() > kImageBorderPx;
+      }
       o.gate_sigma_px = options_.confidence_widens_gate || options_.paper_mode ? o.sigma_px : geometric_sigma_px;
       out->push_back(o);
       boxes_.push_back(&d);

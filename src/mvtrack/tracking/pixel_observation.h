@@ -7,6 +7,10 @@
 
 namespace mvtrack {
 
+// A box edge this close to the image's is the image's, not the object's (detectors and
+// annotation tools clip boxes there) [px].
+inline constexpr double kImageBorderPx = 2.0;
+
 struct PixelObservation {
   int camera = 0;       // index into the tracker's camera list
   int class_index = 0;  // index into SceneConfig::TrackedClasses()
@@ -18,6 +22,11 @@ struct PixelObservation {
   // let a crowd's merged and partial boxes 100-300 px away into a person's track on CMC2).
   double gate_sigma_px = 0.0;
   double box_height_px = 0.0;  // the detection's box height (0: unknown)
+  // The box's top centre (measured_point centre only): what a box cut at the bottom by a
+  // nearer object or the image edge still measures (tracking.cut_box_probability). Known
+  // only when the top lies inside the image: a box the image's top edge cuts has lost it.
+  Eigen::Vector2d top_px = Eigen::Vector2d::Zero();
+  bool top_known = false;
   // The level of its configured sigma_px (PixelNoiseEstimator::Level) before the tracker
   // scaled sigma_px by the estimated noise.
   int noise_level = 0;

@@ -81,6 +81,7 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
   std::vector<Ray>& rays = rays_;
   std::vector<int>& ray_obs = ray_obs_;
   std::vector<Eigen::Vector3d>& positions = positions_;
+  const BoxTerms box{options_.box_height_log_sigma, CutBoxCost(options_.cut_box_probability)};
   ForEachCameraClassRun(obs, [&](size_t begin, size_t end) {
     const int camera = obs[begin].camera;
     const int cls = obs[begin].class_index;
@@ -118,13 +119,27 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
     linearised.resize(members.size());
     const bool box_heights = options_.box_height_log_sigma > 0.0;
     const bool point_is_bottom = options_.measured_point == "bottom";
+    const bool cut_boxes = box.cut_box_cost >= 0.0 && box_heights && !point_is_bottom;
+    const double height_m = classes_[cls].size_m.z();
     for (size_t m = 0; m < members.size(); ++m) {
       const Gaussian3 position = alive_[members[m]].state.CombinedPosition();
       LinearisedTrack& lin = linearised[m];
       lin.visible = LinearisePixel(cam, position, &lin.pixel);
-      lin.predicted_height_px = box_heights && lin.visible
-                                    ? PredictedBoxHeightPx(cam, position.mean, classes_[cls].size_m.z(), point_is_bottom)
-                                    : 0.0;
+      lin.predicted_height_px =
+          box_heights && lin.visible ? PredictedBoxHeightPx(cam, position.mean, height_m, point_is_bottom) : 0.0;
+      lin.top_visible = false;
+      if (cut_boxes && lin.visible) {
+        Gaussian3 top = position;
+        top.mean.z() += 0.5 * height_m;
+        lin.top_visible = LinearisePixel(cam, top, &lin.top);
+        // The top moves with the tracked point: the update's first-order term is taken there.
+        lin.top.linearised_at = position.mean;
+      }
+    }
+    if (cut_boxes) {
+      depth_m_.clear();
+      for (int i : members) depth_m_.push_back(cam.Depth(alive_[i].state.CombinedPosition().mean));
+      KeepCutReadingsWhereOccluded(cam, classes_[cls].size_m.x() / height_m, depth_m_, &linearised);
     }
     // After the multi-view pass only the detections its clusters left are candidates.
     std::span<const PixelObservation> candidates(obs.data() + begin, end - begin);
@@ -139,12 +154,19 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
       if (run_obs_.empty()) return;
       candidates = std::span<const PixelObservation>(run_obs_);
     }
-    AssociateGlobal(linearised, candidates, options_.gate_chi2, &association_scratch_, &match_,
-                    options_.box_height_log_sigma);
+    AssociateGlobal(linearised, candidates, options_.gate_chi2, &association_scratch_, &match_, box, &cut_);
     for (size_t m = 0; m < members.size(); ++m) {
       if (match_[m] < 0) continue;
       const size_t o = multi_view ? run_index_[match_[m]] : begin + match_[m];
-      Update(cam, linearised[m].pixel, obs[o], &alive_[members[m]]);
+      if (cut_[m]) {
+        // A box cut at the bottom measures the track's top.
+        PixelObservation top = obs[o];
+        top.pixel = obs[o].top_px;
+        Update(cam, linearised[m].top, top, &alive_[members[m]]);
+        ++report_.cut_boxes_used;
+      } else {
+        Update(cam, linearised[m].pixel, obs[o], &alive_[members[m]]);
+      }
       (*used)[o] = 1;
     }
   });

@@ -108,6 +108,8 @@ class Tracker {
   std::vector<int> members_;
   std::vector<LinearisedTrack> linearised_;
   std::vector<int> match_;
+  std::vector<bool> cut_;  // per member: its match read as a box cut at the bottom
+  std::vector<double> depth_m_;  // per member: its depth in the camera
   AssociationScratch association_scratch_;
   std::vector<Ray> rays_;
   std::vector<int> ray_obs_;

@@ -66,6 +66,14 @@ struct TrackerOptions {
   // the image edge counts no worse than a 2-sigma one. For upright objects (people); a flat
   // plate's box height depends on the view, not on its size_m.
   double box_height_log_sigma = 0.0;
+  // 0: off. Else (with box heights and the box centre as the measured point), where a nearer
+  // track's box or the image's bottom edge can hide a track's lower part, a box shorter than
+  // its class would be there may be one cut at the bottom, with this prior probability: the
+  // association also scores its top centre against the track's top (half the class's size_m
+  // height above the tracked point), at a cost of 2 ln((1 - p) / p), and the cheaper reading
+  // updates the track. A person's partial box (head and shoulders above someone nearer) has
+  // its centre far above the body's. Annotated boxes are never cut: 0 for them.
+  double cut_box_probability = 0.0;
   // per_camera: each camera's detections matched to the tracks in the image; multi_view:
   // detections first clustered across cameras and matched in 3D (crowds of one class), the
   // rest per camera. Gate on the 3D distance (3 dof; 16.3 = 99.9 %).
@@ -134,6 +142,7 @@ struct TrackerOptions {
     v("initial_move_probability", initial_move_probability, "probability that a new track is moving [0..1]");
     v("gate_chi2", gate_chi2, "chi-square gate on the pixel innovation (2 dof; 13.8 = 99.9 %)");
     v("box_height_log_sigma", box_height_log_sigma, "0: off; else boxes' heights are compared with their class's size_m height projected at each track (log-ratio sigma; upright objects such as people)");
+    v("cut_box_probability", cut_box_probability, "0: off; else where a nearer track or the image's bottom edge can hide a track's lower part, a box shorter than its class there may be cut at the bottom with this probability, and is then matched and measured by its top centre (needs box_height_log_sigma and measured_point centre; 0 for annotated boxes)");
     v("association", association, "per_camera (each camera's detections in the image) or multi_view (clustered across cameras, matched in 3D, then per camera)");
     v("multi_view_gate_chi2", multi_view_gate_chi2, "multi_view: chi-square gate on the 3D track-cluster distance (3 dof; 16.3 = 99.9 %)");
     v("hold_depth_with_one_camera", hold_depth_with_one_camera, "a frame with one camera moves a track only across that camera's ray, never along it");
