@@ -83,16 +83,30 @@ TEST(AssociateGlobal, TracksBehindTheCameraAreNeverAssigned) {
   EXPECT_EQ(match, (std::vector<int>{-1}));
 }
 
+// A person 1.7 m tall at `far` and a second one `closer_m` nearer the camera, `aside_m` to
+// its side: about on one line of sight.
+struct TwoOnOneRay {
+  Eigen::Vector3d far, near;
+  double far_h = 0.0, near_h = 0.0;  // their box heights [px]
+};
+
+TwoOnOneRay PeopleOnOneRay(const Camera& cam, double closer_m, double aside_m) {
+  TwoOnOneRay r;
+  r.far = Eigen::Vector3d(0.8, -0.8, 0.85);
+  const Eigen::Vector3d to_cam = (cam.centre_in_world() - r.far).normalized();
+  const Eigen::Vector3d side = to_cam.cross(Eigen::Vector3d::UnitZ()).normalized();
+  r.near = r.far + closer_m * to_cam + aside_m * side;
+  r.far_h = PredictedBoxHeightPx(cam, r.far, 1.7, false);
+  r.near_h = PredictedBoxHeightPx(cam, r.near, 1.7, false);
+  return r;
+}
+
 // Two people on nearly one ray of the camera, the near one 1.5 m closer: their box centres
 // fall a few pixels apart but the near one's box is about twice as tall. The pixels alone pair
 // each track with the other's box; with the box-height term each gets its own.
 TEST(AssociateGlobal, BoxHeightsTellApartTwoPeopleOnOneRay) {
   const Camera cam = test::RingCameras(4)[0];
-  const Eigen::Vector3d far(0.8, -0.8, 0.85);
-  const Eigen::Vector3d to_cam = (cam.centre_in_world() - far).normalized();
-  const Eigen::Vector3d side = to_cam.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d near = far + 1.5 * to_cam + 0.1 * side;
-  const double far_h = PredictedBoxHeightPx(cam, far, 1.7, false), near_h = PredictedBoxHeightPx(cam, near, 1.7, false);
+  const auto [far, near, far_h, near_h] = PeopleOnOneRay(cam, 1.5, 0.1);
   ASSERT_GT(near_h, 1.8 * far_h);
   std::vector<LinearisedTrack> tracks(2);
   for (int t = 0; t < 2; ++t) {
@@ -137,11 +151,7 @@ TEST(AssociateGlobal, BoxHeightsTellApartTwoPeopleOnOneRay) {
 // its top, and the near track keeps its whole box.
 TEST(AssociateGlobal, ABoxCutAtTheBottomIsMatchedByItsTop) {
   const Camera cam = test::RingCameras(4)[0];
-  const Eigen::Vector3d far(0.8, -0.8, 0.85);
-  const Eigen::Vector3d to_cam = (cam.centre_in_world() - far).normalized();
-  const Eigen::Vector3d side = to_cam.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d near = far + 1.2 * to_cam + 0.15 * side;
-  const double far_h = PredictedBoxHeightPx(cam, far, 1.7, false), near_h = PredictedBoxHeightPx(cam, near, 1.7, false);
+  const auto [far, near, far_h, near_h] = PeopleOnOneRay(cam, 1.2, 0.15);
   std::vector<LinearisedTrack> tracks(2);
   for (int t = 0; t < 2; ++t) {
     const Eigen::Vector3d p = t == 0 ? far : near;
