@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "mvtrack/tracking/synthetic_scene_test_util.h"
+#include "mvtrack/tracking/tracker_options.h"
+#include "mvtrack/util/error.h"
 
 namespace mvtrack {
 namespace {
@@ -234,6 +236,14 @@ TEST(CutBoxCost, IsTheLogPriorOddsOfTheReading) {
   EXPECT_NEAR(CutBoxCost(0.5), 0.0, 1e-12);
   EXPECT_NEAR(CutBoxCost(0.12), 2.0 * std::log(0.88 / 0.12), 1e-12);
   EXPECT_EQ(CutBoxCost(0.0), -1.0);
+  // The option: a probability, and only with box heights to tell a short box.
+  TrackerOptions o;
+  o.cut_box_probability = 0.12;
+  EXPECT_THROW(o.Check(), OptionError);
+  o.box_height_log_sigma = 0.2;
+  EXPECT_NO_THROW(o.Check());
+  o.cut_box_probability = 1.0;
+  EXPECT_THROW(o.Check(), OptionError);
 }
 
 TEST(PredictedBoxHeightPx, ProjectsTheUprightExtent) {

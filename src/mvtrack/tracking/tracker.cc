@@ -119,8 +119,8 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
     linearised.resize(members.size());
     const bool box_heights = options_.box_height_log_sigma > 0.0;
     const bool point_is_bottom = options_.measured_point == "bottom";
-    const bool cut_boxes = box.cut_box_cost >= 0.0 && box_heights && !point_is_bottom;
     const double height_m = classes_[cls].size_m.z();
+    const bool cut_boxes = box.cut_box_cost >= 0.0 && box_heights && !point_is_bottom && height_m > 0.0;
     for (size_t m = 0; m < members.size(); ++m) {
       const Gaussian3 position = alive_[members[m]].state.CombinedPosition();
       LinearisedTrack& lin = linearised[m];

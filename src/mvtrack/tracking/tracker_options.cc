@@ -27,6 +27,10 @@ void TrackerOptions::Check() const {
                        box_height_log_sigma);
   MVTRACK_CHECK_OPTION(cut_box_probability >= 0.0 && cut_box_probability < 1.0,
                        "tracking.cut_box_probability must be in [0, 1) (0: off), got {}", cut_box_probability);
+  // A box is read as cut by comparing its height with the predicted one.
+  MVTRACK_CHECK_OPTION(cut_box_probability == 0.0 || box_height_log_sigma > 0.0,
+                       "tracking.cut_box_probability {} needs tracking.box_height_log_sigma > 0 (0: off)",
+                       cut_box_probability);
   MVTRACK_CHECK_OPTION(gate_chi2 > 0.0, "tracking.gate_chi2 must be > 0, got {}", gate_chi2);
   MVTRACK_CHECK_OPTION(association == "per_camera" || association == "multi_view",
                        "tracking.association must be 'per_camera' or 'multi_view', got '{}'", association);
