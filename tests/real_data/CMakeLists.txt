@@ -36,8 +36,8 @@ mvtrack_real_data_test(cmc2-baseline 0.933 0.962 0.943 0.972)
 #              box-size noise, one motion model, the 0.3 m merge distance and the geometric
 #              gate, 0.860 / 0.511 before the box-height term, 0.868 / 0.574 before boxes
 #              cut at the bottom were read; CMC2's IDF1 swings by +-0.08 with any small
-#              change: over 16 runs with 5 % of the boxes dropped the cut boxes raise the mean
-#              from 0.813 / 0.480 to 0.855 / 0.591)
+#              change: over 32 runs with 5 % of the boxes dropped, scripts/perturbed_runs.py,
+#              the cut boxes raise the mean from 0.832 / 0.493 to 0.860 / 0.571)
 #   WILDTRACK  0.907 / 0.898  (bar 0.85 / 0.80: met) with the settings `convert wildtrack`
 #              writes for annotated boxes (multi_view, two cameras to start a track, the
 #              boxes' bottom centres tracked; 0.876 / 0.861 with their centres);

@@ -1,0 +1,126 @@
+#!/usr/bin/env python3
+"""How much of a tracking result is chance: the trial tracked and scored again with a fraction
+of its detections dropped at random, once per seed.
+
+On a crowd (CMC2) one identity switch cascades, and a single run moves by +-0.08 IDF1 with any
+small change; the README's "mean of 16 runs with 5 % of the boxes dropped" figures come from
+this script. It copies TRIAL (a folder `mvtrack track` reads) once per run into a scratch
+folder, drops each detection with probability --drop (seed --seed + run), runs
+`mvtrack track COPY` and `mvtrack evaluate COPY --json ...` with the given config and
+evaluate arguments (`{dir}` in them stands for the copy), and prints each run's MOTA / IDF1 and
+their mean, min and max. Run 0 (--with-original) is the trial as it is.
+
+  scripts/perturbed_runs.py build/tests/real_data/cmc2 --runs 16 -- --class person --threshold 0.5
+  scripts/perturbed_runs.py build/tests/independent_sim/s951t01 --runs 3 -- --truth {dir}/gt.csv
+
+Needs python3-yaml (scripts/setup.sh installs it)."""
+
+import argparse
+import json
+import pathlib
+import random
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+
+import yaml
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+# What `mvtrack track` and `evaluate` write: not copied, so every run starts from the input.
+OUTPUTS = ("*.3dtrajetories.*", "evaluation.json", "ev.json", "eval.json")
+
+
+def drop_detections(trial, fraction, seed):
+    """Drops each detection of every *.yolodetections.yaml in `trial` with probability
+    `fraction`; returns (kept, total)."""
+    rng = random.Random(seed)
+    kept = total = 0
+    for path in sorted(trial.glob("*.yolodetections.yaml")):
+        with open(path) as f:
+            frames = yaml.load(f, Loader=LOADER) or {}
+        for key, boxes in frames.items():
+            if not boxes:
+                continue
+            total += len(boxes)
+            frames[key] = [b for b in boxes if rng.random() >= fraction]
+            kept += len(frames[key])
+        tmp = path.with_suffix(".tmp")
+        with open(tmp, "w") as f:
+            yaml.dump(frames, f, Dumper=DUMPER, default_flow_style=None)
+        tmp.replace(path)
+    return kept, total
+
+
+def score(mvtrack, trial, config, evaluate_args):
+    """Tracks and evaluates `trial`; returns the evaluation's overall figures."""
+    config_args = ["--config", config] if config else []
+    subprocess.run([mvtrack, "--quiet", "track", str(trial)] + config_args, check=True, stdout=subprocess.DEVNULL)
+    report = trial / "perturbed_runs.evaluation.json"
+    args = [a.replace("{dir}", str(trial)) for a in evaluate_args]
+    subprocess.run([mvtrack, "--quiet", "evaluate", str(trial)] + config_args + ["--json", str(report)] + args, check=True,
+                   stdout=subprocess.DEVNULL)
+    with open(report) as f:
+        return json.load(f)["overall"]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                     epilog="Arguments after -- go to mvtrack evaluate ({dir}: the run's copy).")
+    parser.add_argument("trial", type=pathlib.Path, help="trial folder (left untouched)")
+    parser.add_argument("--runs", type=int, default=16, help="perturbed runs (default 16)")
+    parser.add_argument("--drop", type=float, default=0.05, help="share of detections dropped per run (default 0.05)")
+    parser.add_argument("--seed", type=int, default=1, help="seed of run 1; run k uses seed + k - 1")
+    parser.add_argument("--config", help="rig config for track and evaluate (default: the trial's own rig.yaml, "
+                        "else the built-in TSD config); a relative path is taken in the trial folder's copy")
+    parser.add_argument("--with-original", action="store_true", help="also score the trial as it is (run 0)")
+    parser.add_argument("--mvtrack", default=str(ROOT / "build" / "src" / "mvtrack" / "cli" / "mvtrack"))
+    parser.add_argument("--json", type=pathlib.Path, help="write the runs and their summary here")
+    argv = sys.argv[1:]
+    split = argv.index("--") if "--" in argv else len(argv)
+    a = parser.parse_args(argv[:split])
+    a.evaluate_args = argv[split + 1:]  # after --: arguments for mvtrack evaluate
+    if a.runs < 1 or not 0.0 <= a.drop < 1.0:
+        sys.exit("perturbed_runs: --runs must be >= 1 and --drop in [0, 1)")
+    if not a.trial.is_dir():
+        sys.exit(f"perturbed_runs: {a.trial}: not a folder")
+    runs = []
+    with tempfile.TemporaryDirectory(prefix="mvtrack_perturbed_") as scratch:
+        for k in range(0 if a.with_original else 1, a.runs + 1):
+            copy = pathlib.Path(scratch) / f"run{k}"
+            shutil.copytree(a.trial, copy, ignore=shutil.ignore_patterns(*OUTPUTS))
+            kept, total = drop_detections(copy, a.drop, a.seed + k - 1) if k > 0 else (None, None)
+            config = a.config
+            if config and not pathlib.Path(config).is_absolute():
+                config = str(copy / config)
+            elif not config and (copy / "rig.yaml").exists():
+                config = str(copy / "rig.yaml")
+            try:
+                overall = score(a.mvtrack, copy, config, a.evaluate_args)
+            except subprocess.CalledProcessError as e:
+                sys.exit(f"perturbed_runs: run {k}: `{' '.join(e.cmd)}` failed (exit {e.returncode}; its message above)")
+            run = {"run": k, "seed": a.seed + k - 1 if k > 0 else None, "detections_kept": kept,
+                   "detections": total, "mota": overall["mota"], "idf1": overall["idf1"]}
+            runs.append(run)
+            print(f"run {k:2d}: MOTA {run['mota']:.3f}  IDF1 {run['idf1']:.3f}" +
+                  (f"  ({kept} of {total} detections)" if k > 0 else "  (as it is)"), flush=True)
+            shutil.rmtree(copy)
+    perturbed = [r for r in runs if r["run"] > 0]
+    summary = {}
+    for key in ("mota", "idf1"):
+        values = [r[key] for r in perturbed]
+        summary[key] = {"mean": statistics.fmean(values), "min": min(values), "max": max(values)}
+    print(f"{len(perturbed)} runs with {a.drop:.0%} of the detections dropped: "
+          f"MOTA mean {summary['mota']['mean']:.3f} ({summary['mota']['min']:.3f}-{summary['mota']['max']:.3f}), "
+          f"IDF1 mean {summary['idf1']['mean']:.3f} ({summary['idf1']['min']:.3f}-{summary['idf1']['max']:.3f})")
+    if a.json:
+        tmp = a.json.with_suffix(".tmp")
+        tmp.write_text(json.dumps({"runs": runs, "summary": summary}, indent=2))
+        tmp.replace(a.json)
+
+
+if __name__ == "__main__":
+    main()
