@@ -27,9 +27,9 @@ std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussia
 
 void KeepCutReadingsWhereOccluded(const Camera& camera, double width_over_height, const std::vector<double>& depth_m,
                                   std::vector<LinearisedTrack>* tracks) {
-  const std::vector<LinearisedTrack>& all = *tracks;
+  std::vector<LinearisedTrack>& all = *tracks;
   const double image_bottom_px = camera.intrinsics().height_px - kImageBorderPx;
-  std::vector<char> occluded(all.size(), 0);
+  // Occluders are judged by `visible` alone, so clearing top_visible on the way is safe.
   for (size_t a = 0; a < all.size(); ++a) {
     if (!all[a].top_visible) continue;
     bool cut = all[a].pixel.predicted_px.y() + 0.5 * all[a].predicted_height_px >= image_bottom_px;
@@ -38,9 +38,8 @@ void KeepCutReadingsWhereOccluded(const Camera& camera, double width_over_height
       const double half_widths = 0.5 * width_over_height * (all[a].predicted_height_px + all[b].predicted_height_px);
       cut = std::abs(all[a].pixel.predicted_px.x() - all[b].pixel.predicted_px.x()) < half_widths;
     }
-    occluded[a] = cut;
+    all[a].top_visible = cut;
   }
-  for (size_t a = 0; a < all.size(); ++a) (*tracks)[a].top_visible = all[a].top_visible && occluded[a];
 }
 
 double CutBoxCost(double probability) {
@@ -59,15 +58,22 @@ struct PairCost {
   bool cut = false;
 };
 
+// Gates `pixel` with the detection's GateSigmaPx; inside the gate, *d2 and *log_det are those
+// of its sigma_px (the cost), and the result is true.
+bool GatedMahalanobis(const PixelInnovation& lin, const Eigen::Vector2d& pixel, const PixelObservation& detection,
+                      double gate_chi2, double* d2, double* log_det) {
+  PixelMahalanobis(lin, pixel, detection.GateSigmaPx(), d2, log_det);
+  if (!(*d2 <= gate_chi2)) return false;
+  if (detection.sigma_px != detection.GateSigmaPx()) PixelMahalanobis(lin, pixel, detection.sigma_px, d2, log_det);
+  return true;
+}
+
 PairCost ScorePair(const LinearisedTrack& track, const PixelObservation& detection, double gate_chi2,
                    const BoxTerms& box) {
   PairCost best;
   double d2 = 0.0, log_det = 0.0;
-  PixelMahalanobis(track.pixel, detection.pixel, detection.GateSigmaPx(), &d2, &log_det);
   const bool heights = box.height_log_sigma > 0.0 && track.predicted_height_px > 0.0 && detection.box_height_px > 0.0;
-  if (d2 <= gate_chi2) {
-    if (detection.sigma_px != detection.GateSigmaPx())
-      PixelMahalanobis(track.pixel, detection.pixel, detection.sigma_px, &d2, &log_det);
+  if (GatedMahalanobis(track.pixel, detection.pixel, detection, gate_chi2, &d2, &log_det)) {
     // Negative log-likelihood: pure Mahalanobis distance would favour uncertain tracks.
     best.cost = d2 + log_det;
     best.log_det = log_det;
@@ -78,14 +84,10 @@ PairCost ScorePair(const LinearisedTrack& track, const PixelObservation& detecti
   }
   // A box cut at the bottom keeps its top: scored there, at the prior cost of the reading.
   if (box.cut_box_cost >= 0.0 && heights && track.top_visible && detection.top_known &&
-      detection.box_height_px < track.predicted_height_px) {
-    PixelMahalanobis(track.top, detection.top_px, detection.GateSigmaPx(), &d2, &log_det);
-    if (d2 <= gate_chi2) {
-      if (detection.sigma_px != detection.GateSigmaPx())
-        PixelMahalanobis(track.top, detection.top_px, detection.sigma_px, &d2, &log_det);
-      const double cut = d2 + log_det + box.cut_box_cost;
-      if (cut < best.cost) best = {cut, log_det, true};
-    }
+      detection.box_height_px < track.predicted_height_px &&
+      GatedMahalanobis(track.top, detection.top_px, detection, gate_chi2, &d2, &log_det)) {
+    const double cut = d2 + log_det + box.cut_box_cost;
+    if (cut < best.cost) best = {cut, log_det, true};
   }
   return best;
 }

@@ -121,6 +121,7 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
     const bool point_is_bottom = options_.measured_point == "bottom";
     const double height_m = classes_[cls].size_m.z();
     const bool cut_boxes = box.cut_box_cost >= 0.0 && box_heights && !point_is_bottom && height_m > 0.0;
+    depth_m_.clear();
     for (size_t m = 0; m < members.size(); ++m) {
       const Gaussian3 position = alive_[members[m]].state.CombinedPosition();
       LinearisedTrack& lin = linearised[m];
@@ -135,12 +136,9 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
         // The top moves with the tracked point: the update's first-order term is taken there.
         lin.top.linearised_at = position.mean;
       }
+      if (cut_boxes) depth_m_.push_back(cam.Depth(position.mean));
     }
-    if (cut_boxes) {
-      depth_m_.clear();
-      for (int i : members) depth_m_.push_back(cam.Depth(alive_[i].state.CombinedPosition().mean));
-      KeepCutReadingsWhereOccluded(cam, classes_[cls].size_m.x() / height_m, depth_m_, &linearised);
-    }
+    if (cut_boxes) KeepCutReadingsWhereOccluded(cam, classes_[cls].size_m.x() / height_m, depth_m_, &linearised);
     // After the multi-view pass only the detections its clusters left are candidates.
     std::span<const PixelObservation> candidates(obs.data() + begin, end - begin);
     if (multi_view) {
