@@ -9,6 +9,9 @@
 //                           rate doubles both the detections and the per-frame work (predict,
 //                           association, smoothing), so the cost per detection is the one of
 //                           a real trial, unlike piling more objects onto the table.
+//   BM_TrackTsdTrialHypotheses/8  the 30 fps trial with tracking.hypotheses 8 (the people
+//                           preset keeps 32): what deferring the decisions costs per
+//                           hypothesis on a long trial.
 // Counters: detections, det_per_s, and the accuracy at 0.15 m (MOTA, IDF1, RMS resting/moving
 // in cm, share of objects ending within 5 cm).
 
@@ -53,6 +56,21 @@ const Input& TrialInput(int fps) {
   return in;
 }
 
+// The detections' count and rate and the result's accuracy against the trial's truth.
+void SetCounters(const Input& in, const TrackerResult& result, benchmark::State* state) {
+  const EvaluationReport eval =
+      EvaluateTrajectories(in.trial.ground_truth, result.tracklets, in.config.scene, EvaluationOptions());
+  state->counters["detections"] = static_cast<double>(in.num_detections);
+  state->counters["det_per_s"] =
+      benchmark::Counter(static_cast<double>(in.num_detections), benchmark::Counter::kIsIterationInvariantRate);
+  state->counters["tracklets"] = static_cast<double>(result.tracklets.size());
+  state->counters["MOTA"] = eval.overall.clear.mota;
+  state->counters["IDF1"] = eval.overall.identity.idf1;
+  state->counters["rms_rest_cm"] = eval.overall.positions.rms_resting_cm;
+  state->counters["rms_move_cm"] = eval.overall.positions.rms_moving_cm;
+  state->counters["final_5cm"] = eval.overall.positions.final_within_share;
+}
+
 void BM_TrackTsdTrial(benchmark::State& state) {
   const Input& in = TrialInput(static_cast<int>(state.range(0)));
   TrackerOptions options;
@@ -63,18 +81,22 @@ void BM_TrackTsdTrial(benchmark::State& state) {
     result = TrackObjects(in.trial.cameras, in.detections, in.config.scene, options);
     benchmark::DoNotOptimize(result.tracklets.data());
   }
-  const EvaluationReport eval =
-      EvaluateTrajectories(in.trial.ground_truth, result.tracklets, in.config.scene, EvaluationOptions());
-  state.counters["detections"] = static_cast<double>(in.num_detections);
-  state.counters["det_per_s"] =
-      benchmark::Counter(static_cast<double>(in.num_detections), benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["tracklets"] = static_cast<double>(result.tracklets.size());
-  state.counters["MOTA"] = eval.overall.clear.mota;
-  state.counters["IDF1"] = eval.overall.identity.idf1;
-  state.counters["rms_rest_cm"] = eval.overall.positions.rms_resting_cm;
-  state.counters["rms_move_cm"] = eval.overall.positions.rms_moving_cm;
-  state.counters["final_5cm"] = eval.overall.positions.final_within_share;
+  SetCounters(in, result, &state);
   state.SetLabel(options.paper_mode ? "paper mode" : "default");
+}
+
+void BM_TrackTsdTrialHypotheses(benchmark::State& state) {
+  const Input& in = TrialInput(30);
+  TrackerOptions options;
+  in.config.ReadSection("tracking", &options);
+  options.hypotheses = static_cast<int>(state.range(0));
+  TrackerResult result;
+  for (auto _ : state) {
+    result = TrackObjects(in.trial.cameras, in.detections, in.config.scene, options);
+    benchmark::DoNotOptimize(result.tracklets.data());
+  }
+  SetCounters(in, result, &state);
+  state.counters["branches"] = static_cast<double>(result.report.hypothesis_branches);
 }
 BENCHMARK(BM_TrackTsdTrial)
     ->Args({30, 0})
@@ -82,6 +104,7 @@ BENCHMARK(BM_TrackTsdTrial)
     ->Args({60, 0})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+BENCHMARK(BM_TrackTsdTrialHypotheses)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 }  // namespace mvtrack

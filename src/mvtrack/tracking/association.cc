@@ -92,31 +92,128 @@ PairCost ScorePair(const LinearisedTrack& track, const PixelObservation& detecti
   return best;
 }
 
+
+// The "unassigned" column of each track: the cost of a detection on its gate.
+void FillAugmented(const Eigen::MatrixXd& cost, const std::vector<double>& min_log_det, double gate_chi2,
+                   Eigen::MatrixXd* augmented) {
+  const Eigen::Index nt = cost.rows(), nd = cost.cols();
+  augmented->setConstant(nt, nd + nt, std::numeric_limits<double>::infinity());
+  augmented->leftCols(nd) = cost;
+  for (Eigen::Index t = 0; t < nt; ++t)
+    if (std::isfinite(min_log_det[t])) (*augmented)(t, nd + t) = gate_chi2 + min_log_det[t];
+}
+
+// The summed pair costs of an assignment of the augmented matrix and its number of pairs, or
+// +infinity when a track that has candidates got no column (a forbidden partition).
+double PairsCost(const Eigen::MatrixXd& augmented, Eigen::Index nd, const std::vector<int>& columns, int* pairs) {
+  double total = 0.0;
+  *pairs = 0;
+  for (Eigen::Index t = 0; t < augmented.rows(); ++t) {
+    if (!std::isfinite(augmented(t, nd + t))) continue;  // no candidate: never assigned
+    if (columns[t] < 0) return std::numeric_limits<double>::infinity();
+    if (columns[t] >= nd) continue;
+    total += augmented(t, columns[t]);
+    ++*pairs;
+  }
+  return total;
+}
+
+// The cost of `match` (the decision, detections' columns or -1) and the second best into
+// *choice: the augmented optimum when the decision took a shortcut to another assignment, else
+// the best with one of its pairs or unassigned choices forbidden (Murty's first partition),
+// ranked as the assignment ranks (unassigned tracks at their gate's cost).
+void FindAlternative(const Eigen::MatrixXd& cost, const std::vector<double>& min_log_det, double gate_chi2,
+                     const std::vector<int>& match, AssociationScratch* scratch, AssociationChoice* choice) {
+  const Eigen::Index nt = cost.rows(), nd = cost.cols();
+  for (Eigen::Index t = 0; t < nt; ++t) {
+    if (match[t] < 0) continue;
+    choice->cost += cost(t, match[t]);
+    ++choice->pairs;
+  }
+  choice->alternative = match;
+  if (!choice->find_alternative) return;
+  Eigen::MatrixXd& augmented = scratch->augmented;
+  FillAugmented(cost, min_log_det, gate_chi2, &augmented);
+  std::vector<int> decided(nt);
+  for (Eigen::Index t = 0; t < nt; ++t) {
+    const bool candidates = std::isfinite(augmented(t, nd + t));
+    decided[t] = match[t] >= 0 ? match[t] : candidates ? static_cast<int>(nd + t) : -1;
+  }
+  const auto take = [&](const std::vector<int>& columns) {
+    int pairs = 0;
+    const double other_cost = PairsCost(augmented, nd, columns, &pairs);
+    if (!std::isfinite(other_cost)) return false;
+    choice->has_alternative = true;
+    choice->alternative_cost = other_cost;
+    choice->alternative_pairs = pairs;
+    choice->alternative = columns;
+    for (int& r : choice->alternative)
+      if (r >= nd) r = -1;
+    return true;
+  };
+  const std::vector<int> optimum = MinCostAssignment(augmented);
+  if (optimum != decided && take(optimum)) return;
+  const auto ranked = [&](const std::vector<int>& columns) {
+    double total = 0.0;
+    for (Eigen::Index t = 0; t < nt; ++t)
+      if (std::isfinite(augmented(t, nd + t))) total += augmented(t, columns[t] < 0 ? nd + t : columns[t]);
+    return total;
+  };
+  double best_rank = std::numeric_limits<double>::infinity();
+  std::vector<int> best_other;
+  for (Eigen::Index t = 0; t < nt; ++t) {
+    if (decided[t] < 0) continue;
+    const double kept = augmented(t, decided[t]);
+    augmented(t, decided[t]) = std::numeric_limits<double>::infinity();
+    std::vector<int> other = MinCostAssignment(augmented);
+    augmented(t, decided[t]) = kept;
+    int pairs = 0;
+    if (!std::isfinite(PairsCost(augmented, nd, other, &pairs))) continue;
+    const double rank = ranked(other);
+    if (rank < best_rank) {
+      best_rank = rank;
+      best_other = std::move(other);
+    }
+  }
+  if (!best_other.empty()) take(best_other);
+}
+
 }  // namespace
 
 void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const PixelObservation> detections,
                      double gate_chi2, AssociationScratch* scratch, std::vector<int>* match, const BoxTerms& box,
-                     std::vector<bool>* cut) {
+                     std::vector<bool>* cut, AssociationChoice* choice) {
   const int nt = static_cast<int>(tracks.size());
   const int nd = static_cast<int>(detections.size());
   std::vector<int>& result = *match;
   result.assign(nt, -1);
   if (cut) cut->assign(nt, false);
+  if (choice) {
+    const bool find_alternative = choice->find_alternative;
+    *choice = AssociationChoice{};
+    choice->find_alternative = find_alternative;
+  }
   if (nt == 0 || nd == 0) return;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   Eigen::MatrixXd& cost = scratch->cost;
   if (cost.rows() != nt || cost.cols() != nd) cost.resize(nt, nd);
   cost.setConstant(kInf);
   scratch->cut.setConstant(nt, nd, false);
-  // Which reading each track's match had, once the assignment is made.
-  const auto report_cut = [&] {
-    if (!cut) return;
-    for (int t = 0; t < nt; ++t) (*cut)[t] = result[t] >= 0 && scratch->cut(t, result[t]);
-  };
   std::vector<int>& per_detection = scratch->candidates_per_detection;
   per_detection.assign(nd, 0);
   std::vector<double>& min_log_det = scratch->min_log_det;  // per track, over its candidates
   min_log_det.assign(nt, kInf);
+  // Which reading each track's match had, once the assignment is made; and, when asked, what
+  // it cost and the second best.
+  const auto report_cut = [&] {
+    if (cut)
+      for (int t = 0; t < nt; ++t) (*cut)[t] = result[t] >= 0 && scratch->cut(t, result[t]);
+    if (!choice) return;
+    FindAlternative(cost, min_log_det, gate_chi2, result, scratch, choice);
+    choice->alternative_cut.assign(nt, false);
+    for (int t = 0; t < nt; ++t)
+      choice->alternative_cut[t] = choice->alternative[t] >= 0 && scratch->cut(t, choice->alternative[t]);
+  };
   // True while every track and every detection has at most one candidate: then the only
   // assignment with the most pairs is "each track its candidate", which is what
   // MinCostAssignment returns, without solving.
@@ -156,10 +253,7 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
   // maximises the number of pairs first, and a track whose own detection is missing (an
   // occluded person) takes its neighbour's, pushing the neighbour onto a third.
   Eigen::MatrixXd& augmented = scratch->augmented;
-  augmented.setConstant(nt, nd + nt, kInf);
-  augmented.leftCols(nd) = cost;
-  for (int t = 0; t < nt; ++t)
-    if (std::isfinite(min_log_det[t])) augmented(t, nd + t) = gate_chi2 + min_log_det[t];
+  FillAugmented(cost, min_log_det, gate_chi2, &augmented);
   result = MinCostAssignment(augmented);
   for (int& r : result)
     if (r >= nd) r = -1;

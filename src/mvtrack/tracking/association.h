@@ -64,6 +64,21 @@ void KeepCutReadingsWhereOccluded(const Camera& camera, double width_over_height
 // distance; -1 (off) for p = 0.
 double CutBoxCost(double probability);
 
+// What an assignment costs and the best other one, for multi-hypothesis tracking
+// (tracking.hypotheses): the sums of the chosen pairs' costs (each d² + ln det S, plus the
+// box terms: twice a negative log-likelihood up to ln 2pi) and the numbers of pairs. The
+// second best is the next in the assignment's own ranking, where unassigned tracks count.
+struct AssociationChoice {
+  bool find_alternative = true;  // in: false skips the second best (has_alternative false)
+  double cost = 0.0;
+  int pairs = 0;
+  bool has_alternative = false;  // some other assignment of the gated pairs exists
+  double alternative_cost = 0.0;
+  int alternative_pairs = 0;
+  std::vector<int> alternative;  // per track, its detection or -1
+  std::vector<bool> alternative_cut;
+};
+
 // Same on tracks already linearised in the camera, writing into *match (resized to the number
 // of tracks). With box.height_log_sigma > 0, a pair whose track has a predicted_height_px and
 // whose detection a box_height_px costs min(z², 4) more, z = ln(box / predicted) / sigma (the
@@ -72,10 +87,15 @@ double CutBoxCost(double probability);
 // cut at the bottom:
 // its top_px against the track's top (gated alike) plus cut_box_cost, without the height term;
 // the cheaper reading counts. `cut`, when given, gets per track whether its match was read as
-// cut (the update then measures the top).
+// cut (the update then measures the top). `choice`, when given, gets the cost of *match (the
+// same decision as without it) and the second-best assignment: the exact optimum with the
+// "unassigned" choices where *match took a shortcut to another one (lone tracks or
+// detections), else Murty's first partition (the best with one of the chosen pairs, or one
+// track's staying unassigned, forbidden).
 void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const PixelObservation> detections,
                      double gate_chi2, AssociationScratch* scratch, std::vector<int>* match,
-                     const BoxTerms& box = {}, std::vector<bool>* cut = nullptr);
+                     const BoxTerms& box = {}, std::vector<bool>* cut = nullptr,
+                     AssociationChoice* choice = nullptr);
 
 // The height in `camera`'s image of an upright object `height_m` tall whose measured point is
 // `point_in_world`: its centre (the object spans half its height below and above) or, with

@@ -77,6 +77,62 @@ TEST(AssociateGlobal, ALowConfidenceDoesNotWidenTheGate) {
   EXPECT_EQ(AssociateGlobal(cam, {At(a, 1e-6)}, std::vector<PixelObservation>{far}, 13.8), (std::vector<int>{0}));
 }
 
+// The cost of the chosen assignment and the second best (multi-hypothesis tracking): one
+// track 1 sigma from one box and 3 sigmas from another. Best: the near box, d² + ln det S =
+// 1 + ln 81 for S = 9 px² I; second: the far box, 9 + ln 81. With the far box outside the
+// gate the second best is the track unassigned: no pair, cost 0.
+TEST(AssociateGlobal, ReportsTheCostOfItsChoiceAndTheSecondBest) {
+  const Camera cam = test::RingCameras(4)[0];
+  const Eigen::Vector3d a(0.8, -0.8, 0.8);
+  std::vector<LinearisedTrack> tracks(1);
+  tracks[0].visible = LinearisePixel(cam, At(a, 1e-9), &tracks[0].pixel);
+  ASSERT_TRUE(tracks[0].visible);
+  const Eigen::Vector2d pa = tracks[0].pixel.predicted_px;
+  const double sigma_px = 3.0;
+  std::vector<PixelObservation> dets = {{0, 0, pa + Eigen::Vector2d(0.0, 3.0 * sigma_px), sigma_px},
+                                        {0, 0, pa + Eigen::Vector2d(sigma_px, 0.0), sigma_px}};
+  AssociationScratch scratch;
+  std::vector<int> match;
+  AssociationChoice choice;
+  AssociateGlobal(tracks, dets, 13.8, &scratch, &match, {}, nullptr, &choice);
+  EXPECT_EQ(match, (std::vector<int>{1}));
+  EXPECT_NEAR(choice.cost, 1.0 + std::log(81.0), 1e-6);
+  EXPECT_EQ(choice.pairs, 1);
+  ASSERT_TRUE(choice.has_alternative);
+  EXPECT_EQ(choice.alternative, (std::vector<int>{0}));
+  EXPECT_NEAR(choice.alternative_cost, 9.0 + std::log(81.0), 1e-6);
+  EXPECT_EQ(choice.alternative_pairs, 1);
+  EXPECT_EQ(choice.alternative_cut, (std::vector<bool>{false}));
+  dets[0].pixel = pa + Eigen::Vector2d(0.0, 4.0 * sigma_px);
+  AssociateGlobal(tracks, dets, 13.8, &scratch, &match, {}, nullptr, &choice);
+  EXPECT_EQ(match, (std::vector<int>{1}));
+  ASSERT_TRUE(choice.has_alternative);
+  EXPECT_EQ(choice.alternative, (std::vector<int>{-1}));
+  EXPECT_EQ(choice.alternative_cost, 0.0);
+  EXPECT_EQ(choice.alternative_pairs, 0);
+  // Not asked for, there is no second best.
+  choice.find_alternative = false;
+  AssociateGlobal(tracks, dets, 13.8, &scratch, &match, {}, nullptr, &choice);
+  EXPECT_EQ(match, (std::vector<int>{1}));
+  EXPECT_FALSE(choice.has_alternative);
+  choice.find_alternative = true;
+  // Two tracks, two boxes: the second best swaps them or leaves one unassigned, whichever the
+  // assignment ranks next; it is never the best again.
+  tracks.push_back(tracks[0]);
+  LinearisePixel(cam, At(a + Eigen::Vector3d(0.0, 0.0, 0.02), 1e-9), &tracks[1].pixel);
+  const Eigen::Vector2d pb = tracks[1].pixel.predicted_px;
+  dets = {{0, 0, pb + Eigen::Vector2d(0.5, 0.0), sigma_px}, {0, 0, pa + Eigen::Vector2d(0.5, 0.0), sigma_px}};
+  AssociateGlobal(tracks, dets, 13.8, &scratch, &match, {}, nullptr, &choice);
+  EXPECT_EQ(match, (std::vector<int>{1, 0}));
+  ASSERT_TRUE(choice.has_alternative);
+  EXPECT_NE(choice.alternative, match);
+  EXPECT_EQ(choice.pairs, 2);
+  // Without candidates there is nothing to choose.
+  AssociateGlobal(tracks, std::vector<PixelObservation>{}, 13.8, &scratch, &match, {}, nullptr, &choice);
+  EXPECT_FALSE(choice.has_alternative);
+  EXPECT_EQ(choice.cost, 0.0);
+}
+
 TEST(AssociateGlobal, TracksBehindTheCameraAreNeverAssigned) {
   const Camera cam = test::RingCameras(4)[0];
   const Eigen::Vector3d behind = cam.centre_in_world() + (cam.centre_in_world() - Eigen::Vector3d(0.8, -0.8, 0.75));

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <memory>
+#include <numbers>
 #include <span>
 
 #include "mvtrack/tracking/multi_view_association.h"
@@ -13,6 +16,11 @@
 
 namespace mvtrack {
 namespace tracker_internal {
+namespace {
+// Steps per chunk of a track's history with hypotheses: a copy's first write copies this many
+// at most (the default 1024 fills faster but would copy a whole history per hypothesis).
+constexpr size_t kHypothesisStepChunk = 32;
+}  // namespace
 
 void Tracker::Predict(int frame) {
   for (Track& t : alive_) {
@@ -152,7 +160,31 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
       if (run_obs_.empty()) return;
       candidates = std::span<const PixelObservation>(run_obs_);
     }
-    AssociateGlobal(linearised, candidates, options_.gate_chi2, &association_scratch_, &match_, box, &cut_);
+    if (!hypotheses_) {
+      AssociateGlobal(linearised, candidates, options_.gate_chi2, &association_scratch_, &match_, box, &cut_);
+    } else {
+      // The second best is wanted where this frame may branch: in the hypothesis that takes
+      // every best assignment (branch_run_ < 0) or at its own branch.
+      choice_.find_alternative = branch_run_ < 0 || branch_run_ == static_cast<int>(run_gaps_.size());
+      AssociateGlobal(linearised, candidates, options_.gate_chi2, &association_scratch_, &match_, box, &cut_,
+                      &choice_);
+      // Each pair explains a detection that would otherwise be clutter (density per px²):
+      // -2 ln (clutter density) less, and 2 ln 2pi more for the Gaussian's normalisation.
+      const double per_pair = 2.0 * std::log(2.0 * std::numbers::pi) +
+                              2.0 * std::log(options_.clutter_per_image /
+                                             (cam.intrinsics().width_px * cam.intrinsics().height_px));
+      const double best = choice_.cost + per_pair * choice_.pairs;
+      const double other = choice_.alternative_cost + per_pair * choice_.alternative_pairs;
+      const int run = static_cast<int>(run_gaps_.size());
+      run_gaps_.push_back(choice_.has_alternative ? other - best : std::numeric_limits<double>::infinity());
+      if (run == branch_run_ && choice_.has_alternative) {
+        match_ = choice_.alternative;
+        cut_ = choice_.alternative_cut;
+        frame_cost_ += other;
+      } else {
+        frame_cost_ += best;
+      }
+    }
     for (size_t m = 0; m < members.size(); ++m) {
       if (match_[m] < 0) continue;
       const size_t o = multi_view ? run_index_[match_[m]] : begin + match_[m];
@@ -168,6 +200,51 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
       (*used)[o] = 1;
     }
   });
+}
+
+// The likelihood of which cameras detected each track (hypotheses only): every track in a
+// camera's image pays -2 ln P_D when that camera updated it and -2 ln (1 - P_D) when not, with
+// P_D lower for a track behind a nearer one of its class there (its predicted box overlapping
+// across). With the pairs' costs (Associate), the frame's cost is then twice the negative
+// log-likelihood ratio of the hypothesis against all detections being clutter: a track that
+// exists but is not seen costs, a hidden one less.
+void Tracker::AddDetectionCosts() {
+  const double p_seen = options_.detection_probability;
+  const double p_hidden = options_.occluded_detection_probability;
+  for (size_t c = 0; c < cameras_.size(); ++c) {
+    const Camera& cam = cameras_[c];
+    const uint64_t bit = c < 64 ? uint64_t{1} << c : 0;
+    for (size_t cls = 0; cls < classes_.size(); ++cls) {
+      members_.clear();
+      linearised_.clear();
+      depth_m_.clear();
+      const double height_m = classes_[cls].size_m.z();
+      for (int i = 0; i < static_cast<int>(alive_.size()); ++i) {
+        const Track& t = alive_[i];
+        if (t.class_index != static_cast<int>(cls) || t.ended()) continue;
+        const Eigen::Vector3d p = t.state.CombinedPosition().mean;
+        const auto px = cam.ProjectWorld(p);
+        if (!px || !cam.InImage(*px)) continue;
+        LinearisedTrack lin;
+        lin.visible = true;
+        lin.top_visible = true;  // here: "not occluded" until shown otherwise
+        lin.pixel.predicted_px = *px;
+        lin.predicted_height_px = PredictedBoxHeightPx(cam, p, height_m, options_.measured_point == "bottom");
+        members_.push_back(i);
+        linearised_.push_back(lin);
+        depth_m_.push_back(cam.Depth(p));
+      }
+      if (members_.empty()) continue;
+      if (height_m > 0.0) KeepCutReadingsWhereOccluded(cam, classes_[cls].size_m.x() / height_m, depth_m_, &linearised_);
+      for (size_t m = 0; m < members_.size(); ++m) {
+        // KeepCutReadingsWhereOccluded leaves top_visible set where the track may be hidden.
+        const bool hidden = height_m > 0.0 && linearised_[m].top_visible;
+        const double p_d = hidden ? p_hidden : p_seen;
+        const bool seen = (alive_[members_[m]].cameras_this_frame & bit) != 0;
+        frame_cost_ += seen ? -2.0 * std::log(p_d) : -2.0 * std::log(1.0 - p_d);
+      }
+    }
+  }
 }
 
 void Tracker::Update(const Camera& cam, const PixelInnovation& linearised, const PixelObservation& o, Track* t) {
@@ -246,6 +323,7 @@ void Tracker::Initiate(int frame, const std::vector<PixelObservation>& obs, cons
     for (const NewObject& n : found) {
       if (!volume_.Contains(n.position_in_world)) continue;
       Track t;
+      if (hypotheses_) t.steps.SetChunkSize(kHypothesisStepChunk);
       t.id = next_id_++;
       t.class_index = static_cast<int>(cls);
       t.birth_frame = frame;
@@ -261,6 +339,7 @@ void Tracker::Initiate(int frame, const std::vector<PixelObservation>& obs, cons
       report_.detections_used += static_cast<int64_t>(n.rays.size());
       alive_.push_back(std::move(t));
       ++report_.tracks_started;
+      frame_cost_ += options_.new_track_cost;
     }
   }
 }
@@ -273,13 +352,17 @@ void Tracker::ScaleNoise(std::vector<PixelObservation>* observations) const {
   }
 }
 
-void Tracker::ProcessFrame(int frame, std::vector<PixelObservation>* observations) {
+void Tracker::ProcessFrame(int frame, std::vector<PixelObservation>* observations, int branch_run) {
+  branch_run_ = branch_run;
+  frame_cost_ = 0.0;
+  run_gaps_.clear();
   if (estimate_noise_) ScaleNoise(observations);
   const std::vector<PixelObservation>& obs = *observations;
   Predict(frame);
   std::vector<char>& used = used_;
   used.assign(obs.size(), 0);
   Associate(obs, &used);
+  if (hypotheses_) AddDetectionCosts();
   for (size_t o = 0; o < obs.size(); ++o) report_.detections_used += used[o];
   for (Track& t : alive_) {
     FilterStep& step = t.steps.back();
@@ -319,6 +402,72 @@ std::vector<Camera> WithoutDistortion(const std::vector<Camera>& cameras) {
   return out;
 }
 
+namespace {
+
+// tracking.hypotheses > 1: a beam search over the frames' association choices. Each frame,
+// every kept hypothesis (a whole tracker) is processed with each camera's best assignment
+// and, once per association whose second best is within hypothesis_margin, with that one
+// instead; the `hypotheses` children of least total cost are kept. Returns the least costly,
+// its cost and the number of branches in *report.
+std::unique_ptr<tracker_internal::Tracker> TrackWithHypotheses(const std::vector<Camera>& cameras,
+                                                               const DetectionSource& source,
+                                                               const SceneConfig& scene,
+                                                               const TrackerOptions& options, DetectionCounts* counts,
+                                                               ProgressReporter* progress, TrackerReport* report) {
+  using tracker_internal::Tracker;
+  struct Hypothesis {
+    double cost = 0.0;
+    std::unique_ptr<Tracker> tracker;
+    // The history of every camera's best assignment: never pruned, so the result is never
+    // less likely than deciding at once (a beam may otherwise lose it to histories that are
+    // cheaper for a while).
+    bool greedy = false;
+  };
+  std::vector<Hypothesis> beam, children;
+  beam.push_back({0.0, std::make_unique<Tracker>(cameras, scene, options), true});
+  std::vector<PixelObservation> obs, copy;
+  std::vector<double> gaps;
+  for (int f = 0; f < source.num_frames(); ++f) {
+    source.Frame(f, &obs, counts);
+    children.clear();
+    for (Hypothesis& h : beam) {
+      auto best = std::make_unique<Tracker>(*h.tracker);
+      copy = obs;
+      best->ProcessFrame(f, &copy);
+      gaps = best->run_gaps();
+      children.push_back({h.cost + best->frame_cost(), std::move(best), h.greedy});
+      for (size_t r = 0; r < gaps.size(); ++r) {
+        if (!(gaps[r] < options.hypothesis_margin)) continue;
+        auto other = std::make_unique<Tracker>(*h.tracker);
+        copy = obs;
+        other->ProcessFrame(f, &copy, static_cast<int>(r));
+        children.push_back({h.cost + other->frame_cost(), std::move(other)});
+        ++report->hypothesis_branches;
+      }
+    }
+    std::stable_sort(children.begin(), children.end(),
+                     [](const Hypothesis& a, const Hypothesis& b) { return a.cost < b.cost; });
+    beam.clear();
+    bool greedy_kept = false;
+    for (Hypothesis& c : children) {
+      const bool room = static_cast<int>(beam.size()) < options.hypotheses - (greedy_kept ? 0 : 1);
+      if (!c.greedy && !room) continue;
+      // The same choices reached in another order: one copy is enough.
+      if (!c.greedy && !beam.empty() && std::abs(c.cost - beam.back().cost) <= 1e-9 * (1.0 + std::abs(c.cost)))
+        continue;
+      greedy_kept = greedy_kept || c.greedy;
+      beam.push_back(std::move(c));
+    }
+    if (progress) progress->Update(f + 1);
+  }
+  report->hypothesis_cost = beam.front().cost;
+  for (const Hypothesis& h : beam)
+    if (h.greedy) report->greedy_cost = h.cost;
+  return std::move(beam.front().tracker);
+}
+
+}  // namespace
+
 TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector<CameraDetections>& detections,
                            const SceneConfig& scene, const TrackerOptions& options, ProgressReporter* progress) {
   options.Check();
@@ -328,14 +477,21 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   Timer total;
   const std::vector<Camera> model_cameras = options.paper_mode ? WithoutDistortion(cameras) : cameras;
   const DetectionSource source(model_cameras, detections, scene, options);
-  tracker_internal::Tracker tracker(model_cameras, scene, options);
   DetectionCounts counts;
-  std::vector<PixelObservation> obs;
-  for (int f = 0; f < source.num_frames(); ++f) {
-    source.Frame(f, &obs, &counts);
-    tracker.ProcessFrame(f, &obs);
-    if (progress) progress->Update(f + 1);
+  TrackerReport hypotheses;
+  std::unique_ptr<tracker_internal::Tracker> chosen;
+  if (options.hypotheses > 1 && !options.paper_mode) {
+    chosen = TrackWithHypotheses(model_cameras, source, scene, options, &counts, progress, &hypotheses);
+  } else {
+    chosen = std::make_unique<tracker_internal::Tracker>(model_cameras, scene, options);
+    std::vector<PixelObservation> obs;
+    for (int f = 0; f < source.num_frames(); ++f) {
+      source.Frame(f, &obs, &counts);
+      chosen->ProcessFrame(f, &obs);
+      if (progress) progress->Update(f + 1);
+    }
   }
+  tracker_internal::Tracker& tracker = *chosen;
   if (progress) progress->Finish();
   tracker.FinishAll();
   TrackerResult result = tracker.TakeResult();
@@ -344,6 +500,9 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
     result.report.tracklets_per_class.clear();
     for (const Tracklet& t : result.tracklets) ++result.report.tracklets_per_class[t.class_name];
   }
+  result.report.hypothesis_branches = hypotheses.hypothesis_branches;
+  result.report.hypothesis_cost = hypotheses.hypothesis_cost;
+  result.report.greedy_cost = hypotheses.greedy_cost;
   // Rays that could not be formed were counted by the tracker; the rest by the source.
   result.report.detections.total = counts.total;
   result.report.detections.low_confidence = counts.low_confidence;

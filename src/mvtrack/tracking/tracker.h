@@ -57,6 +57,12 @@ struct TrackerReport {
   int tracks_ended_behind_camera = 0;   // measured behind a camera
   int tracks_too_short = 0;             // measured by two cameras for less than min_measured_s
   int tracklets_linked = 0;             // joined onto an earlier tracklet of their object (link_*)
+  // tracking.hypotheses > 1: the histories branched (a frame's association took a second best),
+  // the cost of the one chosen (twice its negative log-likelihood ratio against clutter) and
+  // that of the history of each camera's best assignment, which hypotheses = 1 gives.
+  int64_t hypothesis_branches = 0;
+  double hypothesis_cost = 0.0;
+  double greedy_cost = 0.0;
   std::map<std::string, int> tracklets_per_class;
   // tracking.estimate_noise: the scales found for the configured pixel noise.
   PixelNoiseEstimator::Summary noise;

@@ -43,7 +43,9 @@ struct Track {
   int first_update_camera = -1;
   uint64_t cameras_this_frame = 0;  // bit c: camera c updated the track in this frame
   ImmState state;
-  ChunkedVector<FilterStep> steps;  // one per frame since birth
+  // One per frame since birth. With hypotheses, small chunks: the hypotheses' copies of a
+  // track share all but the chunk they write to (chunked_vector.h).
+  ChunkedVector<FilterStep> steps;
 
   bool ended() const { return keep_until_frame >= 0; }
 };
@@ -63,14 +65,22 @@ class Tracker {
         relax_every_frames_(FramesIn(options.relax_every_s, scene.fps)),
         young_track_frames_(FramesIn(options.young_track_s, scene.fps)),
         merge_after_frames_(FramesIn(options.merge_after_s, scene.fps)),
-        estimate_noise_(options.estimate_noise && !options.paper_mode), noise_(options.noise_estimate_samples) {
+        estimate_noise_(options.estimate_noise && !options.paper_mode),
+        hypotheses_(options.hypotheses > 1 && !options.paper_mode), noise_(options.noise_estimate_samples) {
     for (const ClassConfig& c : classes_)
       prior_height_m_.push_back(options.measured_point == "bottom" ? 0.0 : 0.5 * c.size_m.z());
   }
 
   // `observations` are the frame's (DetectionSource::Frame); their sigma_px is scaled in place
-  // by the estimated noise (estimate_noise).
-  void ProcessFrame(int frame, std::vector<PixelObservation>* observations);
+  // by the estimated noise (estimate_noise). With hypotheses (tracking.hypotheses > 1), the
+  // per-camera association number `branch_run` of the frame (in the order cameras and classes
+  // are visited) takes its second-best assignment instead of the best.
+  void ProcessFrame(int frame, std::vector<PixelObservation>* observations, int branch_run = -1);
+  // With hypotheses: the frame's association cost (AssociationChoice::cost, summed over its
+  // per-camera associations) and, per association, how much more its second best costs
+  // (+infinity: none).
+  double frame_cost() const { return frame_cost_; }
+  const std::vector<double>& run_gaps() const { return run_gaps_; }
   void FinishAll();
   TrackerResult TakeResult();
 
@@ -82,6 +92,7 @@ class Tracker {
   void AssociateMultiView(const std::vector<PixelObservation>& obs, std::vector<char>* used);
   void Update(const Camera& cam, const PixelInnovation& linearised, const PixelObservation& o, Track* t);
   void HoldDepth(Track* t) const;
+  void AddDetectionCosts();
   void EndInvalidTracks(int frame);
   void Initiate(int frame, const std::vector<PixelObservation>& obs, const std::vector<char>& used);
   void MergeDuplicates(int frame);
@@ -96,6 +107,7 @@ class Tracker {
   int max_missed_frames_, max_single_camera_frames_, min_measured_frames_, relax_every_frames_, young_track_frames_,
       merge_after_frames_;
   bool estimate_noise_;
+  bool hypotheses_;  // the frame's costs and alternatives are wanted
   PixelNoiseEstimator noise_;
   std::vector<double> prior_height_m_;  // per class: the tracked point's usual height
   std::vector<Track> alive_;  // in order of birth
@@ -120,6 +132,11 @@ class Tracker {
   std::vector<PixelObservation> run_obs_;  // multi-view: a camera's detections the clusters left
   std::vector<int> run_index_;
   std::vector<char> remove_;
+  // Multi-hypothesis bookkeeping of the current frame (ProcessFrame).
+  AssociationChoice choice_;
+  int branch_run_ = -1;
+  double frame_cost_ = 0.0;
+  std::vector<double> run_gaps_;
 };
 
 }  // namespace mvtrack::tracker_internal

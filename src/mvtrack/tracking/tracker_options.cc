@@ -35,6 +35,16 @@ void TrackerOptions::Check() const {
   MVTRACK_CHECK_OPTION(association == "per_camera" || association == "multi_view",
                        "tracking.association must be 'per_camera' or 'multi_view', got '{}'", association);
   link.Check();
+  MVTRACK_CHECK_OPTION(hypotheses >= 1 && hypotheses <= 1000, "tracking.hypotheses must be in [1, 1000], got {}",
+                       hypotheses);
+  MVTRACK_CHECK_OPTION(detection_probability > 0.0 && detection_probability < 1.0,
+                       "tracking.detection_probability must be in (0, 1), got {}", detection_probability);
+  MVTRACK_CHECK_OPTION(occluded_detection_probability > 0.0 && occluded_detection_probability < 1.0,
+                       "tracking.occluded_detection_probability must be in (0, 1), got {}",
+                       occluded_detection_probability);
+  MVTRACK_CHECK_OPTION(clutter_per_image > 0.0, "tracking.clutter_per_image must be > 0, got {}", clutter_per_image);
+  MVTRACK_CHECK_OPTION(new_track_cost >= 0.0, "tracking.new_track_cost must be >= 0, got {}", new_track_cost);
+  MVTRACK_CHECK_OPTION(hypothesis_margin > 0.0, "tracking.hypothesis_margin must be > 0, got {}", hypothesis_margin);
   MVTRACK_CHECK_OPTION(height_prior_sigma_m >= 0.0, "tracking.height_prior_sigma_m must be >= 0, got {}",
                        height_prior_sigma_m);
   MVTRACK_CHECK_OPTION(multi_view_gate_chi2 > 0.0, "tracking.multi_view_gate_chi2 must be > 0, got {}",

@@ -80,6 +80,22 @@ struct TrackerOptions {
   std::string association = "per_camera";
   double multi_view_gate_chi2 = 16.3;
 
+  // Multi-hypothesis association: 1 = one hypothesis (each camera's best assignment decides
+  // at once). N > 1: the N most likely joint histories of assignments are kept; each frame
+  // every one of them branches, at each camera's association whose second-best assignment
+  // costs less than hypothesis_margin more than its best, into that alternative; the most
+  // likely history at the end is the result. Lets later frames decide who a box on one line
+  // of sight belonged to (crowds). Time grows about N x (1 + branches).
+  int hypotheses = 1;
+  double hypothesis_margin = 8.0;
+  // hypotheses: how likely a camera detects a track in its image, in the open and behind a
+  // nearer object of its class (whose predicted box overlaps it across). A hypothesis in which
+  // a track is not seen pays for it, one in which a hidden track is not seen much less.
+  double detection_probability = 0.9;
+  double occluded_detection_probability = 0.5;
+  double new_track_cost = 20.0;
+  double clutter_per_image = 1.0;
+
   // Depth only from geometry that observes it.
   bool hold_depth_with_one_camera = true;
   double max_single_camera_s = 2.0;
@@ -145,6 +161,12 @@ struct TrackerOptions {
     v("cut_box_probability", cut_box_probability, "0: off; else where a nearer track or the image's bottom edge can hide a track's lower part, a box shorter than its class there may be cut at the bottom with this probability, and is then matched and measured by its top centre (needs box_height_log_sigma and measured_point centre; 0 for annotated boxes)");
     v("association", association, "per_camera (each camera's detections in the image) or multi_view (clustered across cameras, matched in 3D, then per camera)");
     v("multi_view_gate_chi2", multi_view_gate_chi2, "multi_view: chi-square gate on the 3D track-cluster distance (3 dof; 16.3 = 99.9 %)");
+    v("hypotheses", hypotheses, "1: each camera's best assignment decides at once; N > 1: the N most likely histories of assignments are kept and the likeliest wins at the end (crowds; time about N x)");
+    v("hypothesis_margin", hypothesis_margin, "hypotheses: a camera's second-best assignment within this cost of its best branches a hypothesis (squared Mahalanobis units)");
+    v("detection_probability", detection_probability, "hypotheses: probability that a camera detects a track in its image (0..1)");
+    v("occluded_detection_probability", occluded_detection_probability, "hypotheses: the same for a track behind a nearer one of its class there (0..1)");
+    v("new_track_cost", new_track_cost, "hypotheses: what a new track costs a hypothesis (-2 ln of its prior odds; squared Mahalanobis units)");
+    v("clutter_per_image", clutter_per_image, "hypotheses: false detections of a class per camera and frame expected, spread over the image");
     v("hold_depth_with_one_camera", hold_depth_with_one_camera, "a frame with one camera moves a track only across that camera's ray, never along it");
     v("max_single_camera_s", max_single_camera_s, "a track without two cameras measuring it in one frame for this long ends [s]");
     v("max_position_sigma_m", max_position_sigma_m, "a track whose position sigma (sqrt of the covariance trace) exceeds this ends [m]");
