@@ -68,7 +68,7 @@ tracking:
   # was behind whom): the 32 most likely histories of assignments are kept, ranked by their
   # likelihood (a person hidden behind a nearer one is detected about half the time, one in
   # the open nine times in ten), and the likeliest at the end wins. About 10 x the time
-  # (CMC2: 0.4 -> 4 s for 65 s of video); 1 decides at once.
+  # (CMC2: 0.4 -> 2.1 s for 65 s of video); 1 decides at once.
   hypotheses: 32
   # People never stand quite still: one constant-velocity model, no resting model (which,
   # winning for a few frames, holds a walking person back and hands them to a neighbour).

@@ -119,11 +119,13 @@ double PairsCost(const Eigen::MatrixXd& augmented, Eigen::Index nd, const std::v
 }
 
 // The cost of `match` (the decision, detections' columns or -1) and the second best into
-// *choice: the augmented optimum when the decision took a shortcut to another assignment, else
+// *choice: the augmented optimum when the decision took a shortcut to another assignment
+// (`decided_is_optimum` false: it may have), else
 // the best with one of its pairs or unassigned choices forbidden (Murty's first partition),
 // ranked as the assignment ranks (unassigned tracks at their gate's cost).
 void FindAlternative(const Eigen::MatrixXd& cost, const std::vector<double>& min_log_det, double gate_chi2,
-                     const std::vector<int>& match, AssociationScratch* scratch, AssociationChoice* choice) {
+                     const std::vector<int>& match, bool decided_is_optimum, AssociationScratch* scratch,
+                     AssociationChoice* choice) {
   const Eigen::Index nt = cost.rows(), nd = cost.cols();
   for (Eigen::Index t = 0; t < nt; ++t) {
     if (match[t] < 0) continue;
@@ -151,27 +153,66 @@ void FindAlternative(const Eigen::MatrixXd& cost, const std::vector<double>& min
       if (r >= nd) r = -1;
     return true;
   };
-  const std::vector<int> optimum = MinCostAssignment(augmented);
-  if (optimum != decided && take(optimum)) return;
-  const auto ranked = [&](const std::vector<int>& columns) {
-    double total = 0.0;
-    for (Eigen::Index t = 0; t < nt; ++t)
-      if (std::isfinite(augmented(t, nd + t))) total += augmented(t, columns[t] < 0 ? nd + t : columns[t]);
-    return total;
+  if (!decided_is_optimum) {
+    const std::vector<int> optimum = MinCostAssignment(augmented);
+    if (optimum != decided && take(optimum)) return;
+  }
+  // Forbidding one pair changes only the tracks that share candidates with it, directly or
+  // through others (its component): each alternative re-solves that component alone.
+  std::vector<int> component(nt);
+  for (Eigen::Index t = 0; t < nt; ++t) component[t] = static_cast<int>(t);
+  const auto root = [&](int t) {
+    while (component[t] != t) t = component[t] = component[component[t]];
+    return t;
   };
-  double best_rank = std::numeric_limits<double>::infinity();
-  std::vector<int> best_other;
+  for (Eigen::Index d = 0; d < nd; ++d) {
+    int first = -1;
+    for (Eigen::Index t = 0; t < nt; ++t) {
+      if (!std::isfinite(augmented(t, d))) continue;
+      if (first < 0) first = static_cast<int>(t);
+      else component[root(static_cast<int>(t))] = root(first);
+    }
+  }
+  double best_gain = std::numeric_limits<double>::infinity();
+  std::vector<int> best_other, rows, cols;
+  Eigen::MatrixXd sub;
   for (Eigen::Index t = 0; t < nt; ++t) {
     if (decided[t] < 0) continue;
-    const double kept = augmented(t, decided[t]);
-    augmented(t, decided[t]) = std::numeric_limits<double>::infinity();
-    std::vector<int> other = MinCostAssignment(augmented);
-    augmented(t, decided[t]) = kept;
-    int pairs = 0;
-    if (!std::isfinite(PairsCost(augmented, nd, other, &pairs))) continue;
-    const double rank = ranked(other);
-    if (rank < best_rank) {
-      best_rank = rank;
+    rows.clear();
+    cols.clear();
+    for (Eigen::Index r = 0; r < nt; ++r)
+      if (decided[r] >= 0 && root(static_cast<int>(r)) == root(static_cast<int>(t))) rows.push_back(static_cast<int>(r));
+    for (Eigen::Index d = 0; d < nd; ++d)
+      for (int r : rows)
+        if (std::isfinite(augmented(r, d))) {
+          cols.push_back(static_cast<int>(d));
+          break;
+        }
+    for (int r : rows) cols.push_back(static_cast<int>(nd) + r);
+    sub.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(cols.size()));
+    double decided_total = 0.0;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      decided_total += augmented(rows[i], decided[rows[i]]);
+      for (size_t j = 0; j < cols.size(); ++j) sub(i, j) = augmented(rows[i], cols[j]);
+      if (rows[i] == t)
+        for (size_t j = 0; j < cols.size(); ++j)
+          if (cols[j] == decided[t]) sub(i, j) = std::numeric_limits<double>::infinity();
+    }
+    const std::vector<int> solved = MinCostAssignment(sub);
+    std::vector<int> other = decided;
+    double total = 0.0;
+    bool complete = true;
+    for (size_t i = 0; i < rows.size() && complete; ++i) {
+      complete = solved[i] >= 0;
+      if (!complete) break;
+      other[rows[i]] = cols[solved[i]];
+      total += sub(i, solved[i]);
+    }
+    if (!complete) continue;  // the forbidden pair was its track's only choice
+    // The assignment's own ranking: pairs and unassigned tracks at their columns' costs.
+    const double gain = total - decided_total;
+    if (gain < best_gain) {
+      best_gain = gain;
       best_other = std::move(other);
     }
   }
@@ -205,11 +246,12 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
   min_log_det.assign(nt, kInf);
   // Which reading each track's match had, once the assignment is made; and, when asked, what
   // it cost and the second best.
+  bool solved = false;  // the decision is the augmented assignment's optimum
   const auto report_cut = [&] {
     if (cut)
       for (int t = 0; t < nt; ++t) (*cut)[t] = result[t] >= 0 && scratch->cut(t, result[t]);
     if (!choice) return;
-    FindAlternative(cost, min_log_det, gate_chi2, result, scratch, choice);
+    FindAlternative(cost, min_log_det, gate_chi2, result, solved, scratch, choice);
     choice->alternative_cut.assign(nt, false);
     for (int t = 0; t < nt; ++t)
       choice->alternative_cut[t] = choice->alternative[t] >= 0 && scratch->cut(t, choice->alternative[t]);
@@ -257,6 +299,7 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
   result = MinCostAssignment(augmented);
   for (int& r : result)
     if (r >= nd) r = -1;
+  solved = true;
   report_cut();
 }
 

@@ -161,7 +161,7 @@ struct TrackerOptions {
     v("cut_box_probability", cut_box_probability, "0: off; else where a nearer track or the image's bottom edge can hide a track's lower part, a box shorter than its class there may be cut at the bottom with this probability, and is then matched and measured by its top centre (needs box_height_log_sigma and measured_point centre; 0 for annotated boxes)");
     v("association", association, "per_camera (each camera's detections in the image) or multi_view (clustered across cameras, matched in 3D, then per camera)");
     v("multi_view_gate_chi2", multi_view_gate_chi2, "multi_view: chi-square gate on the 3D track-cluster distance (3 dof; 16.3 = 99.9 %)");
-    v("hypotheses", hypotheses, "1: each camera's best assignment decides at once; N > 1: the N most likely histories of assignments are kept and the likeliest wins at the end (crowds; costs time: 32 on CMC2 6 x, on WILDTRACK 40 x)");
+    v("hypotheses", hypotheses, "1: each camera's best assignment decides at once; N > 1: the N most likely histories of assignments are kept and the likeliest wins at the end (crowds; costs time: 32 on CMC2 5 x, on WILDTRACK 23 x)");
     v("hypothesis_margin", hypothesis_margin, "hypotheses: a camera's second-best assignment within this cost of its best branches a hypothesis (squared Mahalanobis units)");
     v("detection_probability", detection_probability, "hypotheses: probability that a camera detects a track in its image (0..1)");
     v("occluded_detection_probability", occluded_detection_probability, "hypotheses: the same for a track behind a nearer one of its class there (0..1)");
