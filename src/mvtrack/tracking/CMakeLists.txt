@@ -10,6 +10,7 @@ mvtrack_add_library(NAME mvtrack_tracking
     pixel_noise_estimator.cc
     rts_smoother.cc
     tracker.cc
+    tracker_hypotheses.cc
     tracker_lifecycle.cc
     tracker_options.cc
     tracklet_linking.cc

@@ -25,21 +25,24 @@ std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussia
   return match;
 }
 
+bool MayBeCutAtTheBottom(const Camera& camera, double width_over_height, const std::vector<double>& depth_m,
+                         const std::vector<LinearisedTrack>& tracks, size_t a) {
+  const double image_bottom_px = camera.intrinsics().height_px - kImageBorderPx;
+  if (tracks[a].pixel.predicted_px.y() + 0.5 * tracks[a].predicted_height_px >= image_bottom_px) return true;
+  for (size_t b = 0; b < tracks.size(); ++b) {
+    if (b == a || !tracks[b].visible || !(depth_m[b] < depth_m[a])) continue;
+    const double half_widths = 0.5 * width_over_height * (tracks[a].predicted_height_px + tracks[b].predicted_height_px);
+    if (std::abs(tracks[a].pixel.predicted_px.x() - tracks[b].pixel.predicted_px.x()) < half_widths) return true;
+  }
+  return false;
+}
+
 void KeepCutReadingsWhereOccluded(const Camera& camera, double width_over_height, const std::vector<double>& depth_m,
                                   std::vector<LinearisedTrack>* tracks) {
-  std::vector<LinearisedTrack>& all = *tracks;
-  const double image_bottom_px = camera.intrinsics().height_px - kImageBorderPx;
   // Occluders are judged by `visible` alone, so clearing top_visible on the way is safe.
-  for (size_t a = 0; a < all.size(); ++a) {
-    if (!all[a].top_visible) continue;
-    bool cut = all[a].pixel.predicted_px.y() + 0.5 * all[a].predicted_height_px >= image_bottom_px;
-    for (size_t b = 0; b < all.size() && !cut; ++b) {
-      if (b == a || !all[b].visible || !(depth_m[b] < depth_m[a])) continue;
-      const double half_widths = 0.5 * width_over_height * (all[a].predicted_height_px + all[b].predicted_height_px);
-      cut = std::abs(all[a].pixel.predicted_px.x() - all[b].pixel.predicted_px.x()) < half_widths;
-    }
-    all[a].top_visible = cut;
-  }
+  for (size_t a = 0; a < tracks->size(); ++a)
+    if ((*tracks)[a].top_visible)
+      (*tracks)[a].top_visible = MayBeCutAtTheBottom(camera, width_over_height, depth_m, *tracks, a);
 }
 
 double CutBoxCost(double probability) {
@@ -173,44 +176,56 @@ void FindAlternative(const Eigen::MatrixXd& cost, const std::vector<double>& min
       else component[root(static_cast<int>(t))] = root(first);
     }
   }
-  double best_gain = std::numeric_limits<double>::infinity();
-  std::vector<int> best_other, rows, cols;
-  Eigen::MatrixXd sub;
-  for (Eigen::Index t = 0; t < nt; ++t) {
-    if (decided[t] < 0) continue;
-    rows.clear();
-    cols.clear();
+  // Each component's tracks (those with candidates), columns (their detections, then their
+  // "unassigned" columns) and sub-matrix, built when its first track is reached.
+  struct Component {
+    std::vector<int> rows, cols;
+    Eigen::MatrixXd sub;
+    double decided_total = 0.0;
+  };
+  std::vector<Component> components;
+  std::vector<int> component_of_root(nt, -1);
+  const auto component_of = [&](int t) -> Component& {
+    int& index = component_of_root[root(t)];
+    if (index >= 0) return components[index];
+    index = static_cast<int>(components.size());
+    Component& c = components.emplace_back();
     for (Eigen::Index r = 0; r < nt; ++r)
-      if (decided[r] >= 0 && root(static_cast<int>(r)) == root(static_cast<int>(t))) rows.push_back(static_cast<int>(r));
+      if (decided[r] >= 0 && root(static_cast<int>(r)) == root(t)) c.rows.push_back(static_cast<int>(r));
     for (Eigen::Index d = 0; d < nd; ++d)
-      for (int r : rows)
+      for (int r : c.rows)
         if (std::isfinite(augmented(r, d))) {
-          cols.push_back(static_cast<int>(d));
+          c.cols.push_back(static_cast<int>(d));
           break;
         }
-    for (int r : rows) cols.push_back(static_cast<int>(nd) + r);
-    sub.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(cols.size()));
-    double decided_total = 0.0;
-    for (size_t i = 0; i < rows.size(); ++i) {
-      decided_total += augmented(rows[i], decided[rows[i]]);
-      for (size_t j = 0; j < cols.size(); ++j) sub(i, j) = augmented(rows[i], cols[j]);
-      if (rows[i] == t)
-        for (size_t j = 0; j < cols.size(); ++j)
-          if (cols[j] == decided[t]) sub(i, j) = std::numeric_limits<double>::infinity();
+    for (int r : c.rows) c.cols.push_back(static_cast<int>(nd) + r);
+    c.sub.resize(static_cast<Eigen::Index>(c.rows.size()), static_cast<Eigen::Index>(c.cols.size()));
+    for (size_t i = 0; i < c.rows.size(); ++i) {
+      c.decided_total += augmented(c.rows[i], decided[c.rows[i]]);
+      for (size_t j = 0; j < c.cols.size(); ++j) c.sub(i, j) = augmented(c.rows[i], c.cols[j]);
     }
-    const std::vector<int> solved = MinCostAssignment(sub);
+    return c;
+  };
+  double best_gain = std::numeric_limits<double>::infinity();
+  std::vector<int> best_other;
+  for (Eigen::Index t = 0; t < nt; ++t) {
+    if (decided[t] < 0) continue;
+    Component& c = component_of(static_cast<int>(t));
+    const Eigen::Index i = std::find(c.rows.begin(), c.rows.end(), t) - c.rows.begin();
+    const Eigen::Index j = std::find(c.cols.begin(), c.cols.end(), decided[t]) - c.cols.begin();
+    const double kept = c.sub(i, j);
+    c.sub(i, j) = std::numeric_limits<double>::infinity();
+    const std::vector<int> solved = MinCostAssignment(c.sub);
+    c.sub(i, j) = kept;
+    if (std::find(solved.begin(), solved.end(), -1) != solved.end()) continue;  // its track's only choice
     std::vector<int> other = decided;
     double total = 0.0;
-    bool complete = true;
-    for (size_t i = 0; i < rows.size() && complete; ++i) {
-      complete = solved[i] >= 0;
-      if (!complete) break;
-      other[rows[i]] = cols[solved[i]];
-      total += sub(i, solved[i]);
+    for (size_t k = 0; k < c.rows.size(); ++k) {
+      other[c.rows[k]] = c.cols[solved[k]];
+      total += c.sub(k, solved[k]);
     }
-    if (!complete) continue;  // the forbidden pair was its track's only choice
     // The assignment's own ranking: pairs and unassigned tracks at their columns' costs.
-    const double gain = total - decided_total;
+    const double gain = total - c.decided_total;
     if (gain < best_gain) {
       best_gain = gain;
       best_other = std::move(other);

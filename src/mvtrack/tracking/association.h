@@ -51,11 +51,16 @@ struct BoxTerms {
   double cut_box_cost = -1.0;     // >= 0: a shorter box may be cut at the bottom, at this cost
 };
 
-// Where a camera can see a track's box cut at the bottom: where the track's predicted box
-// reaches the image's bottom edge, or a nearer track's predicted box overlaps it across
-// (widths: predicted_height_px x width_over_height, the class's size_m x / z). Clears
-// `top_visible` of every other track, so that the association reads their boxes as whole:
-// without an occluder a short box is a short view, not a cut one. `depth_m` per track.
+// Whether track `a`'s lower part may be hidden in `camera`: its predicted box reaches the
+// image's bottom edge, or a nearer visible track's predicted box overlaps it across (widths:
+// predicted_height_px x width_over_height). `depth_m` per track.
+bool MayBeCutAtTheBottom(const Camera& camera, double width_over_height, const std::vector<double>& depth_m,
+                         const std::vector<LinearisedTrack>& tracks, size_t a);
+
+// Keeps `top_visible` only where the camera can see the track's box cut at the bottom
+// (MayBeCutAtTheBottom; width_over_height is the class's size_m x / z): the association reads
+// the other tracks' boxes as whole, since without an occluder a short box is a short view, not
+// a cut one. `depth_m` per track.
 void KeepCutReadingsWhereOccluded(const Camera& camera, double width_over_height, const std::vector<double>& depth_m,
                                   std::vector<LinearisedTrack>* tracks);
 

@@ -202,51 +202,6 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
   });
 }
 
-// The likelihood of which cameras detected each track (hypotheses only): every track in a
-// camera's image pays -2 ln P_D when that camera updated it and -2 ln (1 - P_D) when not, with
-// P_D lower for a track behind a nearer one of its class there (its predicted box overlapping
-// across). With the pairs' costs (Associate), the frame's cost is then twice the negative
-// log-likelihood ratio of the hypothesis against all detections being clutter: a track that
-// exists but is not seen costs, a hidden one less.
-void Tracker::AddDetectionCosts() {
-  const double p_seen = options_.detection_probability;
-  const double p_hidden = options_.occluded_detection_probability;
-  for (size_t c = 0; c < cameras_.size(); ++c) {
-    const Camera& cam = cameras_[c];
-    const uint64_t bit = c < 64 ? uint64_t{1} << c : 0;
-    for (size_t cls = 0; cls < classes_.size(); ++cls) {
-      members_.clear();
-      linearised_.clear();
-      depth_m_.clear();
-      const double height_m = classes_[cls].size_m.z();
-      for (int i = 0; i < static_cast<int>(alive_.size()); ++i) {
-        const Track& t = alive_[i];
-        if (t.class_index != static_cast<int>(cls) || t.ended()) continue;
-        const Eigen::Vector3d p = t.state.CombinedPosition().mean;
-        const auto px = cam.ProjectWorld(p);
-        if (!px || !cam.InImage(*px)) continue;
-        LinearisedTrack lin;
-        lin.visible = true;
-        lin.top_visible = true;  // here: "not occluded" until shown otherwise
-        lin.pixel.predicted_px = *px;
-        lin.predicted_height_px = PredictedBoxHeightPx(cam, p, height_m, options_.measured_point == "bottom");
-        members_.push_back(i);
-        linearised_.push_back(lin);
-        depth_m_.push_back(cam.Depth(p));
-      }
-      if (members_.empty()) continue;
-      if (height_m > 0.0) KeepCutReadingsWhereOccluded(cam, classes_[cls].size_m.x() / height_m, depth_m_, &linearised_);
-      for (size_t m = 0; m < members_.size(); ++m) {
-        // KeepCutReadingsWhereOccluded leaves top_visible set where the track may be hidden.
-        const bool hidden = height_m > 0.0 && linearised_[m].top_visible;
-        const double p_d = hidden ? p_hidden : p_seen;
-        const bool seen = (alive_[members_[m]].cameras_this_frame & bit) != 0;
-        frame_cost_ += seen ? -2.0 * std::log(p_d) : -2.0 * std::log(1.0 - p_d);
-      }
-    }
-  }
-}
-
 void Tracker::Update(const Camera& cam, const PixelInnovation& linearised, const PixelObservation& o, Track* t) {
   if (t->steps.back().num_cameras == 0) {
     for (int j = 0; j < t->state.num_models; ++j) t->mean_before_update[j] = t->state.models[j].mean;
@@ -402,72 +357,6 @@ std::vector<Camera> WithoutDistortion(const std::vector<Camera>& cameras) {
   return out;
 }
 
-namespace {
-
-// tracking.hypotheses > 1: a beam search over the frames' association choices. Each frame,
-// every kept hypothesis (a whole tracker) is processed with each camera's best assignment
-// and, once per association whose second best is within hypothesis_margin, with that one
-// instead; the `hypotheses` children of least total cost are kept. Returns the least costly,
-// its cost and the number of branches in *report.
-std::unique_ptr<tracker_internal::Tracker> TrackWithHypotheses(const std::vector<Camera>& cameras,
-                                                               const DetectionSource& source,
-                                                               const SceneConfig& scene,
-                                                               const TrackerOptions& options, DetectionCounts* counts,
-                                                               ProgressReporter* progress, TrackerReport* report) {
-  using tracker_internal::Tracker;
-  struct Hypothesis {
-    double cost = 0.0;
-    std::unique_ptr<Tracker> tracker;
-    // The history of every camera's best assignment: never pruned, so the result is never
-    // less likely than deciding at once (a beam may otherwise lose it to histories that are
-    // cheaper for a while).
-    bool greedy = false;
-  };
-  std::vector<Hypothesis> beam, children;
-  beam.push_back({0.0, std::make_unique<Tracker>(cameras, scene, options), true});
-  std::vector<PixelObservation> obs, copy;
-  std::vector<double> gaps;
-  for (int f = 0; f < source.num_frames(); ++f) {
-    source.Frame(f, &obs, counts);
-    children.clear();
-    for (Hypothesis& h : beam) {
-      auto best = std::make_unique<Tracker>(*h.tracker);
-      copy = obs;
-      best->ProcessFrame(f, &copy);
-      gaps = best->run_gaps();
-      children.push_back({h.cost + best->frame_cost(), std::move(best), h.greedy});
-      for (size_t r = 0; r < gaps.size(); ++r) {
-        if (!(gaps[r] < options.hypothesis_margin)) continue;
-        auto other = std::make_unique<Tracker>(*h.tracker);
-        copy = obs;
-        other->ProcessFrame(f, &copy, static_cast<int>(r));
-        children.push_back({h.cost + other->frame_cost(), std::move(other)});
-        ++report->hypothesis_branches;
-      }
-    }
-    std::stable_sort(children.begin(), children.end(),
-                     [](const Hypothesis& a, const Hypothesis& b) { return a.cost < b.cost; });
-    beam.clear();
-    bool greedy_kept = false;
-    for (Hypothesis& c : children) {
-      const bool room = static_cast<int>(beam.size()) < options.hypotheses - (greedy_kept ? 0 : 1);
-      if (!c.greedy && !room) continue;
-      // The same choices reached in another order: one copy is enough.
-      if (!c.greedy && !beam.empty() && std::abs(c.cost - beam.back().cost) <= 1e-9 * (1.0 + std::abs(c.cost)))
-        continue;
-      greedy_kept = greedy_kept || c.greedy;
-      beam.push_back(std::move(c));
-    }
-    if (progress) progress->Update(f + 1);
-  }
-  report->hypothesis_cost = beam.front().cost;
-  for (const Hypothesis& h : beam)
-    if (h.greedy) report->greedy_cost = h.cost;
-  return std::move(beam.front().tracker);
-}
-
-}  // namespace
-
 TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector<CameraDetections>& detections,
                            const SceneConfig& scene, const TrackerOptions& options, ProgressReporter* progress) {
   options.Check();
@@ -478,10 +367,11 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   const std::vector<Camera> model_cameras = options.paper_mode ? WithoutDistortion(cameras) : cameras;
   const DetectionSource source(model_cameras, detections, scene, options);
   DetectionCounts counts;
-  TrackerReport hypotheses;
+  tracker_internal::HypothesesResult hypotheses;
   std::unique_ptr<tracker_internal::Tracker> chosen;
   if (options.hypotheses > 1 && !options.paper_mode) {
-    chosen = TrackWithHypotheses(model_cameras, source, scene, options, &counts, progress, &hypotheses);
+    hypotheses = tracker_internal::TrackWithHypotheses(model_cameras, source, scene, options, &counts, progress);
+    chosen = std::move(hypotheses.tracker);
   } else {
     chosen = std::make_unique<tracker_internal::Tracker>(model_cameras, scene, options);
     std::vector<PixelObservation> obs;
@@ -500,8 +390,8 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
     result.report.tracklets_per_class.clear();
     for (const Tracklet& t : result.tracklets) ++result.report.tracklets_per_class[t.class_name];
   }
-  result.report.hypothesis_branches = hypotheses.hypothesis_branches;
-  result.report.hypothesis_cost = hypotheses.hypothesis_cost;
+  result.report.hypothesis_branches = hypotheses.branches;
+  result.report.hypothesis_cost = hypotheses.cost;
   result.report.greedy_cost = hypotheses.greedy_cost;
   // Rays that could not be formed were counted by the tracker; the rest by the source.
   result.report.detections.total = counts.total;

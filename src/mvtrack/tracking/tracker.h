@@ -17,7 +17,9 @@
 // (covariance bound), keeping their good part. A frame measured by one camera moves a track
 // only across that camera's ray. Finished tracks measured by two cameras long enough are
 // smoothed (rts_smoother.h); tracklets of an object that was lost for a while and came back
-// nearby are joined (tracklet_linking.h), and returned.
+// nearby are joined (tracklet_linking.h), and returned. With tracking.hypotheses > 1 the
+// decisions are deferred: the likeliest histories of assignments are kept side by side, each a
+// whole tracker, and the likeliest at the end is the result (conventions.md §10).
 //
 // Deterministic: cameras, classes, tracks and detections are visited in fixed orders, no
 // threads; the same input gives the same output, bit for bit.

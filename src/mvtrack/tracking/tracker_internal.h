@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "mvtrack/camera/camera.h"
@@ -138,5 +139,18 @@ class Tracker {
   double frame_cost_ = 0.0;
   std::vector<double> run_gaps_;
 };
+
+// tracking.hypotheses > 1 (tracker_hypotheses.cc): a beam of the `hypotheses` likeliest
+// histories of assignments, each a whole tracker, over the source's frames. `counts` and
+// `progress` as for the single tracker. Returns the likeliest, fed every frame.
+struct HypothesesResult {
+  std::unique_ptr<Tracker> tracker;
+  int64_t branches = 0;     // children that took a second best
+  double cost = 0.0;        // the chosen history's (twice its negative log-likelihood ratio)
+  double greedy_cost = 0.0; // that of every camera's best assignment (hypotheses = 1)
+};
+HypothesesResult TrackWithHypotheses(const std::vector<Camera>& cameras, const DetectionSource& source,
+                                     const SceneConfig& scene, const TrackerOptions& options, DetectionCounts* counts,
+                                     ProgressReporter* progress);
 
 }  // namespace mvtrack::tracker_internal
