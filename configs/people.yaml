@@ -53,11 +53,18 @@ tracking:
   # not a noisier one: it counts less, but is gated on the box's noise above alone.
   confidence_widens_gate: false
   gate_chi2: 20.0
-  # Of two people on one camera's ray the nearer has the taller box: boxes' heights are
-  # compared with a person's (size_m, 1.7 m) projected at each track. Adults' heights vary by
-  # about 10 %, a detector's box height by about as much (CMC: 8.5 % about the projected
-  # height), and occluders cut boxes short: 20 %.
-  box_height_log_sigma: 0.2
+  # Of two people on one camera's ray the nearer has the taller box. A person's box spans
+  # from the floor to the top of their head, so each track's box is predicted from its own
+  # height (twice its centre's: box_from_floor), and every whole box's height updates the
+  # track: it is the depth along the camera's ray that the box's centre cannot tell, and all
+  # of CMC's cameras look along the room, where people walk in file. A detector's box height
+  # scatters by 5-7 % about a person's (CMC's Faster R-CNN boxes of people alone in view,
+  # against the truth's heights); 10 % allows for arms, strides and bending. Boxes off by more
+  # than two sigmas (cut by an occluder, merged with a neighbour's) update nothing.
+  # CMC2 with 5 % of the boxes dropped, mean of 16 runs: MOTA 0.881 -> 0.944, IDF1 0.566 ->
+  # 0.677; WILDTRACK 0.813 / 0.874 -> 0.867 / 0.888.
+  box_height_log_sigma: 0.1
+  box_from_floor: true
   # In a crowd a person's box is often cut at the bottom by someone nearer (or the image
   # edge): head and shoulders only, its centre far above the body's. On CMC2 1,085 of 9,095
   # boxes are such partial boxes (their top and centre line fit a person, their bottom does not):
@@ -73,8 +80,11 @@ tracking:
   # People never stand quite still: one constant-velocity model, no resting model (which,
   # winning for a few frames, holds a walking person back and hands them to a neighbour).
   rest_model: false
-  # Walking is smooth: speed changes by about 0.5 m/s within a second.
+  # Walking is smooth: speed changes by about 0.5 m/s within a second; a person's height
+  # much less (0.1 m/s within a second: sitting down takes a few), so a track keeps its
+  # person's height through a crossing.
   move_acceleration_noise_m_per_s2: 0.5
+  move_vertical_acceleration_noise_m_per_s2: 0.1
   initial_position_sigma_m: 0.2
   initial_velocity_sigma_m_per_s: 1.0
   initial_move_probability: 0.5

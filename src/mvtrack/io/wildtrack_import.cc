@@ -190,6 +190,10 @@ ImportedTrial ImportWildtrackTrial(const WildtrackImportOptions& options) {
   // is not quite the image of any one point. Tracked on the floor (the height prior then holds
   // tracks at z = 0).
   trial.rig.sections["tracking"]["measured_point"] = "bottom";
+  // A track on the floor has no height of its own to predict its boxes from: they are compared
+  // with the class's, whose log-ratio sigma then also spans adults' heights (about 10 %).
+  trial.rig.sections["tracking"]["box_from_floor"] = false;
+  trial.rig.sections["tracking"]["box_height_log_sigma"] = 0.2;
   FinishImportedTrial(&trial);
   return trial;
 }

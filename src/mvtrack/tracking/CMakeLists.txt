@@ -22,7 +22,7 @@ mvtrack_add_test(NAME tracking_test
   SRCS association_test.cc ekf_update_test.cc imm_filter_test.cc initiation_test.cc multi_view_association_test.cc
        rts_smoother_test.cc tracker_test.cc tracklet_linking_test.cc detection_source_test.cc
        tracker_rules_test.cc tracking_volume_test.cc
-       pixel_noise_estimator_test.cc tracker_hypotheses_test.cc
+       pixel_noise_estimator_test.cc tracker_hypotheses_test.cc tracker_people_test.cc
   LINK mvtrack_tracking)
 
 # The accuracy bars on a simulated 3-minute paper-preset trial (simulation + evaluation are

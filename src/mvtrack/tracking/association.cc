@@ -9,10 +9,6 @@
 #include "mvtrack/util/assignment.h"
 
 namespace mvtrack {
-namespace {
-// The box-height term's truncation (two sigmas squared): see AssociateGlobal in the header.
-constexpr double kBoxHeightCostCap = 4.0;
-}  // namespace
 
 std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussian6>& tracks,
                                  std::span<const PixelObservation> detections, double gate_chi2) {
@@ -82,7 +78,7 @@ PairCost ScorePair(const LinearisedTrack& track, const PixelObservation& detecti
     best.log_det = log_det;
     if (heights) {
       const double z = std::log(detection.box_height_px / track.predicted_height_px) / box.height_log_sigma;
-      best.cost += std::min(z * z, kBoxHeightCostCap);
+      best.cost += std::min(z * z, kBoxHeightTruncationD2);
     }
   }
   // A box cut at the bottom keeps its top: scored there, at the prior cost of the reading.

@@ -45,6 +45,11 @@ struct LinearisedTrack {
   PixelInnovation top;
 };
 
+// The box-height term's truncation, two sigmas squared (AssociateGlobal below): a box cut by
+// an occluder or the image's edge costs no more, and with tracking.box_from_floor does not
+// update its track's height.
+inline constexpr double kBoxHeightTruncationD2 = 4.0;
+
 // What a box's extent adds to the pixel cost (AssociateGlobal below).
 struct BoxTerms {
   double height_log_sigma = 0.0;  // > 0: box heights compared with the predicted ones

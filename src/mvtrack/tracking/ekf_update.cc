@@ -135,6 +135,62 @@ void ImmPixelUpdate(const PixelInnovation& linearised, const Eigen::Vector2d& pi
   ReweightModels(log_lik, state);
 }
 
+std::optional<FloorBoxHeight> PredictFloorBoxHeight(const Camera& camera, const Eigen::Vector3d& point_in_world) {
+  // The box's top and bottom straight above and below the point, as the measured box centre is
+  // its projection: a bottom on the nearer foot (lower in the image of a camera above) makes
+  // the boxes taller by 5-10 % on CMC, but unless the centre's model moves with it the two
+  // disagree on the depth (CMC2: depth error 0.10 -> 0.13 m, MOTA 0.95 -> 0.90).
+  const Eigen::Vector3d top(point_in_world.x(), point_in_world.y(), 2.0 * point_in_world.z());
+  const Eigen::Vector3d bottom(point_in_world.x(), point_in_world.y(), 0.0);
+  Eigen::Matrix<double, 2, 3> j_top, j_bottom;
+  const auto top_px = camera.ProjectWorld(top, &j_top);
+  const auto bottom_px = camera.ProjectWorld(bottom, &j_bottom);
+  if (!top_px || !bottom_px) return std::nullopt;
+  const Eigen::Vector2d span = *top_px - *bottom_px;
+  const double height_px = span.norm();
+  if (!(height_px > 1.0)) return std::nullopt;
+  // The top moves by (dx, dy, 2 dz) when the point moves by (dx, dy, dz); the bottom by (dx, dy, 0).
+  j_top.col(2) *= 2.0;
+  j_bottom.col(2).setZero();
+  FloorBoxHeight result;
+  result.log_height_px = std::log(height_px);
+  result.gradient = span.transpose() * (j_top - j_bottom) / (height_px * height_px);
+  return result;
+}
+
+bool ImmFloorBoxHeightUpdate(const Camera& camera, double box_height_px, double log_sigma, double max_d2,
+                             ImmState* state) {
+  if (!(box_height_px > 0.0) || !(log_sigma > 0.0)) return false;
+  const double measured = std::log(box_height_px);
+  const double r = log_sigma * log_sigma;
+  const Gaussian3 mixture = state->CombinedPosition();
+  const auto at_mixture = PredictFloorBoxHeight(camera, mixture.mean);
+  if (!at_mixture) return false;
+  const double nu_mixture = measured - at_mixture->log_height_px;
+  const double s_mixture = at_mixture->gradient * mixture.cov * at_mixture->gradient.transpose() + r;
+  if (!(nu_mixture * nu_mixture <= max_d2 * s_mixture)) return false;
+  std::array<double, kMaxModels> log_lik{};
+  log_lik.fill(-std::numeric_limits<double>::infinity());
+  bool updated = false;
+  for (int j = 0; j < state->num_models; ++j) {
+    Gaussian6& g = state->models[j];
+    const auto predicted = PredictFloorBoxHeight(camera, g.mean.head<3>());
+    if (!predicted) continue;
+    const Vector6d pht = g.cov.leftCols<3>() * predicted->gradient.transpose();
+    const double s = predicted->gradient * pht.head<3>() + r;
+    const double nu = measured - predicted->log_height_px;
+    const Vector6d k = pht / s;
+    g.mean += k * nu;
+    g.cov -= k * pht.transpose();
+    g.cov = 0.5 * (g.cov + g.cov.transpose()).eval();
+    log_lik[j] = -0.5 * (nu * nu / s + std::log(s) + kLog2Pi);
+    updated = true;
+  }
+  if (!updated) return false;
+  ReweightModels(log_lik, state);
+  return true;
+}
+
 void ImmHeightUpdate(double z_m, double sigma_m, ImmState* state) {
   for (int j = 0; j < state->num_models; ++j) {
     Gaussian6& g = state->models[j];

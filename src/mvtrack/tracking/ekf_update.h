@@ -4,6 +4,8 @@
 // with the analytic Jacobian of Camera::ProjectWorld. One camera is enough to update a
 // track; the depth along that camera's ray stays uncertain.
 
+#include <optional>
+
 #include <Eigen/Core>
 
 #include "mvtrack/camera/camera.h"
@@ -56,6 +58,26 @@ bool ImmPixelUpdate(const Camera& camera, const Eigen::Vector2d& pixel, double s
 // Same with one linearisation for all models (see EkfPixelUpdate above).
 void ImmPixelUpdate(const PixelInnovation& linearised, const Eigen::Vector2d& pixel, double sigma_px,
                     ImmState* state);
+
+// The log height of a box that spans from the floor to twice the tracked point's height (a
+// person standing: tracking.box_from_floor), predicted in `camera` for `point_in_world`, with
+// its gradient d ln(height)/d(point): the distance between the projections of the points
+// straight above (at twice its height) and below it (on the floor). Nullopt where the camera
+// cannot see either or the box is under a pixel high.
+struct FloorBoxHeight {
+  double log_height_px = 0.0;
+  Eigen::RowVector3d gradient = Eigen::RowVector3d::Zero();
+};
+std::optional<FloorBoxHeight> PredictFloorBoxHeight(const Camera& camera, const Eigen::Vector3d& point_in_world);
+
+// Updates every model with the measured box height of such a box: ln(box_height_px) against
+// PredictFloorBoxHeight at the model's mean, with log-ratio sigma `log_sigma` (scalar EKF
+// update); the model probabilities re-weighted by the likelihoods. A box whose squared
+// normalised innovation (under the mixture's prediction) exceeds `max_d2` is not used: a
+// box cut by an occluder or merged with a neighbour's measures neither. Returns whether the
+// box was used.
+bool ImmFloorBoxHeightUpdate(const Camera& camera, double box_height_px, double log_sigma, double max_d2,
+                             ImmState* state);
 
 // A height prior (people walking on a floor): every model's z is updated with the scalar
 // pseudo-measurement z_m ± sigma_m (H = [0 0 1 0 0 0]), the model probabilities untouched.

@@ -201,5 +201,61 @@ TEST(ImmHeightUpdate, IsTheScalarKalmanUpdateOfEveryModelsHeight) {
   EXPECT_EQ(state.probability(0), before.probability(0));
 }
 
+TEST(PredictFloorBoxHeight, IsTheImageOfFloorToTwiceTheHeightWithItsGradient) {
+  // A camera 2.2 m up looking down the room, as CMC's hang.
+  const Camera cam = test::LookAtCamera("c", Eigen::Vector3d(0.2, 1.7, 2.2), Eigen::Vector3d(4.0, 1.7, 0.8));
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(3.0, 1.5, 0.8), Eigen::Vector3d(5.5, 2.4, 0.7),
+                                   Eigen::Vector3d(2.0, 0.9, 0.9)}) {
+    const auto box = PredictFloorBoxHeight(cam, p);
+    ASSERT_TRUE(box.has_value());
+    const Eigen::Vector2d top = *cam.ProjectWorld(Eigen::Vector3d(p.x(), p.y(), 2.0 * p.z()));
+    const Eigen::Vector2d bottom = *cam.ProjectWorld(Eigen::Vector3d(p.x(), p.y(), 0.0));
+    EXPECT_NEAR(box->log_height_px, std::log((top - bottom).norm()), 1e-12);
+    for (int k = 0; k < 3; ++k) {
+      const double h = 1e-6;
+      Eigen::Vector3d a = p, b = p;
+      a(k) += h;
+      b(k) -= h;
+      const double numeric = (PredictFloorBoxHeight(cam, a)->log_height_px - PredictFloorBoxHeight(cam, b)->log_height_px) / (2 * h);
+      EXPECT_NEAR(box->gradient(k), numeric, 1e-6 * std::max(1.0, std::abs(numeric))) << "k " << k;
+    }
+  }
+  // Nearer is taller; a taller person too.
+  EXPECT_GT(PredictFloorBoxHeight(cam, Eigen::Vector3d(3.0, 1.7, 0.8))->log_height_px,
+            PredictFloorBoxHeight(cam, Eigen::Vector3d(4.0, 1.7, 0.8))->log_height_px + 0.2);
+  EXPECT_GT(PredictFloorBoxHeight(cam, Eigen::Vector3d(3.0, 1.7, 0.85))->log_height_px,
+            PredictFloorBoxHeight(cam, Eigen::Vector3d(3.0, 1.7, 0.8))->log_height_px);
+  // Behind the camera: nothing.
+  EXPECT_FALSE(PredictFloorBoxHeight(cam, Eigen::Vector3d(-2.0, 1.7, 0.8)).has_value());
+}
+
+TEST(ImmFloorBoxHeightUpdate, FixesTheDepthThatTheBoxCentreCannotTell) {
+  const Camera cam = test::LookAtCamera("c", Eigen::Vector3d(0.2, 1.7, 2.2), Eigen::Vector3d(4.0, 1.7, 0.8));
+  const Eigen::Vector3d truth(3.5, 1.8, 0.8);
+  // The track sits 0.6 m further along the camera's ray through the truth's centre: its box
+  // centre is right, its box too short.
+  const Eigen::Vector3d ray = (truth - cam.centre_in_world()).normalized();
+  ImmState state;
+  state.num_models = 1;
+  state.models[0].mean.head<3>() = truth + 0.6 * ray;
+  state.models[0].cov = 0.01 * Matrix6d::Identity();
+  state.models[0].cov.topLeftCorner<3, 3>() += 0.25 * ray * ray.transpose();  // one camera's depth
+  const double box_px = std::exp(PredictFloorBoxHeight(cam, truth)->log_height_px);
+  const double along_before = (state.models[0].mean.head<3>() - truth).dot(ray);
+  ASSERT_TRUE(ImmFloorBoxHeightUpdate(cam, box_px, 0.05, 4.0, &state));
+  const double along_after = (state.models[0].mean.head<3>() - truth).dot(ray);
+  EXPECT_LT(std::abs(along_after), 0.3 * std::abs(along_before));
+  const Matrix6d& cov = state.models[0].cov;
+  EXPECT_LT(ray.dot(cov.topLeftCorner<3, 3>() * ray), 0.5 * 0.26);
+  EXPECT_TRUE(cov.isApprox(cov.transpose(), 0.0));
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix6d>(cov).eigenvalues().minCoeff(), 0.0);
+
+  // A box half as tall (cut by someone nearer) is beyond two sigmas: not used, state untouched.
+  const ImmState before = state;
+  EXPECT_FALSE(ImmFloorBoxHeightUpdate(cam, 0.5 * box_px, 0.1, 4.0, &state));
+  EXPECT_EQ(state.models[0].mean, before.models[0].mean);
+  EXPECT_FALSE(ImmFloorBoxHeightUpdate(cam, 0.0, 0.1, 4.0, &state));
+}
+
 }  // namespace
 }  // namespace mvtrack

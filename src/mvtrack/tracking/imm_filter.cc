@@ -67,11 +67,16 @@ MotionModels MakeMotionModels(const TrackerOptions& options, double dt_s) {
   move.transition.setIdentity();
   move.transition.topRightCorner<3, 3>() = dt_s * i3;
   move.blocks << 1.0, dt_s, 0.0, 1.0;
-  const double qa = options.move_acceleration_noise_m_per_s2 * options.move_acceleration_noise_m_per_s2;
-  move.process_noise.topLeftCorner<3, 3>() = qa * dt_s * dt_s * dt_s / 3.0 * i3;
-  move.process_noise.topRightCorner<3, 3>() = qa * dt_s * dt_s / 2.0 * i3;
-  move.process_noise.bottomLeftCorner<3, 3>() = qa * dt_s * dt_s / 2.0 * i3;
-  move.process_noise.bottomRightCorner<3, 3>() = qa * dt_s * i3;
+  const double q_horizontal = options.move_acceleration_noise_m_per_s2;
+  const double q_vertical = options.move_vertical_acceleration_noise_m_per_s2 > 0.0
+                                ? options.move_vertical_acceleration_noise_m_per_s2
+                                : q_horizontal;
+  const Eigen::Matrix3d qa =
+      Eigen::Vector3d(q_horizontal * q_horizontal, q_horizontal * q_horizontal, q_vertical * q_vertical).asDiagonal();
+  move.process_noise.topLeftCorner<3, 3>() = dt_s * dt_s * dt_s / 3.0 * qa;
+  move.process_noise.topRightCorner<3, 3>() = dt_s * dt_s / 2.0 * qa;
+  move.process_noise.bottomLeftCorner<3, 3>() = dt_s * dt_s / 2.0 * qa;
+  move.process_noise.bottomRightCorner<3, 3>() = dt_s * qa;
 
   if (!options.rest_model) {
     // One model: the constant-velocity one, in slot 0 (a single model always sits there).

@@ -47,6 +47,23 @@ TEST(MotionModels, WithoutTheRestModelOneConstantVelocityModelRemains) {
   EXPECT_TRUE(s.Combined().mean.isApprox(s.models[0].mean));
 }
 
+TEST(MotionModels, VerticalAccelerationNoiseIsItsOwnWhenSet) {
+  TrackerOptions o;
+  o.rest_model = false;
+  const MotionModels same = MakeMotionModels(o, 0.25);
+  o.move_vertical_acceleration_noise_m_per_s2 = 0.1 * o.move_acceleration_noise_m_per_s2;
+  const MotionModels own = MakeMotionModels(o, 0.25);
+  const Matrix6d& q_same = same.models[0].process_noise;
+  const Matrix6d& q_own = own.models[0].process_noise;
+  for (int k : {0, 1, 3, 4}) EXPECT_EQ(q_own(k, k), q_same(k, k));
+  // z and vz: a hundredth of the variance, the position-velocity covariance too.
+  EXPECT_NEAR(q_own(2, 2), 0.01 * q_same(2, 2), 1e-15);
+  EXPECT_NEAR(q_own(5, 5), 0.01 * q_same(5, 5), 1e-15);
+  EXPECT_NEAR(q_own(2, 5), 0.01 * q_same(2, 5), 1e-15);
+  EXPECT_EQ(q_own(0, 3), q_same(0, 3));
+  EXPECT_EQ(q_own(0, 2), 0.0);
+}
+
 TEST(MotionModels, BlockPredictEqualsTheMatrixProducts) {
   // A full, asymmetric-looking (but symmetric) covariance and a non-zero velocity.
   Gaussian6 g;

@@ -74,7 +74,7 @@ void Tracker::AssociateMultiView(const std::vector<PixelObservation>& obs, std::
         const Camera& cam = cameras_[obs[o].camera];
         PixelInnovation linearised;
         if (!LinearisePixel(cam, t.state.CombinedPosition(), &linearised)) continue;
-        Update(cam, linearised, obs[o], &t);
+        Update(cam, linearised, obs[o], true, &t);
         (*used)[o] = 1;
       }
     }
@@ -127,15 +127,15 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
     linearised.resize(members.size());
     const bool box_heights = options_.box_height_log_sigma > 0.0;
     const bool point_is_bottom = options_.measured_point == "bottom";
-    const double height_m = classes_[cls].size_m.z();
-    const bool cut_boxes = box.cut_box_cost >= 0.0 && box_heights && !point_is_bottom && height_m > 0.0;
+    const double class_height_m = classes_[cls].size_m.z();
+    const bool cut_boxes = box.cut_box_cost >= 0.0 && box_heights && !point_is_bottom && class_height_m > 0.0;
     depth_m_.clear();
     for (size_t m = 0; m < members.size(); ++m) {
       const Gaussian3 position = alive_[members[m]].state.CombinedPosition();
+      const double height_m = BoxHeightM(cls, position.mean);
       LinearisedTrack& lin = linearised[m];
       lin.visible = LinearisePixel(cam, position, &lin.pixel);
-      lin.predicted_height_px =
-          box_heights && lin.visible ? PredictedBoxHeightPx(cam, position.mean, height_m, point_is_bottom) : 0.0;
+      lin.predicted_height_px = box_heights && lin.visible ? PredictedHeightPx(cam, cls, position.mean) : 0.0;
       lin.top_visible = false;
       if (cut_boxes && lin.visible) {
         Gaussian3 top = position;
@@ -143,10 +143,16 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
         lin.top_visible = LinearisePixel(cam, top, &lin.top);
         // The top moves with the tracked point: the update's first-order term is taken there.
         lin.top.linearised_at = position.mean;
+        if (options_.box_from_floor) {
+          // ... twice as fast in height, the top being at twice the centre's.
+          lin.top.jacobian.col(2) *= 2.0;
+          lin.top.hph = lin.top.jacobian * position.cov * lin.top.jacobian.transpose();
+        }
       }
       if (cut_boxes) depth_m_.push_back(cam.Depth(position.mean));
     }
-    if (cut_boxes) KeepCutReadingsWhereOccluded(cam, classes_[cls].size_m.x() / height_m, depth_m_, &linearised);
+    if (cut_boxes)
+      KeepCutReadingsWhereOccluded(cam, classes_[cls].size_m.x() / class_height_m, depth_m_, &linearised);
     // After the multi-view pass only the detections its clusters left are candidates.
     std::span<const PixelObservation> candidates(obs.data() + begin, end - begin);
     if (multi_view) {
@@ -192,17 +198,25 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
         // A box cut at the bottom measures the track's top.
         PixelObservation top = obs[o];
         top.pixel = obs[o].top_px;
-        Update(cam, linearised[m].top, top, &alive_[members[m]]);
+        Update(cam, linearised[m].top, top, false, &alive_[members[m]]);
         ++report_.cut_boxes_used;
       } else {
-        Update(cam, linearised[m].pixel, obs[o], &alive_[members[m]]);
+        Update(cam, linearised[m].pixel, obs[o], true, &alive_[members[m]]);
       }
       (*used)[o] = 1;
     }
   });
 }
 
-void Tracker::Update(const Camera& cam, const PixelInnovation& linearised, const PixelObservation& o, Track* t) {
+double Tracker::PredictedHeightPx(const Camera& cam, int class_index, const Eigen::Vector3d& position) const {
+  if (!options_.box_from_floor)
+    return PredictedBoxHeightPx(cam, position, classes_[class_index].size_m.z(), options_.measured_point == "bottom");
+  const auto floor_box = PredictFloorBoxHeight(cam, position);
+  return floor_box ? std::exp(floor_box->log_height_px) : 0.0;
+}
+
+void Tracker::Update(const Camera& cam, const PixelInnovation& linearised, const PixelObservation& o, bool whole_box,
+                     Track* t) {
   if (t->steps.back().num_cameras == 0) {
     for (int j = 0; j < t->state.num_models; ++j) t->mean_before_update[j] = t->state.models[j].mean;
     t->first_update_camera = o.camera;
@@ -215,6 +229,11 @@ void Tracker::Update(const Camera& cam, const PixelInnovation& linearised, const
     noise_.Add(o.noise_level, d2, noise_var / (noise_var + 0.5 * linearised.hph.trace()));
   }
   ImmPixelUpdate(linearised, o.pixel, RobustSigmaPx(o.sigma_px, d2, options_.robust_dof), &t->state);
+  // A box whose top or bottom the image's edge clips has lost its height.
+  if (options_.box_from_floor && whole_box && o.top_known &&
+      o.pixel.y() + 0.5 * o.box_height_px < cam.intrinsics().height_px - kImageBorderPx &&
+      ImmFloorBoxHeightUpdate(cam, o.box_height_px, options_.box_height_log_sigma, kBoxHeightTruncationD2, &t->state))
+    ++report_.box_heights_used;
   ++t->steps.back().num_cameras;
   if (o.camera < 64) t->cameras_this_frame |= uint64_t{1} << o.camera;
   // A camera measuring a point behind itself: the update pulled the track through the

@@ -46,6 +46,7 @@ struct TrackerReport {
   DetectionCounts detections;           // total and rejected
   int64_t detections_used = 0;          // updated a track or started one
   int64_t cut_boxes_used = 0;           // of those, updates read as a box cut at the bottom (cut_box_probability)
+  int64_t box_heights_used = 0;         // whole boxes whose height also updated the track (box_from_floor)
   std::vector<std::string> unknown_classes;
   int tracks_started = 0;
   int64_t detections_outside_volume = 0;  // unused detections whose ray misses the tracking volume

@@ -19,7 +19,6 @@ namespace mvtrack::tracker_internal {
 void Tracker::AddDetectionCosts() {
   const double p_seen = options_.detection_probability;
   const double p_hidden = options_.occluded_detection_probability;
-  const bool point_is_bottom = options_.measured_point == "bottom";
   for (size_t c = 0; c < cameras_.size(); ++c) {
     const Camera& cam = cameras_[c];
     const uint64_t bit = c < 64 ? uint64_t{1} << c : 0;
@@ -37,7 +36,7 @@ void Tracker::AddDetectionCosts() {
         LinearisedTrack lin;
         lin.visible = true;
         lin.pixel.predicted_px = *px;
-        lin.predicted_height_px = PredictedBoxHeightPx(cam, p, height_m, point_is_bottom);
+        lin.predicted_height_px = PredictedHeightPx(cam, static_cast<int>(cls), p);
         members_.push_back(i);
         linearised_.push_back(lin);
         depth_m_.push_back(cam.Depth(p));

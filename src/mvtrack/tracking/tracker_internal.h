@@ -91,7 +91,18 @@ class Tracker {
   void Predict(int frame);
   void Associate(const std::vector<PixelObservation>& obs, std::vector<char>* used);
   void AssociateMultiView(const std::vector<PixelObservation>& obs, std::vector<char>* used);
-  void Update(const Camera& cam, const PixelInnovation& linearised, const PixelObservation& o, Track* t);
+  // `whole_box`: o is a whole box (not one read as cut at the bottom), whose height may then
+  // update the track (tracking.box_from_floor).
+  void Update(const Camera& cam, const PixelInnovation& linearised, const PixelObservation& o, bool whole_box,
+              Track* t);
+  // The height of the upright object a track is, as its boxes are predicted [m]: its class's
+  // size_m height, or with tracking.box_from_floor twice its centre's height.
+  double BoxHeightM(int class_index, const Eigen::Vector3d& position) const {
+    return options_.box_from_floor ? std::max(0.0, 2.0 * position.z()) : classes_[class_index].size_m.z();
+  }
+  // The predicted box height of a track in `cam` [px] (0: none): its class's height projected
+  // (PredictedBoxHeightPx), or with box_from_floor PredictFloorBoxHeight's.
+  double PredictedHeightPx(const Camera& cam, int class_index, const Eigen::Vector3d& position) const;
   void HoldDepth(Track* t) const;
   void AddDetectionCosts();
   void EndInvalidTracks(int frame);

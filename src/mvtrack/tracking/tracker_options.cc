@@ -19,6 +19,9 @@ void TrackerOptions::Check() const {
   MVTRACK_CHECK_OPTION(robust_dof >= 0.0, "tracking.robust_dof must be >= 0 (0: Gaussian), got {}", robust_dof);
   MVTRACK_CHECK_OPTION(rest_position_noise_m_per_sqrt_s > 0.0, "tracking.rest_position_noise_m_per_sqrt_s must be > 0");
   MVTRACK_CHECK_OPTION(move_acceleration_noise_m_per_s2 > 0.0, "tracking.move_acceleration_noise_m_per_s2 must be > 0");
+  MVTRACK_CHECK_OPTION(move_vertical_acceleration_noise_m_per_s2 >= 0.0,
+                       "tracking.move_vertical_acceleration_noise_m_per_s2 must be >= 0 (0: as the horizontal), got {}",
+                       move_vertical_acceleration_noise_m_per_s2);
   MVTRACK_CHECK_OPTION(rest_to_move_rate_per_s > 0.0, "tracking.rest_to_move_rate_per_s must be > 0, got {}", rest_to_move_rate_per_s);
   MVTRACK_CHECK_OPTION(move_to_rest_rate_per_s > 0.0, "tracking.move_to_rest_rate_per_s must be > 0, got {}", move_to_rest_rate_per_s);
   MVTRACK_CHECK_OPTION(initial_position_sigma_m > 0.0 && initial_velocity_sigma_m_per_s > 0.0, "tracking initial sigmas must be > 0");
@@ -31,6 +34,9 @@ void TrackerOptions::Check() const {
   MVTRACK_CHECK_OPTION(cut_box_probability == 0.0 || box_height_log_sigma > 0.0,
                        "tracking.cut_box_probability {} needs tracking.box_height_log_sigma > 0 (0: off)",
                        cut_box_probability);
+  MVTRACK_CHECK_OPTION(!box_from_floor || (box_height_log_sigma > 0.0 && measured_point == "centre"),
+                       "tracking.box_from_floor (true in the people preset) needs box_height_log_sigma > 0 and measured_point "
+                       "centre: set box_from_floor: false to track a box's bottom or without box heights");
   MVTRACK_CHECK_OPTION(gate_chi2 > 0.0, "tracking.gate_chi2 must be > 0, got {}", gate_chi2);
   MVTRACK_CHECK_OPTION(association == "per_camera" || association == "multi_view",
                        "tracking.association must be 'per_camera' or 'multi_view', got '{}'", association);

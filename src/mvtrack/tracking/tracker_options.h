@@ -50,6 +50,10 @@ struct TrackerOptions {
   bool rest_model = true;
   double rest_position_noise_m_per_sqrt_s = 0.002;
   double move_acceleration_noise_m_per_s2 = 3.0;
+  // 0: as move_acceleration_noise_m_per_s2. Else the vertical part of it: a walking person's
+  // height changes far less than their course, and a height that stays is what tells two
+  // people apart where their paths cross (with box_from_floor, the height is each one's own).
+  double move_vertical_acceleration_noise_m_per_s2 = 0.0;
   // Model switching rates: the 30 fps per-frame probabilities 0.01 and 0.02 as rates.
   double rest_to_move_rate_per_s = 0.30150;
   double move_to_rest_rate_per_s = 0.60607;
@@ -66,6 +70,14 @@ struct TrackerOptions {
   // the image edge counts no worse than a 2-sigma one. For upright objects (people); a flat
   // plate's box height depends on the view, not on its size_m.
   double box_height_log_sigma = 0.0;
+  // false: a box's predicted height is its class's size_m height, the same for every track.
+  // true (needs box heights and the box centre as the measured point): the box spans from the
+  // floor to twice the track's centre height (people standing or walking), so each track's
+  // box height is its own, learned with its position; and every whole box's height updates the
+  // track (a log-ratio measurement with box_height_log_sigma): a box's height is the depth
+  // that one camera's pixel cannot tell, and of two people in file along the cameras' axis the
+  // nearer one has the taller box in every frame, not only where association compares them.
+  bool box_from_floor = false;
   // 0: off. Else (with box heights and the box centre as the measured point), where a nearer
   // track's box or the image's bottom edge can hide a track's lower part, a box shorter than
   // its class would be there may be one cut at the bottom, with this prior probability: the
@@ -151,6 +163,7 @@ struct TrackerOptions {
     v("rest_model", rest_model, "two motion models, resting and moving (IMM); false: one constant-velocity model (people)");
     v("rest_position_noise_m_per_sqrt_s", rest_position_noise_m_per_sqrt_s, "random-walk density of a resting object [m/sqrt(s)]");
     v("move_acceleration_noise_m_per_s2", move_acceleration_noise_m_per_s2, "white acceleration of a moving object [m/s^2]");
+    v("move_vertical_acceleration_noise_m_per_s2", move_vertical_acceleration_noise_m_per_s2, "0: as move_acceleration_noise_m_per_s2; else its vertical part [m/s^2] (people keep their height)");
     v("rest_to_move_rate_per_s", rest_to_move_rate_per_s, "rate of switching from resting to moving [1/s]");
     v("move_to_rest_rate_per_s", move_to_rest_rate_per_s, "rate of switching from moving to resting [1/s]");
     v("initial_position_sigma_m", initial_position_sigma_m, "position uncertainty of a new track [m]");
@@ -158,6 +171,7 @@ struct TrackerOptions {
     v("initial_move_probability", initial_move_probability, "probability that a new track is moving [0..1]");
     v("gate_chi2", gate_chi2, "chi-square gate on the pixel innovation (2 dof; 13.8 = 99.9 %)");
     v("box_height_log_sigma", box_height_log_sigma, "0: off; else boxes' heights are compared with their class's size_m height projected at each track (log-ratio sigma; upright objects such as people)");
+    v("box_from_floor", box_from_floor, "false: boxes are compared with their class's height; true: a box spans from the floor to twice the track's centre height (people), and its height also updates the track (needs box_height_log_sigma and measured_point centre)");
     v("cut_box_probability", cut_box_probability, "0: off; else where a nearer track or the image's bottom edge can hide a track's lower part, a box shorter than its class there may be cut at the bottom with this probability, and is then matched and measured by its top centre (needs box_height_log_sigma and measured_point centre; 0 for annotated boxes)");
     v("association", association, "per_camera (each camera's detections in the image) or multi_view (clustered across cameras, matched in 3D, then per camera)");
     v("multi_view_gate_chi2", multi_view_gate_chi2, "multi_view: chi-square gate on the 3D track-cluster distance (3 dof; 16.3 = 99.9 %)");
