@@ -61,8 +61,9 @@ tracking:
   # scatters by 5-7 % about a person's (CMC's Faster R-CNN boxes of people alone in view,
   # against the truth's heights); 10 % allows for arms, strides and bending. Boxes off by more
   # than two sigmas (cut by an occluder, merged with a neighbour's) update nothing.
-  # CMC2 with 5 % of the boxes dropped, mean of 16 runs: MOTA 0.881 -> 0.944, IDF1 0.566 ->
-  # 0.677; WILDTRACK 0.813 / 0.874 -> 0.867 / 0.888.
+  # CMC2 with 5 % of the boxes dropped, mean of 32 runs: MOTA 0.881 -> 0.943, IDF1 0.566 ->
+  # 0.682; WILDTRACK 0.813 / 0.874 -> 0.867 / 0.888. A track of the boxes' bottoms
+  # (measured_point: bottom) has no height of its own: there this is off.
   box_height_log_sigma: 0.1
   box_from_floor: true
   # In a crowd a person's box is often cut at the bottom by someone nearer (or the image

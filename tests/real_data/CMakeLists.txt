@@ -31,22 +31,26 @@ mvtrack_real_data_test(cmc2-baseline 0.933 0.962 0.943 0.972)
 
 # mvtrack with the people preset (`mvtrack convert cmc|wildtrack` -> track -> evaluate).
 # Measured (0.5 m 3D for CMC, 1 m ground plane for WILDTRACK), floors a little below:
-#   CMC1       0.992 / 0.996  (issue 14's bar 0.90 / 0.85: met)
-#   CMC2       0.875 / 0.606  (bar 0.85 / 0.85: MOTA met, IDF1 not; 0.587 / 0.311 before
+#   CMC1       0.994 / 0.997  (issue 14's bar 0.90 / 0.85: met)
+#   CMC2       0.956 / 0.673  (bar 0.85 / 0.85: MOTA met, IDF1 not; 0.875 / 0.606 before
+#              boxes from the floor (over the 32 perturbed runs 0.881 / 0.566 -> 0.943 /
+#              0.682), 0.587 / 0.311 before
 #              box-size noise, one motion model, the 0.3 m merge distance and the geometric
 #              gate, 0.860 / 0.511 before the box-height term, 0.868 / 0.574 before boxes
 #              cut at the bottom were read, 0.851 / 0.525 before 32 hypotheses; CMC2's IDF1
 #              swings by +-0.08 with any small change: over 32 runs with 5 % of the boxes
 #              dropped, scripts/perturbed_runs.py, the cut boxes raised the mean from
 #              0.832 / 0.493 to 0.860 / 0.571, the hypotheses to 0.881 / 0.566)
-#   WILDTRACK  0.920 / 0.905  (bar 0.85 / 0.80: met) with the settings `convert wildtrack`
+#   WILDTRACK  0.925 / 0.908  (bar 0.85 / 0.80: met; 0.920 / 0.905 before the people
+#              preset's vertical noise of its own) with the settings `convert wildtrack`
 #              writes for annotated boxes (multi_view, two cameras to start a track, the
 #              boxes' bottom centres tracked; 0.876 / 0.861 with their centres, 0.907 / 0.898
 #              before the hypotheses);
-#              the preset alone (wildtrack-preset) 0.813 / 0.874 (0.772 / 0.820 before the
+#              the preset alone (wildtrack-preset) 0.867 / 0.888 (0.813 / 0.874 before boxes
+#              from the floor, 0.772 / 0.820 before the
 #              box-height term, 0.804 / 0.845 before cut boxes: annotated boxes are never cut,
 #              0.790 / 0.831 before the hypotheses)
-mvtrack_real_data_test(cmc1 0.97 0.97)
-mvtrack_real_data_test(cmc2 0.86 0.58)
-mvtrack_real_data_test(wildtrack 0.90 0.89)
-mvtrack_real_data_test(wildtrack-preset 0.80 0.86)
+mvtrack_real_data_test(cmc1 0.98 0.98)
+mvtrack_real_data_test(cmc2 0.93 0.64)
+mvtrack_real_data_test(wildtrack 0.91 0.89)
+mvtrack_real_data_test(wildtrack-preset 0.85 0.87)

@@ -33,7 +33,7 @@ void RunTrackCommand(const TrackCommandOptions& options) {
                              tracker_options.hypotheses, r.hypothesis_branches, r.hypothesis_cost, r.greedy_cost);
   if (tracker_options.cut_box_probability > 0.0)
     std::cout << fmt::format("{} updates read a box as cut at the bottom (its top measured)\n", r.cut_boxes_used);
-  if (tracker_options.box_from_floor)
+  if (tracker_options.BoxFromFloor())
     std::cout << fmt::format("{} boxes' heights updated their track's depth and height\n", r.box_heights_used);
   std::cout << fmt::format("{} tracklets ({} started, {} duplicates deleted, {} too short, {} linked onto an earlier "
                            "one) in {:.2f} s ({:.0f} frames/s)\n",

@@ -143,7 +143,7 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
         lin.top_visible = LinearisePixel(cam, top, &lin.top);
         // The top moves with the tracked point: the update's first-order term is taken there.
         lin.top.linearised_at = position.mean;
-        if (options_.box_from_floor) {
+        if (options_.BoxFromFloor()) {
           // ... twice as fast in height, the top being at twice the centre's.
           lin.top.jacobian.col(2) *= 2.0;
           lin.top.hph = lin.top.jacobian * position.cov * lin.top.jacobian.transpose();
@@ -209,7 +209,7 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
 }
 
 double Tracker::PredictedHeightPx(const Camera& cam, int class_index, const Eigen::Vector3d& position) const {
-  if (!options_.box_from_floor)
+  if (!options_.BoxFromFloor())
     return PredictedBoxHeightPx(cam, position, classes_[class_index].size_m.z(), options_.measured_point == "bottom");
   const auto floor_box = PredictFloorBoxHeight(cam, position);
   return floor_box ? std::exp(floor_box->log_height_px) : 0.0;
@@ -230,7 +230,7 @@ void Tracker::Update(const Camera& cam, const PixelInnovation& linearised, const
   }
   ImmPixelUpdate(linearised, o.pixel, RobustSigmaPx(o.sigma_px, d2, options_.robust_dof), &t->state);
   // A box whose top or bottom the image's edge clips has lost its height.
-  if (options_.box_from_floor && whole_box && o.top_known &&
+  if (options_.BoxFromFloor() && whole_box && o.top_known &&
       o.pixel.y() + 0.5 * o.box_height_px < cam.intrinsics().height_px - kImageBorderPx &&
       ImmFloorBoxHeightUpdate(cam, o.box_height_px, options_.box_height_log_sigma, kBoxHeightTruncationD2, &t->state))
     ++report_.box_heights_used;

@@ -98,7 +98,7 @@ class Tracker {
   // The height of the upright object a track is, as its boxes are predicted [m]: its class's
   // size_m height, or with tracking.box_from_floor twice its centre's height.
   double BoxHeightM(int class_index, const Eigen::Vector3d& position) const {
-    return options_.box_from_floor ? std::max(0.0, 2.0 * position.z()) : classes_[class_index].size_m.z();
+    return options_.BoxFromFloor() ? std::max(0.0, 2.0 * position.z()) : classes_[class_index].size_m.z();
   }
   // The predicted box height of a track in `cam` [px] (0: none): its class's height projected
   // (PredictedBoxHeightPx), or with box_from_floor PredictFloorBoxHeight's.

@@ -34,9 +34,9 @@ void TrackerOptions::Check() const {
   MVTRACK_CHECK_OPTION(cut_box_probability == 0.0 || box_height_log_sigma > 0.0,
                        "tracking.cut_box_probability {} needs tracking.box_height_log_sigma > 0 (0: off)",
                        cut_box_probability);
-  MVTRACK_CHECK_OPTION(!box_from_floor || (box_height_log_sigma > 0.0 && measured_point == "centre"),
-                       "tracking.box_from_floor (true in the people preset) needs box_height_log_sigma > 0 and measured_point "
-                       "centre: set box_from_floor: false to track a box's bottom or without box heights");
+  MVTRACK_CHECK_OPTION(!BoxFromFloor() || box_height_log_sigma > 0.0,
+                       "tracking.box_from_floor (true in the people preset) needs box_height_log_sigma > 0: set "
+                       "box_from_floor: false to track without box heights");
   MVTRACK_CHECK_OPTION(gate_chi2 > 0.0, "tracking.gate_chi2 must be > 0, got {}", gate_chi2);
   MVTRACK_CHECK_OPTION(association == "per_camera" || association == "multi_view",
                        "tracking.association must be 'per_camera' or 'multi_view', got '{}'", association);

@@ -78,6 +78,10 @@ struct TrackerOptions {
   // that one camera's pixel cannot tell, and of two people in file along the cameras' axis the
   // nearer one has the taller box in every frame, not only where association compares them.
   bool box_from_floor = false;
+  // box_from_floor where it applies: a track measured at its box's centre has a height of its
+  // own; one measured at its bottom (on the floor) has none, and its boxes are compared with
+  // its class's height as without it.
+  bool BoxFromFloor() const { return box_from_floor && measured_point == "centre"; }
   // 0: off. Else (with box heights and the box centre as the measured point), where a nearer
   // track's box or the image's bottom edge can hide a track's lower part, a box shorter than
   // its class would be there may be one cut at the bottom, with this prior probability: the
@@ -171,7 +175,7 @@ struct TrackerOptions {
     v("initial_move_probability", initial_move_probability, "probability that a new track is moving [0..1]");
     v("gate_chi2", gate_chi2, "chi-square gate on the pixel innovation (2 dof; 13.8 = 99.9 %)");
     v("box_height_log_sigma", box_height_log_sigma, "0: off; else boxes' heights are compared with their class's size_m height projected at each track (log-ratio sigma; upright objects such as people)");
-    v("box_from_floor", box_from_floor, "false: boxes are compared with their class's height; true: a box spans from the floor to twice the track's centre height (people), and its height also updates the track (needs box_height_log_sigma and measured_point centre)");
+    v("box_from_floor", box_from_floor, "false: boxes are compared with their class's height; true: a box spans from the floor to twice the track's centre height (people), and its height also updates the track (needs box_height_log_sigma; measured_point centre only, off for bottom)");
     v("cut_box_probability", cut_box_probability, "0: off; else where a nearer track or the image's bottom edge can hide a track's lower part, a box shorter than its class there may be cut at the bottom with this probability, and is then matched and measured by its top centre (needs box_height_log_sigma and measured_point centre; 0 for annotated boxes)");
     v("association", association, "per_camera (each camera's detections in the image) or multi_view (clustered across cameras, matched in 3D, then per camera)");
     v("multi_view_gate_chi2", multi_view_gate_chi2, "multi_view: chi-square gate on the 3D track-cluster distance (3 dof; 16.3 = 99.9 %)");

@@ -174,14 +174,15 @@ TEST(TrackerPeople, BoxHeightsFromTheFloorFixDepthAndKeepIdentities) {
   EXPECT_GT(z_tall - z_short, 0.5 * (0.9 - 0.75));
 }
 
-TEST(TrackerPeople, BoxFromFloorNeedsBoxHeightsOfTheCentre) {
+TEST(TrackerPeople, BoxFromFloorNeedsBoxHeightsAndAppliesToTheCentre) {
   TrackerOptions o = PeopleOptions(true);
   EXPECT_NO_THROW(o.Check());
-  o.measured_point = "bottom";
-  EXPECT_THROW(o.Check(), OptionError);
-  o = PeopleOptions(true);
   o.box_height_log_sigma = 0.0;
   EXPECT_THROW(o.Check(), OptionError);
+  // A track of a box's bottom has no height of its own: there the option is off.
+  o.measured_point = "bottom";
+  EXPECT_FALSE(o.BoxFromFloor());
+  EXPECT_NO_THROW(o.Check());
   o = PeopleOptions(true);
   o.move_vertical_acceleration_noise_m_per_s2 = -0.1;
   EXPECT_THROW(o.Check(), OptionError);
