@@ -64,11 +64,12 @@ struct TrackerOptions {
   // Association: chi-square gate on the pixel innovation (2 dof; 13.8 = 99.9 %).
   double gate_chi2 = 13.8;
   // 0: off. Else the per-camera association also compares each box's height with the height
-  // its class (size_m z, standing upright on its bottom) would have at the track, as a
-  // log-ratio with this standard deviation: of two people on one camera's ray, the nearer has
-  // the taller box. The term is truncated at two sigmas, so a box cut short by an occluder or
-  // the image edge counts no worse than a 2-sigma one. For upright objects (people); a flat
-  // plate's box height depends on the view, not on its size_m.
+  // its class (size_m z, standing upright on its bottom; with box_from_floor the track's own
+  // height) would have at the track, as a log-ratio with this standard deviation: of two
+  // people on one camera's ray, the nearer has the taller box. The term is truncated at two
+  // sigmas, so a box cut short by an occluder or the image edge counts no worse than a
+  // 2-sigma one. For upright objects (people); a flat plate's box height depends on the view,
+  // not on its size_m.
   double box_height_log_sigma = 0.0;
   // false: a box's predicted height is its class's size_m height, the same for every track.
   // true (needs box heights and the box centre as the measured point): the box spans from the
@@ -174,7 +175,7 @@ struct TrackerOptions {
     v("initial_velocity_sigma_m_per_s", initial_velocity_sigma_m_per_s, "velocity uncertainty of a new track [m/s]");
     v("initial_move_probability", initial_move_probability, "probability that a new track is moving [0..1]");
     v("gate_chi2", gate_chi2, "chi-square gate on the pixel innovation (2 dof; 13.8 = 99.9 %)");
-    v("box_height_log_sigma", box_height_log_sigma, "0: off; else boxes' heights are compared with their class's size_m height projected at each track (log-ratio sigma; upright objects such as people)");
+    v("box_height_log_sigma", box_height_log_sigma, "0: off; else boxes' heights are compared with the height predicted at each track, its class's size_m height or with box_from_floor its own (log-ratio sigma; upright objects such as people)");
     v("box_from_floor", box_from_floor, "false: boxes are compared with their class's height; true: a box spans from the floor to twice the track's centre height (people), and its height also updates the track (needs box_height_log_sigma; measured_point centre only, off for bottom)");
     v("cut_box_probability", cut_box_probability, "0: off; else where a nearer track or the image's bottom edge can hide a track's lower part, a box shorter than its class there may be cut at the bottom with this probability, and is then matched and measured by its top centre (needs box_height_log_sigma and measured_point centre; 0 for annotated boxes)");
     v("association", association, "per_camera (each camera's detections in the image) or multi_view (clustered across cameras, matched in 3D, then per camera)");
