@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """perturbed_runs.py drops what it says and scores what mvtrack scores: on a 10 s simulated
 trial (calibrated), run 0 is the trial as it is, each perturbed run keeps about 1 - drop of the
-detections, the same seed keeps the same ones, the trial folder is left untouched, and a failing
+detections, the same seed keeps the same ones, --every K keeps a K-th of the frames (truth and
+frame rate alike), the trial folder is left untouched, and a failing
 mvtrack call ends the script with a message instead of a traceback.
 Usage: perturbed_runs_test.py MVTRACK"""
 
@@ -50,6 +51,17 @@ def main():
         r, b = runs(mvtrack, trial, pathlib.Path(tmp) / "b.json", "--runs", "1", "--drop", "0.3")
         expect(r.returncode == 0 and b["runs"][0] == a["runs"][1], "the same seed gives the same run")
         expect(sorted(p.name for p in trial.iterdir()) == before, "the trial folder is left as it was")
+        # Every third frame at 10 fps: a third of the detections, the truth thinned alike (else
+        # two thirds of it would be missed), the built-in config's fps divided.
+        r, c = runs(mvtrack, trial, pathlib.Path(tmp) / "e.json", "--runs", "1", "--drop", "0", "--every", "3",
+                    "--phase", "1")
+        expect(r.returncode == 0, f"--every 3 failed: {r.stderr[-300:]}")
+        share = c["runs"][0]["detections"] / a["runs"][1]["detections"]
+        expect(0.30 < share < 0.37, f"a third of the detections with --every 3, got {share:.3f}")
+        expect(c["runs"][0]["mota"] > 0.8, f"thinned truth and 10 fps track alike: {c['runs'][0]}")
+        expect(sorted(p.name for p in trial.iterdir()) == before, "the trial folder is left as it was")
+        r, _ = runs(mvtrack, trial, pathlib.Path(tmp) / "f.json", "--every", "2", "--phase", "2")
+        expect(r.returncode != 0 and "--phase" in r.stderr, f"a phase beyond --every is refused: {r.stderr[-300:]}")
         r, _ = runs(mvtrack, trial, pathlib.Path(tmp) / "c.json", "--runs", "1", "--", "--threshold", "-1")
         expect(r.returncode != 0 and "failed" in r.stderr and "Traceback" not in r.stderr,
                f"a failing evaluate ends the script with a message: {r.stderr[-300:]}")
