@@ -91,7 +91,6 @@ PairCost ScorePair(const LinearisedTrack& track, const PixelObservation& detecti
   return best;
 }
 
-
 // The "unassigned" column of each track: the cost of a detection on its gate.
 void FillAugmented(const Eigen::MatrixXd& cost, const std::vector<double>& min_log_det, double gate_chi2,
                    Eigen::MatrixXd* augmented) {
@@ -258,7 +257,7 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
   // Which reading each track's match had, once the assignment is made; and, when asked, what
   // it cost and the second best.
   bool solved = false;  // the decision is the augmented assignment's optimum
-  const auto report_cut = [&] {
+  const auto report = [&] {
     if (cut)
       for (int t = 0; t < nt; ++t) (*cut)[t] = result[t] >= 0 && scratch->cut(t, result[t]);
     if (!choice) return;
@@ -288,7 +287,7 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
   }
   if (!any) return;
   if (disjoint) {
-    report_cut();
+    report();
     return;
   }
   if (nt == 1 || nd == 1) {
@@ -298,7 +297,7 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
     cost.minCoeff(&rt, &rd);
     result.assign(nt, -1);
     result[rt] = static_cast<int>(rd);
-    report_cut();
+    report();
     return;
   }
   // Global nearest neighbour: each track may also stay unassigned, at the cost of a detection
@@ -311,7 +310,7 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
   for (int& r : result)
     if (r >= nd) r = -1;
   solved = true;
-  report_cut();
+  report();
 }
 
 double PredictedBoxHeightPx(const Camera& camera, const Eigen::Vector3d& point_in_world, double height_m,

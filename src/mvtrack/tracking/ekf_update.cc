@@ -163,8 +163,11 @@ bool ImmFloorBoxHeightUpdate(const Camera& camera, double box_height_px, double 
   if (!(box_height_px > 0.0) || !(log_sigma > 0.0)) return false;
   const double measured = std::log(box_height_px);
   const double r = log_sigma * log_sigma;
+  std::array<std::optional<FloorBoxHeight>, kMaxModels> predicted;
+  for (int j = 0; j < state->num_models; ++j) predicted[j] = PredictFloorBoxHeight(camera, state->models[j].mean.head<3>());
+  // The gate on the mixture's prediction (one model: its own).
   const Gaussian3 mixture = state->CombinedPosition();
-  const auto at_mixture = PredictFloorBoxHeight(camera, mixture.mean);
+  const auto at_mixture = state->num_models == 1 ? predicted[0] : PredictFloorBoxHeight(camera, mixture.mean);
   if (!at_mixture) return false;
   const double nu_mixture = measured - at_mixture->log_height_px;
   const double s_mixture = at_mixture->gradient * mixture.cov * at_mixture->gradient.transpose() + r;
@@ -174,11 +177,10 @@ bool ImmFloorBoxHeightUpdate(const Camera& camera, double box_height_px, double 
   bool updated = false;
   for (int j = 0; j < state->num_models; ++j) {
     Gaussian6& g = state->models[j];
-    const auto predicted = PredictFloorBoxHeight(camera, g.mean.head<3>());
-    if (!predicted) continue;
-    const Vector6d pht = g.cov.leftCols<3>() * predicted->gradient.transpose();
-    const double s = predicted->gradient * pht.head<3>() + r;
-    const double nu = measured - predicted->log_height_px;
+    if (!predicted[j]) continue;
+    const Vector6d pht = g.cov.leftCols<3>() * predicted[j]->gradient.transpose();
+    const double s = predicted[j]->gradient * pht.head<3>() + r;
+    const double nu = measured - predicted[j]->log_height_px;
     const Vector6d k = pht / s;
     g.mean += k * nu;
     g.cov -= k * pht.transpose();

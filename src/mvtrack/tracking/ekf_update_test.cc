@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include "mvtrack/tracking/association.h"
 #include "mvtrack/tracking/synthetic_scene_test_util.h"
 
 namespace mvtrack {
@@ -211,6 +212,8 @@ TEST(PredictFloorBoxHeight, IsTheImageOfFloorToTwiceTheHeightWithItsGradient) {
     const Eigen::Vector2d top = *cam.ProjectWorld(Eigen::Vector3d(p.x(), p.y(), 2.0 * p.z()));
     const Eigen::Vector2d bottom = *cam.ProjectWorld(Eigen::Vector3d(p.x(), p.y(), 0.0));
     EXPECT_NEAR(box->log_height_px, std::log((top - bottom).norm()), 1e-12);
+    // The association's prediction of an upright box twice the point's height, centred on it.
+    EXPECT_NEAR(box->log_height_px, std::log(PredictedBoxHeightPx(cam, p, 2.0 * p.z(), false)), 1e-12);
     for (int k = 0; k < 3; ++k) {
       const double h = 1e-6;
       Eigen::Vector3d a = p, b = p;
