@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 #include "mvtrack/util/error.h"
 
 namespace mvtrack {
@@ -79,6 +81,18 @@ void RtsStepBack(const MotionModels& models, const FilterStep& step, const Filte
                       ? StepBack<3>(cross.topRows<3>(), start, predicted, smoothed)
                       : StepBack<6>(cross, start, predicted, smoothed);
   if (!ok) *smoothed = step.filtered.Unpack();
+}
+
+Eigen::Matrix3d PositiveSemidefinite(const Eigen::Matrix3d& cov) {
+  const Eigen::Matrix3d sym = 0.5 * (cov + cov.transpose());
+  // Sylvester's criterion on the leading minors: cheap, and true for nearly every point.
+  const double m1 = sym(0, 0), m2 = sym(0, 0) * sym(1, 1) - sym(0, 1) * sym(0, 1);
+  if (m1 > 0.0 && m2 > 0.0 && sym.determinant() > 0.0) return sym;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(sym);
+  if (eig.info() != Eigen::Success || eig.eigenvalues().minCoeff() >= 0.0) return sym;
+  const Eigen::Matrix3d clamped =
+      eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() * eig.eigenvectors().transpose();
+  return 0.5 * (clamped + clamped.transpose());
 }
 
 }  // namespace mvtrack

@@ -25,6 +25,12 @@ struct FilterStep {
 // (not positive definite) step k keeps its filtered estimate.
 void RtsStepBack(const MotionModels& models, const FilterStep& step, const FilterStep& next, Gaussian6* smoothed);
 
+// A position covariance as it is written: symmetric, no eigenvalue below zero. The backward
+// pass adds a difference of covariances, which can leave an eigenvalue a rounding error below
+// zero (WILDTRACK once got a variance of -6e-11 m², and the trajectory reader refused the
+// file); such eigenvalues become zero. A valid covariance comes back as it was, symmetrised.
+Eigen::Matrix3d PositiveSemidefinite(const Eigen::Matrix3d& cov);
+
 // Calls emit(k, smoothed state of step k) for every step, last to first. `Steps` is any
 // random-access sequence of FilterStep (std::vector, ChunkedVector).
 template <typename Steps, typename Emit>

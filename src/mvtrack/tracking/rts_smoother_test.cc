@@ -76,5 +76,27 @@ TEST(RtsStepBack, KeepsTheFilteredStateWhenThePredictionIsNotPositiveDefinite) {
   EXPECT_EQ(smoothed.mean, filtered.mean);
 }
 
+TEST(PositiveSemidefinite, ZeroesEigenvaluesThatRoundingLeftBelowZero) {
+  // A valid covariance comes back as it was.
+  Eigen::Matrix3d valid;
+  valid << 0.04, 0.01, 0.0, 0.01, 0.02, 0.001, 0.0, 0.001, 0.0025;
+  EXPECT_TRUE(PositiveSemidefinite(valid).isApprox(valid, 1e-15));
+  // One that is singular (a variance of zero) too.
+  Eigen::Matrix3d singular = valid;
+  singular.row(2).setZero();
+  singular.col(2).setZero();
+  EXPECT_TRUE(PositiveSemidefinite(singular).isApprox(singular, 1e-15));
+  // The smoother's output once: a tiny negative variance, which the trajectory reader refuses.
+  Eigen::Matrix3d rounded = singular;
+  rounded(2, 2) = -6.5e-11;
+  rounded(0, 2) = rounded(2, 0) = 1e-12;
+  const Eigen::Matrix3d fixed = PositiveSemidefinite(rounded);
+  EXPECT_GE(fixed.diagonal().minCoeff(), 0.0);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(fixed);
+  EXPECT_GE(eig.eigenvalues().minCoeff(), -1e-18);
+  EXPECT_LT((fixed - rounded).norm(), 1e-9);
+  EXPECT_TRUE(fixed.isApprox(fixed.transpose(), 0.0));
+}
+
 }  // namespace
 }  // namespace mvtrack

@@ -159,7 +159,7 @@ TrackerResult Tracker::TakeResult() {
       TrajectoryPoint& p = out.points[k];
       p.frame = t.steps[k].frame;
       p.position_in_world = g.mean.head<3>();
-      p.covariance_m2 = g.cov.topLeftCorner<3, 3>();
+      p.covariance_m2 = PositiveSemidefinite(g.cov.topLeftCorner<3, 3>());
       p.num_cameras = t.steps[k].num_cameras;
     };
     if (options_.smooth && !options_.paper_mode) {
