@@ -31,8 +31,11 @@ mvtrack_real_data_test(cmc2-baseline 0.933 0.962 0.943 0.972)
 
 # mvtrack with the people preset (`mvtrack convert cmc|wildtrack` -> track -> evaluate).
 # Measured (0.5 m 3D for CMC, 1 m ground plane for WILDTRACK), floors a little below:
-#   CMC1       0.994 / 0.997  (issue 14's bar 0.90 / 0.85: met)
-#   CMC2       0.956 / 0.673  (bar 0.85 / 0.85: MOTA met, IDF1 not; 0.875 / 0.606 before
+#   CMC1       0.992 / 0.996  (issue 14's bar 0.90 / 0.85: met; 0.994 / 0.997 keeping copies
+#              of a history in the beam, hypothesis_merge_chi2: 0)
+#   CMC2       0.974 / 0.871  (bar 0.85 / 0.85: met; over 32 perturbed runs 0.967 / 0.832;
+#              0.956 / 0.673 keeping copies of a history in the beam (32 runs 0.943 / 0.682),
+#              0.875 / 0.606 before
 #              boxes from the floor (over the 32 perturbed runs 0.881 / 0.566 -> 0.943 /
 #              0.682), 0.587 / 0.311 before
 #              box-size noise, one motion model, the 0.3 m merge distance and the geometric
@@ -41,16 +44,18 @@ mvtrack_real_data_test(cmc2-baseline 0.933 0.962 0.943 0.972)
 #              swings by +-0.08 with any small change: over 32 runs with 5 % of the boxes
 #              dropped, scripts/perturbed_runs.py, the cut boxes raised the mean from
 #              0.832 / 0.493 to 0.860 / 0.571, the hypotheses to 0.881 / 0.566)
-#   WILDTRACK  0.925 / 0.908  (bar 0.85 / 0.80: met; 0.920 / 0.905 before the people
+#   WILDTRACK  0.932 / 0.910  (bar 0.85 / 0.80: met; 0.925 / 0.908 keeping copies of a history
+#              in the beam, 0.920 / 0.905 before the people
 #              preset's vertical noise of its own) with the settings `convert wildtrack`
 #              writes for annotated boxes (multi_view, two cameras to start a track, the
 #              boxes' bottom centres tracked; 0.876 / 0.861 with their centres, 0.907 / 0.898
 #              before the hypotheses);
-#              the preset alone (wildtrack-preset) 0.867 / 0.888 (0.813 / 0.874 before boxes
+#              the preset alone (wildtrack-preset) 0.879 / 0.892 (0.867 / 0.888 keeping copies,
+#              0.813 / 0.874 before boxes
 #              from the floor, 0.772 / 0.820 before the
 #              box-height term, 0.804 / 0.845 before cut boxes: annotated boxes are never cut,
 #              0.790 / 0.831 before the hypotheses)
 mvtrack_real_data_test(cmc1 0.98 0.98)
-mvtrack_real_data_test(cmc2 0.93 0.64)
-mvtrack_real_data_test(wildtrack 0.91 0.89)
-mvtrack_real_data_test(wildtrack-preset 0.85 0.87)
+mvtrack_real_data_test(cmc2 0.96 0.84)
+mvtrack_real_data_test(wildtrack 0.92 0.90)
+mvtrack_real_data_test(wildtrack-preset 0.86 0.88)

@@ -28,9 +28,11 @@ void RunTrackCommand(const TrackCommandOptions& options) {
                            r.detections.total, r.detections_used, r.detections.low_confidence, r.detections.invalid,
                            r.detections.unknown_class, r.detections.duplicate);
   if (tracker_options.hypotheses > 1 && !tracker_options.paper_mode)
-    std::cout << fmt::format("{} hypotheses kept, {} branches: the chosen history's cost {:.1f}, deciding each "
-                             "camera's assignment at once {:.1f} (twice the negative log-likelihood ratio)\n",
-                             tracker_options.hypotheses, r.hypothesis_branches, r.hypothesis_cost, r.greedy_cost);
+    std::cout << fmt::format("{} hypotheses kept, {} branches ({} dropped as the same as a likelier one): the chosen "
+                             "history's cost {:.1f}, deciding each camera's assignment at once {:.1f} (twice the "
+                             "negative log-likelihood ratio)\n",
+                             tracker_options.hypotheses, r.hypothesis_branches, r.hypotheses_merged, r.hypothesis_cost,
+                             r.greedy_cost);
   if (tracker_options.cut_box_probability > 0.0)
     std::cout << fmt::format("{} updates read a box as cut at the bottom (its top measured)\n", r.cut_boxes_used);
   if (tracker_options.BoxFromFloor())

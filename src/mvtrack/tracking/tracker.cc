@@ -410,6 +410,7 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
     for (const Tracklet& t : result.tracklets) ++result.report.tracklets_per_class[t.class_name];
   }
   result.report.hypothesis_branches = hypotheses.branches;
+  result.report.hypotheses_merged = hypotheses.merged;
   result.report.hypothesis_cost = hypotheses.cost;
   result.report.greedy_cost = hypotheses.greedy_cost;
   // Rays that could not be formed were counted by the tracker; the rest by the source.

@@ -64,6 +64,7 @@ struct TrackerReport {
   // the cost of the one chosen (twice its negative log-likelihood ratio against clutter) and
   // that of the history of each camera's best assignment, which hypotheses = 1 gives.
   int64_t hypothesis_branches = 0;
+  int64_t hypotheses_merged = 0;  // children dropped as the same as a likelier kept history
   double hypothesis_cost = 0.0;
   double greedy_cost = 0.0;
   std::map<std::string, int> tracklets_per_class;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <memory>
 
+#include <Eigen/Cholesky>
+
 #include "mvtrack/tracking/tracker_internal.h"
 
 namespace mvtrack::tracker_internal {
@@ -53,10 +55,57 @@ void Tracker::AddDetectionCosts() {
   }
 }
 
+void Tracker::LiveStates(std::vector<int>* ids, std::vector<Gaussian6>* states) const {
+  ids->clear();
+  states->clear();
+  for (const Track& t : alive_) {
+    if (t.ended()) continue;
+    ids->push_back(t.id);
+    states->push_back(t.state.Combined());
+  }
+}
+
+namespace {
+
+// A kept history's live tracks, for recognising children with the same future. Two copies of
+// one history differ little in covariance: twice the kept one's stands for their sum.
+struct LiveSummary {
+  std::vector<int> ids;
+  std::vector<Vector6d> means;
+  std::vector<Eigen::LLT<Matrix6d>> twice_cov;
+  bool comparable = true;  // every covariance positive definite
+};
+
+LiveSummary Summarise(const std::vector<int>& ids, const std::vector<Gaussian6>& states) {
+  LiveSummary s;
+  s.ids = ids;
+  for (const Gaussian6& g : states) {
+    s.means.push_back(g.mean);
+    s.twice_cov.emplace_back(2.0 * g.cov);
+    s.comparable = s.comparable && s.twice_cov.back().info() == Eigen::Success;
+  }
+  return s;
+}
+
+// True when `ids`/`states` are the kept history's tracks, each within max_chi2 of its state.
+bool SameLiveTracks(const LiveSummary& kept, const std::vector<int>& ids, const std::vector<Gaussian6>& states,
+                    double max_chi2) {
+  if (!kept.comparable || ids != kept.ids) return false;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    const Vector6d d = states[i].mean - kept.means[i];
+    if (!(d.dot(kept.twice_cov[i].solve(d)) < max_chi2)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 // tracking.hypotheses > 1: a beam search over the frames' association choices. Each frame,
 // every kept hypothesis (a whole tracker) is processed with each camera's best assignment
 // and, once per association whose second best is within hypothesis_margin, with that one
-// instead; the `hypotheses` children of least total cost are kept.
+// instead; the `hypotheses` children of least total cost are kept, a child whose live tracks
+// are those of a likelier kept one in nearly the same states (hypothesis_merge_chi2) not: its
+// future would be the same, and the beam keeps room for histories that differ.
 HypothesesResult TrackWithHypotheses(const std::vector<Camera>& cameras, const DetectionSource& source,
                                      const SceneConfig& scene, const TrackerOptions& options, DetectionCounts* counts,
                                      ProgressReporter* progress) {
@@ -73,6 +122,10 @@ HypothesesResult TrackWithHypotheses(const std::vector<Camera>& cameras, const D
   beam.push_back({0.0, std::make_unique<Tracker>(cameras, scene, options), true});
   std::vector<PixelObservation> obs, copy;
   std::vector<double> gaps;
+  std::vector<LiveSummary> kept;
+  std::vector<int> child_ids;
+  std::vector<Gaussian6> child_states;
+  const bool merge = options.hypothesis_merge_chi2 > 0.0;
   for (int f = 0; f < source.num_frames(); ++f) {
     source.Frame(f, &obs, counts);
     children.clear();
@@ -94,6 +147,7 @@ HypothesesResult TrackWithHypotheses(const std::vector<Camera>& cameras, const D
     std::stable_sort(children.begin(), children.end(),
                      [](const Hypothesis& a, const Hypothesis& b) { return a.cost < b.cost; });
     beam.clear();
+    kept.clear();
     bool greedy_kept = false;
     for (Hypothesis& c : children) {
       const bool room = static_cast<int>(beam.size()) < options.hypotheses - (greedy_kept ? 0 : 1);
@@ -101,6 +155,17 @@ HypothesesResult TrackWithHypotheses(const std::vector<Camera>& cameras, const D
       // The same choices reached in another order: one copy is enough.
       if (!c.greedy && !beam.empty() && std::abs(c.cost - beam.back().cost) <= 1e-9 * (1.0 + std::abs(c.cost)))
         continue;
+      if (merge) {
+        c.tracker->LiveStates(&child_ids, &child_states);
+        const bool same = std::any_of(kept.begin(), kept.end(), [&](const LiveSummary& k) {
+          return SameLiveTracks(k, child_ids, child_states, options.hypothesis_merge_chi2);
+        });
+        if (same && !c.greedy) {
+          ++result.merged;
+          continue;
+        }
+        kept.push_back(Summarise(child_ids, child_states));
+      }
       greedy_kept = greedy_kept || c.greedy;
       beam.push_back(std::move(c));
     }

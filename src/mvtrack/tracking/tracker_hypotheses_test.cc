@@ -100,6 +100,27 @@ TEST(TrackerHypotheses, FindALikelierHistoryThanEachCamerasBestAlone) {
               6 * kFrames, greedy_frames, beam_frames, beam.report.greedy_cost, beam.report.hypothesis_cost);
 }
 
+TEST(TrackerHypotheses, DropCopiesOfAHistorySoTheBeamKeepsHistoriesThatDiffer) {
+  const Crowd crowd;
+  // Eight histories, copies kept: most of the beam is one history with a choice of no
+  // consequence made otherwise, and what later frames favour has been pruned.
+  TrackerOptions keep_copies = CrowdOptions(8, 8.0);
+  keep_copies.hypothesis_merge_chi2 = 0.0;
+  const TrackerResult copies = TrackObjects(crowd.cameras, crowd.detections, crowd.config, keep_copies);
+  EXPECT_EQ(copies.report.hypotheses_merged, 0);
+  // Copies dropped (the default): the same eight find a far likelier history, and the cups
+  // keep their identities much longer (measured: cost -25777 -> -28728, frames 273 -> 473).
+  const TrackerResult diverse = TrackObjects(crowd.cameras, crowd.detections, crowd.config, CrowdOptions(8, 8.0));
+  EXPECT_GT(diverse.report.hypotheses_merged, 100);
+  EXPECT_LT(diverse.report.hypothesis_cost, copies.report.hypothesis_cost - 1000.0);
+  EXPECT_LE(diverse.report.hypothesis_cost, diverse.report.greedy_cost);
+  const int copies_frames = FramesOnOneIdentity(crowd, copies), diverse_frames = FramesOnOneIdentity(crowd, diverse);
+  EXPECT_GT(diverse_frames, copies_frames * 3 / 2);
+  std::printf("eight hypotheses, %ld dropped as copies: cost %.1f -> %.1f, frames on one identity %d -> %d\n",
+              static_cast<long>(diverse.report.hypotheses_merged), copies.report.hypothesis_cost,
+              diverse.report.hypothesis_cost, copies_frames, diverse_frames);
+}
+
 TEST(TrackerHypotheses, OptionsAreChecked) {
   const auto bad = [](auto set) {
     TrackerOptions o;
@@ -112,6 +133,7 @@ TEST(TrackerHypotheses, OptionsAreChecked) {
   EXPECT_THROW(bad([](TrackerOptions& o) { o.clutter_per_image = 0.0; }).Check(), OptionError);
   EXPECT_THROW(bad([](TrackerOptions& o) { o.hypothesis_margin = 0.0; }).Check(), OptionError);
   EXPECT_THROW(bad([](TrackerOptions& o) { o.new_track_cost = -1.0; }).Check(), OptionError);
+  EXPECT_THROW(bad([](TrackerOptions& o) { o.hypothesis_merge_chi2 = -0.1; }).Check(), OptionError);
   EXPECT_NO_THROW(bad([](TrackerOptions& o) { o.hypotheses = 32; }).Check());
 }
 

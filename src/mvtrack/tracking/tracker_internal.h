@@ -84,6 +84,8 @@ class Tracker {
   const std::vector<double>& run_gaps() const { return run_gaps_; }
   void FinishAll();
   TrackerResult TakeResult();
+  // The tracks alive now (not ended), in order of birth: their ids and moment-matched states.
+  void LiveStates(std::vector<int>* ids, std::vector<Gaussian6>* states) const;
 
  private:
   // Scales the observations' sigma_px (and gate sigma) by the estimated noise of their level.
@@ -157,6 +159,7 @@ class Tracker {
 struct HypothesesResult {
   std::unique_ptr<Tracker> tracker;
   int64_t branches = 0;     // children that took a second best
+  int64_t merged = 0;       // children dropped as the same as a likelier kept history
   double cost = 0.0;        // the chosen history's (twice its negative log-likelihood ratio)
   double greedy_cost = 0.0; // that of every camera's best assignment (hypotheses = 1)
 };

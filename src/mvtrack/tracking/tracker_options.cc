@@ -1,5 +1,7 @@
 #include "mvtrack/tracking/tracker_options.h"
 
+#include <cmath>
+
 #include "mvtrack/util/error.h"
 
 namespace mvtrack {
@@ -51,6 +53,8 @@ void TrackerOptions::Check() const {
   MVTRACK_CHECK_OPTION(clutter_per_image > 0.0, "tracking.clutter_per_image must be > 0, got {}", clutter_per_image);
   MVTRACK_CHECK_OPTION(new_track_cost >= 0.0, "tracking.new_track_cost must be >= 0, got {}", new_track_cost);
   MVTRACK_CHECK_OPTION(hypothesis_margin > 0.0, "tracking.hypothesis_margin must be > 0, got {}", hypothesis_margin);
+  MVTRACK_CHECK_OPTION(hypothesis_merge_chi2 >= 0.0 && std::isfinite(hypothesis_merge_chi2),
+                       "tracking.hypothesis_merge_chi2 must be >= 0, got {}", hypothesis_merge_chi2);
   MVTRACK_CHECK_OPTION(height_prior_sigma_m >= 0.0, "tracking.height_prior_sigma_m must be >= 0, got {}",
                        height_prior_sigma_m);
   MVTRACK_CHECK_OPTION(multi_view_gate_chi2 > 0.0, "tracking.multi_view_gate_chi2 must be > 0, got {}",

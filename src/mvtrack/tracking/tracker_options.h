@@ -105,6 +105,13 @@ struct TrackerOptions {
   // of sight belonged to (crowds). Time grows about N x (1 + branches).
   int hypotheses = 1;
   double hypothesis_margin = 8.0;
+  // hypotheses: a history whose live tracks are those of a likelier kept one, each within this
+  // squared Mahalanobis distance of it in position and velocity (6 dof, against twice the kept
+  // track's covariance), has the same future: it is dropped, and the beam keeps histories that
+  // differ. Without it the beam fills with copies of one history that differ in a choice of no
+  // consequence, and the history that later frames favour is pruned (CMC2: the chosen
+  // history's cost -39699 -> -40242, IDF1 0.67 -> 0.87). 0: only exact copies are dropped.
+  double hypothesis_merge_chi2 = 0.1;
   // hypotheses: how likely a camera detects a track in its image, in the open and behind a
   // nearer object of its class (whose predicted box overlaps it across). A hypothesis in which
   // a track is not seen pays for it, one in which a hidden track is not seen much less.
@@ -182,6 +189,7 @@ struct TrackerOptions {
     v("multi_view_gate_chi2", multi_view_gate_chi2, "multi_view: chi-square gate on the 3D track-cluster distance (3 dof; 16.3 = 99.9 %)");
     v("hypotheses", hypotheses, "1: each camera's best assignment decides at once; N > 1: the N most likely histories of assignments are kept and the likeliest wins at the end (crowds; costs time: 32 on CMC2 5 x, on WILDTRACK 23 x)");
     v("hypothesis_margin", hypothesis_margin, "hypotheses: a camera's second-best assignment within this cost of its best branches a hypothesis (squared Mahalanobis units)");
+    v("hypothesis_merge_chi2", hypothesis_merge_chi2, "hypotheses: a history whose tracks all lie this close (squared Mahalanobis, position and velocity) to a likelier one's is the same and dropped, keeping the beam diverse (0: exact copies only)");
     v("detection_probability", detection_probability, "hypotheses: probability that a camera detects a track in its image (0..1)");
     v("occluded_detection_probability", occluded_detection_probability, "hypotheses: the same for a track behind a nearer one of its class there (0..1)");
     v("new_track_cost", new_track_cost, "hypotheses: what a new track costs a hypothesis (-2 ln of its prior odds; squared Mahalanobis units)");
