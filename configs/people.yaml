@@ -80,6 +80,14 @@ tracking:
   # tracks in nearly the same states: hypothesis_merge_chi2, 0.1) are dropped, which leaves the
   # beam room for the histories that differ (CMC2 IDF1 0.67 -> 0.87).
   hypotheses: 32
+  # Two people cannot stand in one place: a history in which two tracks' centres are closer
+  # than a body's depth (0.4 m; the centres of people in view at once are closer in 0.5 % of
+  # CMC2's pairs, never under 0.25 m) pays up to 20 a frame (a soft hard-core prior), so two
+  # tracks drawn together by the boxes two people share where they overlap lose to the history
+  # that keeps them apart. CMC2, 32 perturbed runs: IDF1 0.832 -> 0.863 (costs 20 and 50 alike,
+  # 5 and 200 less).
+  exclusion_distance_m: 0.4
+  exclusion_cost: 20.0
   # People never stand quite still: one constant-velocity model, no resting model (which,
   # winning for a few frames, holds a walking person back and hands them to a neighbour).
   rest_model: false

@@ -33,7 +33,9 @@ mvtrack_real_data_test(cmc2-baseline 0.933 0.962 0.943 0.972)
 # Measured (0.5 m 3D for CMC, 1 m ground plane for WILDTRACK), floors a little below:
 #   CMC1       0.992 / 0.996  (issue 14's bar 0.90 / 0.85: met; 0.994 / 0.997 keeping copies
 #              of a history in the beam, hypothesis_merge_chi2: 0)
-#   CMC2       0.974 / 0.871  (bar 0.85 / 0.85: met; over 32 perturbed runs 0.967 / 0.832;
+#   CMC2       0.980 / 0.971  (bar 0.85 / 0.85: met; over 32 perturbed runs 0.971 / 0.863;
+#              0.974 / 0.871 allowing two tracks in one place, exclusion_distance_m: 0 (32
+#              runs 0.967 / 0.832),
 #              0.956 / 0.673 keeping copies of a history in the beam (32 runs 0.943 / 0.682),
 #              0.875 / 0.606 before
 #              boxes from the floor (over the 32 perturbed runs 0.881 / 0.566 -> 0.943 /
@@ -50,12 +52,13 @@ mvtrack_real_data_test(cmc2-baseline 0.933 0.962 0.943 0.972)
 #              writes for annotated boxes (multi_view, two cameras to start a track, the
 #              boxes' bottom centres tracked; 0.876 / 0.861 with their centres, 0.907 / 0.898
 #              before the hypotheses);
-#              the preset alone (wildtrack-preset) 0.879 / 0.892 (0.867 / 0.888 keeping copies,
+#              the preset alone (wildtrack-preset) 0.878 / 0.887 (0.879 / 0.892 allowing two
+#              tracks in one place, 0.867 / 0.888 keeping copies,
 #              0.813 / 0.874 before boxes
 #              from the floor, 0.772 / 0.820 before the
 #              box-height term, 0.804 / 0.845 before cut boxes: annotated boxes are never cut,
 #              0.790 / 0.831 before the hypotheses)
 mvtrack_real_data_test(cmc1 0.98 0.98)
-mvtrack_real_data_test(cmc2 0.96 0.84)
+mvtrack_real_data_test(cmc2 0.97 0.94)
 mvtrack_real_data_test(wildtrack 0.92 0.90)
 mvtrack_real_data_test(wildtrack-preset 0.86 0.88)

@@ -336,7 +336,10 @@ void Tracker::ProcessFrame(int frame, std::vector<PixelObservation>* observation
   std::vector<char>& used = used_;
   used.assign(obs.size(), 0);
   Associate(obs, &used);
-  if (hypotheses_) AddDetectionCosts();
+  if (hypotheses_) {
+    AddDetectionCosts();
+    AddExclusionCosts();
+  }
   for (size_t o = 0; o < obs.size(); ++o) report_.detections_used += used[o];
   for (Track& t : alive_) {
     FilterStep& step = t.steps.back();

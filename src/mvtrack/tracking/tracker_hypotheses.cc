@@ -100,6 +100,29 @@ bool SameLiveTracks(const LiveSummary& kept, const std::vector<int>& ids, const 
 
 }  // namespace
 
+// The soft hard-core prior on the tracks' positions (hypotheses only; exclusion_distance_m):
+// of two histories that explain the boxes alike, the one in which two tracks of a class stand
+// in one place is the less likely; this frame's updated positions, horizontally.
+void Tracker::AddExclusionCosts() {
+  const double d_min = options_.exclusion_distance_m;
+  if (!(d_min > 0.0) || !(options_.exclusion_cost > 0.0)) return;
+  floor_positions_.clear();
+  floor_classes_.clear();
+  for (const Track& t : alive_) {
+    if (t.ended()) continue;
+    floor_positions_.push_back(t.state.CombinedPosition().mean.head<2>());
+    floor_classes_.push_back(t.class_index);
+  }
+  for (size_t a = 0; a < floor_positions_.size(); ++a)
+    for (size_t b = a + 1; b < floor_positions_.size(); ++b) {
+      if (floor_classes_[a] != floor_classes_[b]) continue;
+      const double d = (floor_positions_[a] - floor_positions_[b]).norm();
+      if (d >= d_min) continue;
+      const double overlap = 1.0 - d / d_min;
+      frame_cost_ += options_.exclusion_cost * overlap * overlap;
+    }
+}
+
 // tracking.hypotheses > 1: a beam search over the frames' association choices. Each frame,
 // every kept hypothesis (a whole tracker) is processed with each camera's best assignment
 // and, once per association whose second best is within hypothesis_margin, with that one

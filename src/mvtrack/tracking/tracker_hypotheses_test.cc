@@ -134,6 +134,8 @@ TEST(TrackerHypotheses, OptionsAreChecked) {
   EXPECT_THROW(bad([](TrackerOptions& o) { o.hypothesis_margin = 0.0; }).Check(), OptionError);
   EXPECT_THROW(bad([](TrackerOptions& o) { o.new_track_cost = -1.0; }).Check(), OptionError);
   EXPECT_THROW(bad([](TrackerOptions& o) { o.hypothesis_merge_chi2 = -0.1; }).Check(), OptionError);
+  EXPECT_THROW(bad([](TrackerOptions& o) { o.exclusion_distance_m = -0.4; }).Check(), OptionError);
+  EXPECT_THROW(bad([](TrackerOptions& o) { o.exclusion_cost = -1.0; }).Check(), OptionError);
   EXPECT_NO_THROW(bad([](TrackerOptions& o) { o.hypotheses = 32; }).Check());
 }
 

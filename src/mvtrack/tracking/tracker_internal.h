@@ -107,6 +107,7 @@ class Tracker {
   double PredictedHeightPx(const Camera& cam, int class_index, const Eigen::Vector3d& position) const;
   void HoldDepth(Track* t) const;
   void AddDetectionCosts();
+  void AddExclusionCosts();
   void EndInvalidTracks(int frame);
   void Initiate(int frame, const std::vector<PixelObservation>& obs, const std::vector<char>& used);
   void MergeDuplicates(int frame);
@@ -140,6 +141,8 @@ class Tracker {
   std::vector<Ray> rays_;
   std::vector<int> ray_obs_;
   std::vector<Eigen::Vector3d> positions_;
+  std::vector<Eigen::Vector2d> floor_positions_;  // AddExclusionCosts: live tracks' x, y
+  std::vector<int> floor_classes_;
   std::vector<std::vector<int>> unused_by_class_;
   std::vector<Gaussian3> track_positions_;
   std::vector<InitiationRay> initiation_rays_;

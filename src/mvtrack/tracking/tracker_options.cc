@@ -52,6 +52,10 @@ void TrackerOptions::Check() const {
                        occluded_detection_probability);
   MVTRACK_CHECK_OPTION(clutter_per_image > 0.0, "tracking.clutter_per_image must be > 0, got {}", clutter_per_image);
   MVTRACK_CHECK_OPTION(new_track_cost >= 0.0, "tracking.new_track_cost must be >= 0, got {}", new_track_cost);
+  MVTRACK_CHECK_OPTION(exclusion_distance_m >= 0.0 && std::isfinite(exclusion_distance_m),
+                       "tracking.exclusion_distance_m must be >= 0, got {}", exclusion_distance_m);
+  MVTRACK_CHECK_OPTION(exclusion_cost >= 0.0 && std::isfinite(exclusion_cost),
+                       "tracking.exclusion_cost must be >= 0, got {}", exclusion_cost);
   MVTRACK_CHECK_OPTION(hypothesis_margin > 0.0, "tracking.hypothesis_margin must be > 0, got {}", hypothesis_margin);
   MVTRACK_CHECK_OPTION(hypothesis_merge_chi2 >= 0.0 && std::isfinite(hypothesis_merge_chi2),
                        "tracking.hypothesis_merge_chi2 must be >= 0, got {}", hypothesis_merge_chi2);

@@ -119,6 +119,14 @@ struct TrackerOptions {
   double occluded_detection_probability = 0.5;
   double new_track_cost = 20.0;
   double clutter_per_image = 1.0;
+  // hypotheses: two objects of one class cannot stand in one place. A history in which two
+  // tracks' centres are closer than exclusion_distance_m on the floor (horizontally) pays
+  // exclusion_cost (1 - d / exclusion_distance_m)² per frame (twice the negative log of a
+  // soft hard-core prior): two tracks drawn together by the boxes two people share where they
+  // overlap in a view make a history unlikely, and the one that keeps them apart wins.
+  // 0: off (stacked objects: the TSD preset).
+  double exclusion_distance_m = 0.0;
+  double exclusion_cost = 20.0;
 
   // Depth only from geometry that observes it.
   bool hold_depth_with_one_camera = true;
@@ -194,6 +202,8 @@ struct TrackerOptions {
     v("occluded_detection_probability", occluded_detection_probability, "hypotheses: the same for a track behind a nearer one of its class there (0..1)");
     v("new_track_cost", new_track_cost, "hypotheses: what a new track costs a hypothesis (-2 ln of its prior odds; squared Mahalanobis units)");
     v("clutter_per_image", clutter_per_image, "hypotheses: false detections of a class per camera and frame expected, spread over the image");
+    v("exclusion_distance_m", exclusion_distance_m, "hypotheses: two tracks of a class closer than this on the floor are improbable (0: off; stacked objects) [m]");
+    v("exclusion_cost", exclusion_cost, "hypotheses: what two tracks at one place cost a history per frame, falling as (1 - d / exclusion_distance_m)^2 (squared Mahalanobis units)");
     v("hold_depth_with_one_camera", hold_depth_with_one_camera, "a frame with one camera moves a track only across that camera's ray, never along it");
     v("max_single_camera_s", max_single_camera_s, "a track without two cameras measuring it in one frame for this long ends [s]");
     v("max_position_sigma_m", max_position_sigma_m, "a track whose position sigma (sqrt of the covariance trace) exceeds this ends [m]");

@@ -117,7 +117,7 @@ struct Score {
 
 // Each frame, people and track points are matched one to one, nearest pairs first, within
 // 0.5 m (lanes are 0.3 m apart: a point near two people goes to one).
-Score ScoreAgainstTruth(const Room& room, const TrackerResult& r) {
+Score ScoreAgainstTruth(const std::vector<Person>& people, const TrackerResult& r) {
   struct Point {
     size_t track;
     Eigen::Vector3d position;
@@ -125,18 +125,18 @@ Score ScoreAgainstTruth(const Room& room, const TrackerResult& r) {
   std::vector<std::vector<Point>> by_frame(kFrames);
   for (size_t t = 0; t < r.tracklets.size(); ++t)
     for (const TrajectoryPoint& q : r.tracklets[t].points) by_frame[q.frame].push_back({t, q.position_in_world});
-  std::vector<std::vector<int>> frames_on(room.people.size(), std::vector<int>(r.tracklets.size(), 0));
+  std::vector<std::vector<int>> frames_on(people.size(), std::vector<int>(r.tracklets.size(), 0));
   double sum2 = 0.0;
   int n = 0;
   for (int f = 0; f < kFrames; ++f) {
     std::vector<std::tuple<double, size_t, size_t>> pairs;
-    for (size_t p = 0; p < room.people.size(); ++p)
+    for (size_t p = 0; p < people.size(); ++p)
       for (size_t k = 0; k < by_frame[f].size(); ++k) {
-        const double e = (by_frame[f][k].position - room.people[p].centres[f]).norm();
+        const double e = (by_frame[f][k].position - people[p].centres[f]).norm();
         if (e < 0.5) pairs.emplace_back(e, p, k);
       }
     std::sort(pairs.begin(), pairs.end());
-    std::vector<char> person_used(room.people.size(), 0), point_used(by_frame[f].size(), 0);
+    std::vector<char> person_used(people.size(), 0), point_used(by_frame[f].size(), 0);
     for (const auto& [e, p, k] : pairs) {
       if (person_used[p] || point_used[k]) continue;
       person_used[p] = point_used[k] = 1;
@@ -158,7 +158,7 @@ TEST(TrackerPeople, BoxHeightsFromTheFloorFixDepthAndKeepIdentities) {
   const TrackerResult own = TrackObjects(room.cameras, room.detections, room.config, PeopleOptions(true));
   EXPECT_EQ(by_class.report.box_heights_used, 0);
   EXPECT_GT(own.report.box_heights_used, 5 * kFrames);
-  const Score a = ScoreAgainstTruth(room, by_class), b = ScoreAgainstTruth(room, own);
+  const Score a = ScoreAgainstTruth(room.people, by_class), b = ScoreAgainstTruth(room.people, own);
   std::printf("RMS %.3f -> %.3f m, frames on one track %d -> %d of %d\n", a.rms_m, b.rms_m, a.frames_on_one_track,
               b.frames_on_one_track, 5 * kFrames);
   EXPECT_LT(b.rms_m, 0.8 * a.rms_m);
@@ -172,6 +172,102 @@ TEST(TrackerPeople, BoxHeightsFromTheFloorFixDepthAndKeepIdentities) {
       if ((q.position_in_world - room.people[0].centres[q.frame]).norm() < 0.3) z_short = q.position_in_world.z();
     }
   EXPECT_GT(z_tall - z_short, 0.5 * (0.9 - 0.75));
+}
+
+// Six people of one height walk to and fro along x in lanes 0.45 m apart, passing each other
+// in every camera; where two boxes overlap (IoU > 0.2) the detector gives one box around both,
+// as CMC2's Faster R-CNN often does in a crowd, and a quarter of the boxes are missed. The
+// box centres scatter by 6 % of the height (a crowd's sloppier boxes).
+struct Passing {
+  std::vector<Camera> cameras;
+  SceneConfig config = test::MakeScene({{"person", false}}, kFps);
+  std::vector<Person> people;
+  std::vector<CameraDetections> detections;
+  Passing() {
+    const int n = 6;
+    const double lane = 0.45, centre_noise = 0.06, miss = 0.25, iou = 0.2;
+    const Eigen::Vector3d target(3.9, 1.9, 0.8);
+    for (const Eigen::Vector3d& c : {Eigen::Vector3d(0.2, 3.0, 2.2), Eigen::Vector3d(0.2, 1.2, 2.2),
+                                     Eigen::Vector3d(7.6, 3.3, 2.2), Eigen::Vector3d(7.6, 0.4, 2.2)})
+      cameras.push_back(test::LookAtCamera("cam" + std::to_string(cameras.size()), c, target));
+    config.classes[0].size_m = Eigen::Vector3d(0.5, 0.4, 1.7);
+    const double speeds[] = {0.9, 1.1, 0.7, 1.0, 0.8, 1.2};
+    for (int i = 0; i < n; ++i) {
+      Person p;
+      for (int f = 0; f < kFrames; ++f)
+        p.centres.emplace_back(3.9 + 1.3 * std::sin(speeds[i] / 1.3 * f / kFps + 1.7 * i), 1.9 + lane * (i - 0.5 * (n - 1)), 0.85);
+      people.push_back(p);
+    }
+    std::mt19937 rng(5);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    std::bernoulli_distribution missed(miss);
+    detections.resize(cameras.size());
+    struct Box {
+      double depth, x0, y0, x1, y1;
+    };
+    for (size_t c = 0; c < cameras.size(); ++c) {
+      const int cls = detections[c].InternClass("person");
+      detections[c].frames.resize(kFrames);
+      for (int f = 0; f < kFrames; ++f) {
+        std::vector<Box> boxes;
+        for (const Person& p : people) {
+          const Eigen::Vector3d& q = p.centres[f];
+          const auto centre = cameras[c].ProjectWorld(q);
+          const auto box = PredictFloorBoxHeight(cameras[c], q);
+          if (!centre || !box) continue;
+          const double h = std::exp(box->log_height_px), w = 0.3 * h;
+          boxes.push_back({cameras[c].Depth(q), centre->x() - 0.5 * w, centre->y() - 0.5 * h, centre->x() + 0.5 * w,
+                           centre->y() + 0.5 * h});
+        }
+        std::sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) { return a.depth < b.depth; });
+        std::vector<Box> seen;
+        for (const Box& b : boxes) {
+          bool merged = false;
+          for (Box& k : seen) {
+            const double iw = std::min(k.x1, b.x1) - std::max(k.x0, b.x0), ih = std::min(k.y1, b.y1) - std::max(k.y0, b.y0);
+            const double inter = std::max(0.0, iw) * std::max(0.0, ih);
+            const double uni = (k.x1 - k.x0) * (k.y1 - k.y0) + (b.x1 - b.x0) * (b.y1 - b.y0) - inter;
+            if (inter > iou * uni) {
+              k = {k.depth, std::min(k.x0, b.x0), std::min(k.y0, b.y0), std::max(k.x1, b.x1), std::max(k.y1, b.y1)};
+              merged = true;
+              break;
+            }
+          }
+          if (!merged) seen.push_back(b);
+        }
+        for (const Box& b : seen) {
+          if (missed(rng)) continue;
+          const double h = (b.y1 - b.y0) * std::exp(0.05 * noise(rng));
+          Detection d;
+          d.class_id = cls;
+          d.x_centre_px = 0.5 * (b.x0 + b.x1) + centre_noise * h * noise(rng);
+          d.y_centre_px = 0.5 * (b.y0 + b.y1) + centre_noise * h * noise(rng);
+          d.height_px = h;
+          d.width_px = b.x1 - b.x0;
+          d.confidence = 0.9;
+          if (d.y_centre_px - 0.5 * h < 0.0 || !cameras[c].InImage(Eigen::Vector2d(d.x_centre_px, d.y_centre_px + 0.5 * h)))
+            continue;
+          detections[c].frames[f].push_back(d);
+        }
+      }
+    }
+  }
+};
+
+TEST(TrackerPeople, TwoPeopleCannotStandInOnePlace) {
+  const Passing scene;
+  TrackerOptions o = PeopleOptions(true);
+  o.hypotheses = 32;
+  o.cut_box_probability = 0.12;
+  const TrackerResult anywhere = TrackObjects(scene.cameras, scene.detections, scene.config, o);
+  o.exclusion_distance_m = 0.4;
+  const TrackerResult apart = TrackObjects(scene.cameras, scene.detections, scene.config, o);
+  const Score a = ScoreAgainstTruth(scene.people, anywhere), b = ScoreAgainstTruth(scene.people, apart);
+  std::printf("frames on one track %d -> %d of %d, RMS %.3f -> %.3f m\n", a.frames_on_one_track,
+              b.frames_on_one_track, 6 * kFrames, a.rms_m, b.rms_m);
+  // Measured: 920 -> 1040 frames, RMS 0.092 m in both.
+  EXPECT_GT(b.frames_on_one_track, a.frames_on_one_track + 60);
+  EXPECT_LT(b.rms_m, 1.05 * a.rms_m);
 }
 
 TEST(TrackerPeople, BoxFromFloorNeedsBoxHeightsAndAppliesToTheCentre) {
