@@ -26,21 +26,26 @@ struct Person {
   std::vector<Eigen::Vector3d> centres;  // the body's centre, half its height up
 };
 
-// Five people 1.5-1.8 m tall walk to and fro along x (2.6-5.2 m) at up to 0.6-1.1 m/s in lanes
-// 0.3 m apart, so that in every camera they pass one behind the other many times. Their boxes:
-// from the floor to the top of the head, the height scattered by 5 % (a detector's, CMC),
-// the centre by 3 % of the height, one box in ten missed.
-struct Room {
+// The room's four cameras at its two ends, looking along it at `target`, and its people.
+struct PeopleScene {
   std::vector<Camera> cameras;
   SceneConfig config = test::MakeScene({{"person", false}}, kFps);
   std::vector<Person> people;
   std::vector<CameraDetections> detections;
-  Room() {
-    const Eigen::Vector3d target(3.9, 1.7, 0.8);
+  explicit PeopleScene(const Eigen::Vector3d& target) {
     for (const Eigen::Vector3d& c : {Eigen::Vector3d(0.2, 3.0, 2.2), Eigen::Vector3d(0.2, 1.2, 2.2),
                                      Eigen::Vector3d(7.6, 3.3, 2.2), Eigen::Vector3d(7.6, 0.4, 2.2)})
       cameras.push_back(test::LookAtCamera("cam" + std::to_string(cameras.size()), c, target));
     config.classes[0].size_m = Eigen::Vector3d(0.5, 0.4, 1.7);
+  }
+};
+
+// Five people 1.5-1.8 m tall walk to and fro along x (2.6-5.2 m) at up to 0.6-1.1 m/s in lanes
+// 0.3 m apart, so that in every camera they pass one behind the other many times. Their boxes:
+// from the floor to the top of the head, the height scattered by 5 % (a detector's, CMC),
+// the centre by 3 % of the height, one box in ten missed.
+struct Room : PeopleScene {
+  Room() : PeopleScene(Eigen::Vector3d(3.9, 1.7, 0.8)) {
     const double heights[] = {1.5, 1.8, 1.6, 1.75, 1.55};
     const double speeds[] = {0.6, 1.1, 0.8, 0.95, 0.7};
     for (int i = 0; i < 5; ++i) {
@@ -178,24 +183,16 @@ TEST(TrackerPeople, BoxHeightsFromTheFloorFixDepthAndKeepIdentities) {
 // in every camera; where two boxes overlap (IoU > 0.2) the detector gives one box around both,
 // as CMC2's Faster R-CNN often does in a crowd, and a quarter of the boxes are missed. The
 // box centres scatter by 6 % of the height (a crowd's sloppier boxes).
-struct Passing {
-  std::vector<Camera> cameras;
-  SceneConfig config = test::MakeScene({{"person", false}}, kFps);
-  std::vector<Person> people;
-  std::vector<CameraDetections> detections;
-  Passing() {
+struct Passing : PeopleScene {
+  Passing() : PeopleScene(Eigen::Vector3d(3.9, 1.9, 0.8)) {
     const int n = 6;
     const double lane = 0.45, centre_noise = 0.06, miss = 0.25, iou = 0.2;
-    const Eigen::Vector3d target(3.9, 1.9, 0.8);
-    for (const Eigen::Vector3d& c : {Eigen::Vector3d(0.2, 3.0, 2.2), Eigen::Vector3d(0.2, 1.2, 2.2),
-                                     Eigen::Vector3d(7.6, 3.3, 2.2), Eigen::Vector3d(7.6, 0.4, 2.2)})
-      cameras.push_back(test::LookAtCamera("cam" + std::to_string(cameras.size()), c, target));
-    config.classes[0].size_m = Eigen::Vector3d(0.5, 0.4, 1.7);
     const double speeds[] = {0.9, 1.1, 0.7, 1.0, 0.8, 1.2};
     for (int i = 0; i < n; ++i) {
       Person p;
       for (int f = 0; f < kFrames; ++f)
-        p.centres.emplace_back(3.9 + 1.3 * std::sin(speeds[i] / 1.3 * f / kFps + 1.7 * i), 1.9 + lane * (i - 0.5 * (n - 1)), 0.85);
+        p.centres.emplace_back(3.9 + 1.3 * std::sin(speeds[i] / 1.3 * f / kFps + 1.7 * i),
+                               1.9 + lane * (i - 0.5 * (n - 1)), 0.85);
       people.push_back(p);
     }
     std::mt19937 rng(5);
@@ -224,7 +221,8 @@ struct Passing {
         for (const Box& b : boxes) {
           bool merged = false;
           for (Box& k : seen) {
-            const double iw = std::min(k.x1, b.x1) - std::max(k.x0, b.x0), ih = std::min(k.y1, b.y1) - std::max(k.y0, b.y0);
+            const double iw = std::min(k.x1, b.x1) - std::max(k.x0, b.x0);
+            const double ih = std::min(k.y1, b.y1) - std::max(k.y0, b.y0);
             const double inter = std::max(0.0, iw) * std::max(0.0, ih);
             const double uni = (k.x1 - k.x0) * (k.y1 - k.y0) + (b.x1 - b.x0) * (b.y1 - b.y0) - inter;
             if (inter > iou * uni) {
@@ -245,7 +243,8 @@ struct Passing {
           d.height_px = h;
           d.width_px = b.x1 - b.x0;
           d.confidence = 0.9;
-          if (d.y_centre_px - 0.5 * h < 0.0 || !cameras[c].InImage(Eigen::Vector2d(d.x_centre_px, d.y_centre_px + 0.5 * h)))
+          const Eigen::Vector2d bottom(d.x_centre_px, d.y_centre_px + 0.5 * h);
+          if (d.y_centre_px - 0.5 * h < 0.0 || !cameras[c].InImage(bottom))
             continue;
           detections[c].frames[f].push_back(d);
         }
