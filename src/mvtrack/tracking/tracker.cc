@@ -126,9 +126,8 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
     // association and the update of both models.
     linearised.resize(members.size());
     const bool box_heights = options_.box_height_log_sigma > 0.0;
-    const bool point_is_bottom = options_.measured_point == "bottom";
     const double class_height_m = classes_[cls].size_m.z();
-    const bool cut_boxes = box.cut_box_cost >= 0.0 && box_heights && !point_is_bottom && class_height_m > 0.0;
+    const bool cut_boxes = box.cut_box_cost >= 0.0 && box_heights && !point_is_bottom_ && class_height_m > 0.0;
     depth_m_.clear();
     for (size_t m = 0; m < members.size(); ++m) {
       const Gaussian3 position = alive_[members[m]].state.CombinedPosition();
@@ -143,7 +142,7 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
         lin.top_visible = LinearisePixel(cam, top, &lin.top);
         // The top moves with the tracked point: the update's first-order term is taken there.
         lin.top.linearised_at = position.mean;
-        if (options_.BoxFromFloor()) {
+        if (box_from_floor_) {
           // ... twice as fast in height, the top being at twice the centre's.
           lin.top.jacobian.col(2) *= 2.0;
           lin.top.hph = lin.top.jacobian * position.cov * lin.top.jacobian.transpose();
@@ -209,8 +208,7 @@ void Tracker::Associate(const std::vector<PixelObservation>& obs, std::vector<ch
 }
 
 double Tracker::PredictedHeightPx(const Camera& cam, int class_index, const Eigen::Vector3d& position) const {
-  if (!options_.BoxFromFloor())
-    return PredictedBoxHeightPx(cam, position, classes_[class_index].size_m.z(), options_.measured_point == "bottom");
+  if (!box_from_floor_) return PredictedBoxHeightPx(cam, position, classes_[class_index].size_m.z(), point_is_bottom_);
   const auto floor_box = PredictFloorBoxHeight(cam, position);
   return floor_box ? std::exp(floor_box->log_height_px) : 0.0;
 }
@@ -230,7 +228,7 @@ void Tracker::Update(const Camera& cam, const PixelInnovation& linearised, const
   }
   ImmPixelUpdate(linearised, o.pixel, RobustSigmaPx(o.sigma_px, d2, options_.robust_dof), &t->state);
   // A box whose top or bottom the image's edge clips has lost its height.
-  if (options_.BoxFromFloor() && whole_box && o.top_known &&
+  if (box_from_floor_ && whole_box && o.top_known &&
       o.pixel.y() + 0.5 * o.box_height_px < cam.intrinsics().height_px - kImageBorderPx &&
       ImmFloorBoxHeightUpdate(cam, o.box_height_px, options_.box_height_log_sigma, kBoxHeightTruncationD2, &t->state))
     ++report_.box_heights_used;

@@ -67,9 +67,9 @@ class Tracker {
         young_track_frames_(FramesIn(options.young_track_s, scene.fps)),
         merge_after_frames_(FramesIn(options.merge_after_s, scene.fps)),
         estimate_noise_(options.estimate_noise && !options.paper_mode),
-        hypotheses_(options.hypotheses > 1 && !options.paper_mode), noise_(options.noise_estimate_samples) {
-    for (const ClassConfig& c : classes_)
-      prior_height_m_.push_back(options.measured_point == "bottom" ? 0.0 : 0.5 * c.size_m.z());
+        hypotheses_(options.hypotheses > 1 && !options.paper_mode), point_is_bottom_(options.measured_point == "bottom"),
+        box_from_floor_(options.BoxFromFloor()), noise_(options.noise_estimate_samples) {
+    for (const ClassConfig& c : classes_) prior_height_m_.push_back(point_is_bottom_ ? 0.0 : 0.5 * c.size_m.z());
   }
 
   // `observations` are the frame's (DetectionSource::Frame); their sigma_px is scaled in place
@@ -100,7 +100,7 @@ class Tracker {
   // The height of the upright object a track is, as its boxes are predicted [m]: its class's
   // size_m height, or with tracking.box_from_floor twice its centre's height.
   double BoxHeightM(int class_index, const Eigen::Vector3d& position) const {
-    return options_.BoxFromFloor() ? std::max(0.0, 2.0 * position.z()) : classes_[class_index].size_m.z();
+    return box_from_floor_ ? std::max(0.0, 2.0 * position.z()) : classes_[class_index].size_m.z();
   }
   // The predicted box height of a track in `cam` [px] (0: none): its class's height projected
   // (PredictedBoxHeightPx), or with box_from_floor PredictFloorBoxHeight's.
@@ -123,6 +123,10 @@ class Tracker {
       merge_after_frames_;
   bool estimate_noise_;
   bool hypotheses_;  // the frame's costs and alternatives are wanted
+  // The options' measured_point and BoxFromFloor(), read once: the per-track, per-camera
+  // predictions ask for them.
+  bool point_is_bottom_;
+  bool box_from_floor_;
   PixelNoiseEstimator noise_;
   std::vector<double> prior_height_m_;  // per class: the tracked point's usual height
   std::vector<Track> alive_;  // in order of birth
