@@ -9,7 +9,7 @@
 //                           rate doubles both the detections and the per-frame work (predict,
 //                           association, smoothing), so the cost per detection is the one of
 //                           a real trial, unlike piling more objects onto the table.
-//   BM_TrackTsdTrialHypotheses/8  the 30 fps trial with tracking.hypotheses 8 (the people
+//   BM_TrackTsdTrialHypotheses/8  the 30 fps trial with tracking.hypotheses.count 8 (the people
 //                           preset keeps 32): what deferring the decisions costs per
 //                           hypothesis on a long trial.
 // Counters: detections, det_per_s, and the accuracy at 0.15 m (MOTA, IDF1, RMS resting/moving
@@ -75,21 +75,21 @@ void BM_TrackTsdTrial(benchmark::State& state) {
   const Input& in = TrialInput(static_cast<int>(state.range(0)));
   TrackerOptions options;
   in.config.ReadSection("tracking", &options);
-  options.paper_mode = state.range(1) == 1;
+  if (state.range(1) == 1) options = WithPreset(options, "paper");
   TrackerResult result;
   for (auto _ : state) {
     result = TrackObjects(in.trial.cameras, in.detections, in.config.scene, options);
     benchmark::DoNotOptimize(result.tracklets.data());
   }
   SetCounters(in, result, &state);
-  state.SetLabel(options.paper_mode ? "paper mode" : "default");
+  state.SetLabel(state.range(1) == 1 ? "paper mode" : "default");
 }
 
 void BM_TrackTsdTrialHypotheses(benchmark::State& state) {
   const Input& in = TrialInput(30);
   TrackerOptions options;
   in.config.ReadSection("tracking", &options);
-  options.hypotheses = static_cast<int>(state.range(0));
+  options.hypotheses.count = static_cast<int>(state.range(0));
   TrackerResult result;
   for (auto _ : state) {
     result = TrackObjects(in.trial.cameras, in.detections, in.config.scene, options);

@@ -2,9 +2,10 @@
 # any folder.
 file(READ ${PROJECT_SOURCE_DIR}/configs/tsd.yaml MVTRACK_TSD_CONFIG_YAML)
 file(READ ${PROJECT_SOURCE_DIR}/configs/people.yaml MVTRACK_PEOPLE_CONFIG_YAML)
+file(READ ${PROJECT_SOURCE_DIR}/configs/paper.yaml MVTRACK_PAPER_CONFIG_YAML)
 configure_file(builtin_config.cc.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_config.cc @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/tsd.yaml
-  ${PROJECT_SOURCE_DIR}/configs/people.yaml)
+  ${PROJECT_SOURCE_DIR}/configs/people.yaml ${PROJECT_SOURCE_DIR}/configs/paper.yaml)
 
 mvtrack_add_library(NAME mvtrack_io
   SRCS

@@ -256,10 +256,10 @@ TEST(WildtrackImport, BoxesAsDetectionsGroundTruthFromPositionId) {
   EXPECT_NEAR(trial.truth[1].position_in_world.x(), -2.975, 1e-12);
   EXPECT_NEAR(trial.truth[1].position_in_world.y(), -8.975, 1e-12);
   // Annotated boxes: matched across cameras in 3D, two cameras start a track.
-  EXPECT_EQ(trial.rig.sections.at("tracking")["association"].as<std::string>(), "multi_view");
-  EXPECT_EQ(trial.rig.sections.at("tracking")["multi_class_min_cameras"].as<int>(), 2);
+  EXPECT_EQ(trial.rig.sections.at("tracking")["association"]["mode"].as<std::string>(), "multi_view");
+  EXPECT_EQ(trial.rig.sections.at("tracking")["initiation"]["multi_class_min_cameras"].as<int>(), 2);
   // Ground-plane truth: the boxes' bottom centres are tracked.
-  EXPECT_EQ(trial.rig.sections.at("tracking")["measured_point"].as<std::string>(), "bottom");
+  EXPECT_EQ(trial.rig.sections.at("tracking")["measurement"]["point"].as<std::string>(), "bottom");
 
   options.max_frames = 1;
   EXPECT_EQ(ImportWildtrackTrial(options).detections.at("CVLab1").frames.size(), 1u);

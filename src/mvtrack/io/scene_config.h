@@ -139,11 +139,15 @@ RigConfig ReadRigConfig(std::istream& in, const std::string& source_name);
 RigConfig ReadRigConfig(const std::filesystem::path& path);
 // The built-in TSD configuration (configs/tsd.yaml compiled into the binary).
 RigConfig BuiltinTsdConfig();
-// Names of the built-in presets ("tsd", "people").
+// Names of the built-in presets ("tsd", "people", "paper").
 const std::vector<std::string>& BuiltinConfigNames();
 // A built-in preset by name, with or without ".yaml" ("people", "people.yaml");
 // OptionError naming the known ones otherwise.
 RigConfig BuiltinConfig(const std::string& name);
+// `config` with the stage sections of the built-in preset `name` applied over its own, key by
+// key (the preset's own keys only, not those of the preset it builds on): `--paper-mode` is
+// WithPresetApplied(config, "paper"). OptionError for an unknown preset.
+RigConfig WithPresetApplied(const RigConfig& config, const std::string& name);
 // `path` when given, else the built-in TSD configuration. A path that is no file but the
 // bare name of a built-in preset (`--config people.yaml`) gives that preset; an existing
 // file of that name wins.

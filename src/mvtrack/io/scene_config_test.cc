@@ -160,8 +160,8 @@ TEST(BuiltinConfigs, PeoplePresetByNameAndAsPresetKey) {
   EXPECT_EQ(rig.scene.classes[0].name, "person");  // not given: the preset's
   const YAML::Node tracking = rig.sections.at("tracking");
   EXPECT_EQ(tracking["frames"].as<int>(), 7);
-  EXPECT_DOUBLE_EQ(tracking["min_confidence"].as<double>(),
-                   people.sections.at("tracking")["min_confidence"].as<double>());
+  EXPECT_DOUBLE_EQ(tracking["input"]["min_confidence"].as<double>(),
+                   people.sections.at("tracking")["input"]["min_confidence"].as<double>());
   EXPECT_DOUBLE_EQ(rig.sections.at("evaluation")["match_threshold_m"].as<double>(), 0.5);
   // A nested section given in both merges key by key: the user's box, the preset's margin.
   std::istringstream nested("preset: people\ncameras: [{name: a}]\ntracking: {volume: {min_m: [0, 0, 0], max_m: [4, 3, 2]}}\n");
@@ -182,7 +182,7 @@ TEST(BuiltinConfigs, PeoplePresetByNameAndAsPresetKey) {
     ReadRigConfig(bad, "bad.yaml");
     ADD_FAILURE() << "no error";
   } catch (const ParseError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.yaml:1: preset: unknown built-in preset 'robots' (known: tsd, people)"),
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:1: preset: unknown built-in preset 'robots' (known: tsd, people, paper)"),
               std::string::npos)
         << e.what();
   }

@@ -183,17 +183,17 @@ ImportedTrial ImportWildtrackTrial(const WildtrackImportOptions& options) {
   // two agreeing cameras are proof enough (a person near the area's edge or hidden in the
   // other views is seen by two), and exact boxes of seven views are grouped across cameras
   // and matched in 3D (`association: multi_view`, README "Data from elsewhere").
-  trial.rig.sections["tracking"]["association"] = "multi_view";
-  trial.rig.sections["tracking"]["multi_class_min_cameras"] = 2;
+  trial.rig.sections["tracking"]["association"]["mode"] = "multi_view";
+  trial.rig.sections["tracking"]["initiation"]["multi_class_min_cameras"] = 2;
   // The truth is where each person stands (a ground-grid position) and each box is that of a
   // cylinder standing there: a box's bottom centre is the image of the ground point, its centre
   // is not quite the image of any one point. Tracked on the floor (the height prior then holds
   // tracks at z = 0).
-  trial.rig.sections["tracking"]["measured_point"] = "bottom";
+  trial.rig.sections["tracking"]["measurement"]["point"] = "bottom";
   // A track on the floor has no height of its own to predict its boxes from: they are compared
   // with the class's, whose log-ratio sigma then also spans adults' heights (about 10 %).
-  trial.rig.sections["tracking"]["box_from_floor"] = false;
-  trial.rig.sections["tracking"]["box_height_log_sigma"] = 0.2;
+  trial.rig.sections["tracking"]["measurement"]["box_from_floor"] = false;
+  trial.rig.sections["tracking"]["measurement"]["box_height_log_sigma"] = 0.2;
   FinishImportedTrial(&trial);
   return trial;
 }

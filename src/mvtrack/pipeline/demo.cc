@@ -105,8 +105,7 @@ DemoReport RunDemo(const RigConfig& config, const DemoOptions& options) {
 
   if (options.compare_paper_mode) {
     timer.Restart();
-    TrackerOptions paper = tracking;
-    paper.paper_mode = true;
+    const TrackerOptions paper = WithPresetApplied(config, "paper").Read<TrackerOptions>();
     const TrackerResult paper_tracks = TrackObjects(inputs.cameras, inputs.detections, config.scene, paper);
     const std::vector<GroundTruthRow> truth = ReadGroundTruth(layout.GroundTruthPath());
     report.paper_mode_evaluation = EvaluateTrajectories(truth, paper_tracks.tracklets, config.scene, evaluation);

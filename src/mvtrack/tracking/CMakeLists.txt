@@ -1,17 +1,22 @@
 # module tracking: see docs/architecture.md
 mvtrack_add_library(NAME mvtrack_tracking
   SRCS
-    association.cc
+    assignment.cc
+    associator.cc
+    beam_search.cc
+    deleter.cc
     detection_source.cc
+    duplicate_merger.cc
     ekf_update.cc
+    hypothesiser.cc
     imm_filter.cc
-    initiation.cc
+    initiator.cc
+    measurement_model.cc
+    motion_model.cc
     multi_view_association.cc
     pixel_noise_estimator.cc
     rts_smoother.cc
     tracker.cc
-    tracker_hypotheses.cc
-    tracker_lifecycle.cc
     tracker_options.cc
     tracklet_linking.cc
     tracking_volume.cc
@@ -19,10 +24,10 @@ mvtrack_add_library(NAME mvtrack_tracking
   PUBLIC_LINK mvtrack_io mvtrack_camera mvtrack_util)
 
 mvtrack_add_test(NAME tracking_test
-  SRCS association_test.cc ekf_update_test.cc imm_filter_test.cc initiation_test.cc multi_view_association_test.cc
+  SRCS assignment_test.cc ekf_update_test.cc imm_filter_test.cc motion_model_test.cc initiator_test.cc multi_view_association_test.cc
        rts_smoother_test.cc tracker_test.cc tracklet_linking_test.cc detection_source_test.cc
        tracker_rules_test.cc tracking_volume_test.cc
-       pixel_noise_estimator_test.cc tracker_hypotheses_test.cc tracker_people_test.cc
+       pixel_noise_estimator_test.cc beam_search_test.cc tracker_people_test.cc
   LINK mvtrack_tracking)
 
 # The accuracy bars on a simulated 3-minute paper-preset trial (simulation + evaluation are

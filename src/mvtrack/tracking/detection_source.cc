@@ -9,9 +9,19 @@
 
 namespace mvtrack {
 
+void InputOptions::Check() const {
+  MVTRACK_CHECK_OPTION(min_confidence >= 0.0 && min_confidence <= 1.0,
+                       "tracking.input.min_confidence must be in [0, 1], got {}", min_confidence);
+  MVTRACK_CHECK_OPTION(max_outside_fraction >= 0.0, "tracking.input.max_outside_fraction must be >= 0, got {}",
+                       max_outside_fraction);
+  MVTRACK_CHECK_OPTION(duplicate_box_iou > 0.0 && duplicate_box_iou <= 1.0,
+                       "tracking.input.duplicate_box_iou must be in (0, 1] (1: off), got {}", duplicate_box_iou);
+}
+
 DetectionSource::DetectionSource(const std::vector<Camera>& cameras, const std::vector<CameraDetections>& detections,
-                                 const SceneConfig& scene, const TrackerOptions& options)
-    : cameras_(cameras), detections_(detections), options_(options) {
+                                 const SceneConfig& scene, const InputOptions& options,
+                                 const MeasurementModel& measurement)
+    : cameras_(cameras), detections_(detections), options_(options), measurement_(measurement) {
   if (cameras.size() != detections.size())
     throw DataError(fmt::format("tracker: {} cameras but {} detection sets", cameras.size(), detections.size()));
   class_map_.resize(cameras.size());
@@ -65,9 +75,6 @@ void DetectionSource::SuppressDuplicates(size_t first, std::vector<PixelObservat
 
 void DetectionSource::Frame(int frame, std::vector<PixelObservation>* out, DetectionCounts* counts) const {
   out->clear();
-  const bool bottom = options_.measured_point == "bottom";
-  // Paper mode keeps the paper's size-independent noise.
-  const double box_fraction = options_.paper_mode ? 0.0 : options_.box_sigma_fraction;
   for (size_t c = 0; c < cameras_.size(); ++c) {
     const auto& frames = detections_[c].frames;
     if (frame >= static_cast<int>(frames.size())) continue;
@@ -85,7 +92,7 @@ void DetectionSource::Frame(int frame, std::vector<PixelObservation>* out, Detec
         continue;
       }
       const double x = d.x_centre_px;
-      const double y = bottom ? d.y_centre_px + 0.5 * d.height_px : d.y_centre_px;
+      const double y = measurement_.MeasuredY(d);
       if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(d.confidence) || !std::isfinite(d.width_px) ||
           !std::isfinite(d.height_px) || x < -margin_x || x > intr.width_px + margin_x || y < -margin_y ||
           y > intr.height_px + margin_y) {
@@ -96,24 +103,10 @@ void DetectionSource::Frame(int frame, std::vector<PixelObservation>* out, Detec
         ++counts->low_confidence;
         continue;
       }
-      PixelObservation o;
-      o.camera = static_cast<int>(c);
-      o.class_index = class_index;
-      o.pixel = Eigen::Vector2d(x, y);
-      const double box_px = std::sqrt(std::max(0.0, d.width_px) * std::max(0.0, d.height_px));
-      const double geometric_sigma_px = std::hypot(options_.sigma_px, box_fraction * box_px);
-      o.sigma_px =
-          MeasurementSigmaPx(geometric_sigma_px, std::clamp(d.confidence, 0.0, 1.0), options_.confidence_exponent);
-      o.box_height_px = std::max(0.0, d.height_px);
-      if (!bottom) {
-        o.top_px = Eigen::Vector2d(x, d.y_centre_px - 0.5 * o.box_height_px);
-        o.top_known = o.top_px.y() > kImageBorderPx;
-      }
-      o.gate_sigma_px = options_.confidence_widens_gate || options_.paper_mode ? o.sigma_px : geometric_sigma_px;
-      out->push_back(o);
+      out->push_back(measurement_.Observe(d, static_cast<int>(c), class_index));
       boxes_.push_back(&d);
     }
-    if (options_.duplicate_box_iou < 1.0 && !options_.paper_mode) SuppressDuplicates(first, out, counts);
+    if (options_.duplicate_box_iou < 1.0) SuppressDuplicates(first, out, counts);
     // Stable insertion sort by class: a camera sees a few dozen detections per frame, and
     // std::stable_sort would allocate a buffer every call.
     for (size_t i = first + 1; i < out->size(); ++i) {

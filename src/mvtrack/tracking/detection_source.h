@@ -15,9 +15,32 @@
 #include "mvtrack/io/detections.h"
 #include "mvtrack/io/scene_config.h"
 #include "mvtrack/tracking/pixel_observation.h"
-#include "mvtrack/tracking/tracker_options.h"
+#include "mvtrack/tracking/measurement_model.h"
+#include "mvtrack/util/options_yaml.h"
 
 namespace mvtrack {
+
+// `tracking: input:`.
+struct InputOptions {
+  double min_confidence = 0.5;
+  // Boxes of one tracked class in one camera and frame that overlap more than this (IoU) are
+  // one detection, the more confident kept: what a detector's NMS does (ultralytics' default
+  // 0.7), for detection files from tools that skip it or merge two detectors' outputs. A
+  // duplicate box otherwise goes to a second, uncertain track nearby. 1: off.
+  double duplicate_box_iou = 0.7;
+  // A box's measured point this far outside the image (a fraction of its size) is no
+  // detection of anything in view.
+  double max_outside_fraction = 0.25;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v("min_confidence", min_confidence, "detections below this confidence are ignored [0..1]");
+    v("duplicate_box_iou", duplicate_box_iou, "boxes of one class, camera and frame overlapping more than this (IoU) are one detection, the more confident kept (a detector's NMS; 1: off)");
+    v("max_outside_fraction", max_outside_fraction, "a measured point further outside the image than this fraction of its size is rejected");
+  }
+  // Throws OptionError for values out of range.
+  void Check() const;
+};
 
 struct DetectionCounts {
   int64_t total = 0;
@@ -30,8 +53,9 @@ struct DetectionCounts {
 class DetectionSource {
  public:
   // `cameras[i]` saw `detections[i]`. Throws DataError when the sizes differ.
+  // `measurement` makes each detection's observation (its measured pixel and noise).
   DetectionSource(const std::vector<Camera>& cameras, const std::vector<CameraDetections>& detections,
-                  const SceneConfig& scene, const TrackerOptions& options);
+                  const SceneConfig& scene, const InputOptions& options, const MeasurementModel& measurement);
 
   // The longest camera's frame count (shorter cameras have no detections beyond their end).
   int num_frames() const { return num_frames_; }
@@ -46,7 +70,8 @@ class DetectionSource {
 
   const std::vector<Camera>& cameras_;
   const std::vector<CameraDetections>& detections_;
-  TrackerOptions options_;
+  InputOptions options_;
+  const MeasurementModel& measurement_;
   std::vector<std::vector<int>> class_map_;  // per camera: class_id → tracked class or -1
   std::vector<std::string> unknown_classes_;
   int num_frames_ = 0;

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "mvtrack/tracking/tracker_options.h"
+
 #include "mvtrack/tracking/ekf_update.h"
 #include "mvtrack/tracking/synthetic_scene_test_util.h"
 
@@ -18,25 +20,25 @@ TEST(DetectionSource, NoiseGrowsWithTheBoxAndTheGateWithTheConfidenceOnlyWhenAsk
   // A confident and an unconfident box of 100 x 400 px (sqrt(w h) = 200 px).
   dets.frames = {{{person, 640, 360, 100, 400, 1.0}, {person, 600, 360, 100, 400, 0.6}}};
   TrackerOptions options;
-  options.sigma_px = 2.0;
-  options.box_sigma_fraction = 0.08;
-  options.min_confidence = 0.3;
-  options.confidence_widens_gate = false;
+  options.measurement.sigma_px = 2.0;
+  options.measurement.box_sigma_fraction = 0.08;
+  options.input.min_confidence = 0.3;
+  options.measurement.confidence_widens_gate = false;
   const std::vector<CameraDetections> per_camera = {dets};  // the source keeps a reference
   std::vector<PixelObservation> obs;
   DetectionCounts counts;
-  DetectionSource(cameras, per_camera, scene, options).Frame(0, &obs, &counts);
+  DetectionSource(cameras, per_camera, scene, options.input, MeasurementModel(options.measurement, scene.TrackedClasses())).Frame(0, &obs, &counts);
   ASSERT_EQ(obs.size(), 2u);
   const double geometric = std::hypot(2.0, 0.08 * 200.0);  // 16.12 px
   EXPECT_NEAR(obs[0].sigma_px, geometric, 1e-9);
   EXPECT_NEAR(obs[0].GateSigmaPx(), geometric, 1e-9);
   // Confidence 0.6: (2 - 0.6)^10 = 28.9 times the noise in the update, not in the gate.
-  EXPECT_NEAR(obs[1].sigma_px, MeasurementSigmaPx(geometric, 0.6, options.confidence_exponent), 1e-9);
+  EXPECT_NEAR(obs[1].sigma_px, MeasurementSigmaPx(geometric, 0.6, options.measurement.confidence_exponent), 1e-9);
   EXPECT_GT(obs[1].sigma_px, 20.0 * geometric);
   EXPECT_NEAR(obs[1].GateSigmaPx(), geometric, 1e-9);
   // The paper's model (the default): the gate widens with the confidence's noise.
-  options.confidence_widens_gate = true;
-  DetectionSource(cameras, per_camera, scene, options).Frame(0, &obs, &counts);
+  options.measurement.confidence_widens_gate = true;
+  DetectionSource(cameras, per_camera, scene, options.input, MeasurementModel(options.measurement, scene.TrackedClasses())).Frame(0, &obs, &counts);
   ASSERT_EQ(obs.size(), 2u);
   EXPECT_NEAR(obs[1].GateSigmaPx(), obs[1].sigma_px, 1e-9);
 }
@@ -56,7 +58,7 @@ TEST(DetectionSource, DuplicateBoxesOfAClassAreOneDetection) {
   const std::vector<CameraDetections> per_camera = {dets};
   std::vector<PixelObservation> obs;
   DetectionCounts counts;
-  DetectionSource(cameras, per_camera, scene, TrackerOptions()).Frame(0, &obs, &counts);
+  DetectionSource(cameras, per_camera, scene, InputOptions(), MeasurementModel(MeasurementOptions(), scene.TrackedClasses())).Frame(0, &obs, &counts);
   ASSERT_EQ(obs.size(), 3u);
   EXPECT_EQ(counts.duplicate, 1);
   // Sorted by class, then input order: the 0.9 plate, the 0.8 plate, the cup.
@@ -66,14 +68,14 @@ TEST(DetectionSource, DuplicateBoxesOfAClassAreOneDetection) {
   EXPECT_EQ(obs[2].class_index, scene.TrackedClassIndex("cup"));
   // A lower threshold takes the 0.43 one too; 1 keeps every box.
   TrackerOptions options;
-  options.duplicate_box_iou = 0.4;
+  options.input.duplicate_box_iou = 0.4;
   counts = {};
-  DetectionSource(cameras, per_camera, scene, options).Frame(0, &obs, &counts);
+  DetectionSource(cameras, per_camera, scene, options.input, MeasurementModel(options.measurement, scene.TrackedClasses())).Frame(0, &obs, &counts);
   EXPECT_EQ(obs.size(), 2u);
   EXPECT_EQ(counts.duplicate, 2);
-  options.duplicate_box_iou = 1.0;
+  options.input.duplicate_box_iou = 1.0;
   counts = {};
-  DetectionSource(cameras, per_camera, scene, options).Frame(0, &obs, &counts);
+  DetectionSource(cameras, per_camera, scene, options.input, MeasurementModel(options.measurement, scene.TrackedClasses())).Frame(0, &obs, &counts);
   EXPECT_EQ(obs.size(), 4u);
   EXPECT_EQ(counts.duplicate, 0);
 }

@@ -4,7 +4,10 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "mvtrack/tracking/association.h"
+#include "mvtrack/tracking/motion_model.h"
+#include "mvtrack/tracking/tracker_options.h"
+
+#include "mvtrack/tracking/assignment.h"
 #include "mvtrack/tracking/synthetic_scene_test_util.h"
 
 namespace mvtrack {
@@ -82,7 +85,7 @@ TEST(EkfPixelUpdate, RepeatedTightUpdatesStayPositiveDefinite) {
   // covariance shrinks by orders of magnitude and must stay symmetric positive definite and
   // agree with the Joseph form.
   const std::vector<Camera> cams = test::RingCameras(5);
-  const MotionModels models = MakeMotionModels(TrackerOptions(), 1.0 / 30.0);
+  const MotionModels models = MakeMotionModels(MotionOptions(), 1.0 / 30.0);
   const MotionModel& rest = models.models[kRestModel];
   const Eigen::Vector3d truth(0.8, -0.8, 0.75);
   Gaussian6 g;
@@ -213,7 +216,7 @@ TEST(PredictFloorBoxHeight, IsTheImageOfFloorToTwiceTheHeightWithItsGradient) {
     const Eigen::Vector2d bottom = *cam.ProjectWorld(Eigen::Vector3d(p.x(), p.y(), 0.0));
     EXPECT_NEAR(box->log_height_px, std::log((top - bottom).norm()), 1e-12);
     // The association's prediction of an upright box twice the point's height, centred on it.
-    EXPECT_NEAR(box->log_height_px, std::log(PredictedBoxHeightPx(cam, p, 2.0 * p.z(), false)), 1e-12);
+    EXPECT_NEAR(box->log_height_px, std::log(PredictedBoxHeightPx(cam, p, 2.0 * p.z(), MeasuredPoint::kCentre)), 1e-12);
     for (int k = 0; k < 3; ++k) {
       const double h = 1e-6;
       Eigen::Vector3d a = p, b = p;

@@ -5,13 +5,6 @@
 namespace mvtrack {
 namespace {
 
-// Velocity variance the resting model keeps, so its covariance stays positive definite
-// and mixing into the moving model starts from "almost still".
-constexpr double kRestVelocitySigmaMPerS = 0.02;
-
-// Probability of at least one switch in dt_s for a Poisson switching rate.
-double SwitchProbability(double rate_per_s, double dt_s) { return -std::expm1(-rate_per_s * dt_s); }
-
 }  // namespace
 
 Matrix6d MotionModel::Transition(const Matrix6d& m) const {
@@ -44,53 +37,6 @@ void MotionModel::Predict(const Gaussian6& from, Gaussian6* to) const {
   to->mean.tail<3>() = c * from.mean.head<3>() + d * from.mean.tail<3>();
 }
 
-MotionModels MakeMotionModels(const TrackerOptions& options, double dt_s) {
-  MotionModels m;
-  const Eigen::Matrix3d i3 = Eigen::Matrix3d::Identity();
-  MotionModel& rest = m.models[kRestModel];
-  rest.transition.setZero();
-  rest.transition.topLeftCorner<3, 3>() = i3;
-  rest.blocks << 1.0, 0.0, 0.0, 0.0;
-  rest.process_noise.setZero();
-  if (options.paper_mode) {
-    m.num_models = 1;
-    rest.process_noise.topLeftCorner<3, 3>() = options.paper_position_variance_m2 * i3;
-    rest.process_noise.bottomRightCorner<3, 3>() = 1e-12 * i3;
-    m.switch_probability << 1.0, 0.0, 0.0, 1.0;
-    return m;
-  }
-  const double q_rest = options.rest_position_noise_m_per_sqrt_s;
-  rest.process_noise.topLeftCorner<3, 3>() = q_rest * q_rest * dt_s * i3;
-  rest.process_noise.bottomRightCorner<3, 3>() = kRestVelocitySigmaMPerS * kRestVelocitySigmaMPerS * i3;
-
-  MotionModel& move = m.models[kMoveModel];
-  move.transition.setIdentity();
-  move.transition.topRightCorner<3, 3>() = dt_s * i3;
-  move.blocks << 1.0, dt_s, 0.0, 1.0;
-  const double q_horizontal = options.move_acceleration_noise_m_per_s2;
-  const double q_vertical = options.move_vertical_acceleration_noise_m_per_s2 > 0.0
-                                ? options.move_vertical_acceleration_noise_m_per_s2
-                                : q_horizontal;
-  const Eigen::Matrix3d qa =
-      Eigen::Vector3d(q_horizontal * q_horizontal, q_horizontal * q_horizontal, q_vertical * q_vertical).asDiagonal();
-  move.process_noise.topLeftCorner<3, 3>() = dt_s * dt_s * dt_s / 3.0 * qa;
-  move.process_noise.topRightCorner<3, 3>() = dt_s * dt_s / 2.0 * qa;
-  move.process_noise.bottomLeftCorner<3, 3>() = dt_s * dt_s / 2.0 * qa;
-  move.process_noise.bottomRightCorner<3, 3>() = dt_s * qa;
-
-  if (!options.rest_model) {
-    // One model: the constant-velocity one, in slot 0 (a single model always sits there).
-    m.models[0] = move;
-    m.num_models = 1;
-    m.switch_probability.setIdentity();
-    return m;
-  }
-  const double p_rm = SwitchProbability(options.rest_to_move_rate_per_s, dt_s);
-  const double p_mr = SwitchProbability(options.move_to_rest_rate_per_s, dt_s);
-  m.switch_probability << 1.0 - p_rm, p_rm, p_mr, 1.0 - p_mr;
-  return m;
-}
-
 Gaussian6 ImmState::Combined() const {
   if (num_models == 1) return models[0];
   Gaussian6 g;
@@ -117,26 +63,6 @@ Gaussian3 ImmState::CombinedPosition() const {
     g.cov += probability(j) * (models[j].cov.topLeftCorner<3, 3>() + d * d.transpose());
   }
   return g;
-}
-
-ImmState MakeInitialState(const MotionModels& models, const TrackerOptions& options,
-                          const Eigen::Vector3d& position_in_world, const Eigen::Matrix3d& position_cov) {
-  ImmState s;
-  s.num_models = models.num_models;
-  Gaussian6 g;
-  g.mean.head<3>() = position_in_world;
-  g.cov.setZero();
-  g.cov.topLeftCorner<3, 3>() = position_cov;
-  const double sv = options.initial_velocity_sigma_m_per_s;
-  g.cov.bottomRightCorner<3, 3>() = sv * sv * Eigen::Matrix3d::Identity();
-  s.models[0] = g;
-  s.models[1] = g;
-  if (models.num_models == 1) {
-    s.probability << 1.0, 0.0;
-  } else {
-    s.probability << 1.0 - options.initial_move_probability, options.initial_move_probability;
-  }
-  return s;
 }
 
 void ImmPredict(const MotionModels& models, ImmState* state) {

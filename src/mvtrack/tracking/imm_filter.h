@@ -2,7 +2,7 @@
 // The motion part of a track: an Interacting Multiple Model filter (Blom & Bar-Shalom) of a
 // resting model (position random walk with tiny noise, velocity held at zero) and a
 // constant-velocity model (white acceleration), both on the state [x y z vx vy vz] in metres
-// and m/s. The paper's position-only random walk is the one-model case (paper_mode).
+// and m/s, or one model alone (motion_model.h makes the set from the options).
 //
 // Each frame: ImmPredict() (mixing + prediction), any number of ImmPixelUpdate() calls with
 // single-pixel measurements (ekf_update.h), then MostProbableModel() and that model's
@@ -12,7 +12,6 @@
 
 #include <Eigen/Core>
 
-#include "mvtrack/tracking/tracker_options.h"
 
 namespace mvtrack {
 
@@ -71,9 +70,6 @@ struct MotionModels {
   Eigen::Matrix2d switch_probability = Eigen::Matrix2d::Identity();
 };
 
-// The IMM pair (or the paper's single random walk) from the options, for frame interval dt_s.
-MotionModels MakeMotionModels(const TrackerOptions& options, double dt_s);
-
 struct ImmState {
   std::array<Gaussian6, kMaxModels> models;
   Eigen::Vector2d probability = Eigen::Vector2d(1.0, 0.0);  // model probabilities, sum 1
@@ -87,10 +83,6 @@ struct ImmState {
   // Its position part only (mean and 3x3 covariance), at a quarter of the cost.
   Gaussian3 CombinedPosition() const;
 };
-
-// A track's state at birth: position with an isotropic sigma, velocity zero.
-ImmState MakeInitialState(const MotionModels& models, const TrackerOptions& options,
-                          const Eigen::Vector3d& position_in_world, const Eigen::Matrix3d& position_cov);
 
 // Mixing + prediction by one frame.
 void ImmPredict(const MotionModels& models, ImmState* state);

@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "mvtrack/tracking/ekf_update.h"
-#include "mvtrack/tracking/initiation.h"
+#include "mvtrack/tracking/initiator.h"
 #include "mvtrack/util/assignment.h"
 
 namespace mvtrack {
@@ -31,7 +31,7 @@ Eigen::Matrix3d PointCovarianceM2(const std::vector<Camera>& cameras, const std:
 
 std::vector<ViewCluster> ClusterViews(const std::vector<Camera>& cameras, const std::vector<PixelObservation>& obs,
                                       const std::vector<int>& candidates, const TrackingVolume& volume,
-                                      const TrackerOptions& options) {
+                                      const InitiationOptions& options) {
   std::vector<InitiationRay> rays;
   std::vector<int> ray_obs;
   for (int o : candidates) {

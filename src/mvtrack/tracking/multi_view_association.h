@@ -15,7 +15,7 @@
 #include "mvtrack/camera/camera.h"
 #include "mvtrack/tracking/imm_filter.h"
 #include "mvtrack/tracking/pixel_observation.h"
-#include "mvtrack/tracking/tracker_options.h"
+#include "mvtrack/tracking/initiator.h"
 #include "mvtrack/tracking/tracking_volume.h"
 
 namespace mvtrack {
@@ -30,12 +30,12 @@ struct ViewCluster {
 };
 
 // Clusters of the observations `candidates` (indices into `obs`, one class): rays within
-// options.init_ray_distance_m of each other from >= 2 effective cameras, refined on the
-// reprojection error (at most options.init_max_reprojection_px RMS), inside `volume`. Rays
+// options.ray_distance_m of each other from >= 2 effective cameras, refined on the
+// reprojection error (at most options.max_reprojection_px RMS), inside `volume`. Rays
 // that cannot be formed or miss the volume join no cluster. Deterministic.
 std::vector<ViewCluster> ClusterViews(const std::vector<Camera>& cameras, const std::vector<PixelObservation>& obs,
                                       const std::vector<int>& candidates, const TrackingVolume& volume,
-                                      const TrackerOptions& options);
+                                      const InitiationOptions& options);
 
 // The covariance of a point measured by `members` (pixel noise sigma_px each) through the
 // cameras' projections. Identity · 1e6 m² when the cameras do not fix it.

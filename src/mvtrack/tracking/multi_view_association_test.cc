@@ -23,9 +23,9 @@ struct TwoPeople {
   }
 };
 
-TrackerOptions PeopleOptions() {
-  TrackerOptions o;
-  o.init_ray_distance_m = 0.3;
+InitiationOptions PeopleOptions() {
+  InitiationOptions o;
+  o.ray_distance_m = 0.3;
   return o;
 }
 

@@ -5,6 +5,9 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "mvtrack/tracking/motion_model.h"
+#include "mvtrack/tracking/tracker_options.h"
+
 namespace mvtrack {
 namespace {
 
@@ -29,7 +32,7 @@ Gaussian6 ReferenceStep(const MotionModel& model, const Gaussian6& start, const 
 
 TEST(RtsStepBack, EqualsTheTextbookStepForBothModels) {
   TrackerOptions options;
-  const MotionModels models = MakeMotionModels(options, 1.0 / 30.0);
+  const MotionModels models = MakeMotionModels(options.motion, 1.0 / 30.0);
   EXPECT_TRUE(models.models[kRestModel].HoldsVelocityAtZero());
   EXPECT_FALSE(models.models[kMoveModel].HoldsVelocityAtZero());
   std::mt19937 rng(11);
@@ -59,8 +62,8 @@ TEST(RtsStepBack, EqualsTheTextbookStepForBothModels) {
 
 TEST(RtsStepBack, KeepsTheFilteredStateWhenThePredictionIsNotPositiveDefinite) {
   TrackerOptions options;
-  options.paper_mode = true;
-  MotionModels models = MakeMotionModels(options, 1.0 / 30.0);
+  options.motion.model = MotionKind::kRandomWalk;
+  MotionModels models = MakeMotionModels(options.motion, 1.0 / 30.0);
   models.models[0].process_noise.setZero();
   FilterStep step, next;
   Gaussian6 filtered;

@@ -7,19 +7,19 @@
 // states, tracklet positions (m) and covariances (m²) are in that frame; cameras map it to
 // pixels with world_from_cam (conventions.md §3, §4).
 //
-// Per frame: every track is predicted (IMM, imm_filter.h); then, camera by camera and class
-// by class, the predicted tracks and that camera's detections are matched by a gated global
-// assignment (association.h) and each match updates its track (ekf_update.h); the detections
-// no track took start new objects (initiation.h); young tracks that merge into older ones
-// are deleted and lasting duplicates of any age merged; tracks end when they have no
-// measurement for max_missed_s, no second camera for max_single_camera_s, or leave the
-// tracking volume (tracking_volume.h), are measured behind a camera or lose their position
-// (covariance bound), keeping their good part. A frame measured by one camera moves a track
-// only across that camera's ray. Finished tracks measured by two cameras long enough are
-// smoothed (rts_smoother.h); tracklets of an object that was lost for a while and came back
-// nearby are joined (tracklet_linking.h), and returned. With tracking.hypotheses > 1 the
-// decisions are deferred: the likeliest histories of assignments are kept side by side, each a
-// whole tracker, and the likeliest at the end is the result (conventions.md §10).
+// The tracker is composed of components, each constructed from its own options section
+// (tracker_options.h), in the order its frame loop (tracker.cc: ProcessFrame) runs them: the
+// motion model predicts every track (motion_model.h, imm_filter.h); the associator matches the
+// frame's detections to the tracks, camera by camera through the hypothesiser's gated pair
+// costs and the assignment (associator.h, hypothesiser.h, assignment.h), each match updating
+// its track through the measurement model (measurement_model.h), which then fixes the depth of
+// tracks one camera measured; the deleter ends tracks that left the volume or lost their
+// position (deleter.h); the initiator starts new objects from rays that meet (initiator.h);
+// the duplicate merger joins two tracks of one object (duplicate_merger.h); the deleter ends
+// lost tracks. Finished tracks are smoothed (rts_smoother.h) and tracklets of one object
+// joined (tracklet_linking.h). With hypotheses.count > 1 the decisions are deferred: a beam
+// of whole trackers, one per history of assignments, and the likeliest at the end is the
+// result (beam_search.h).
 //
 // Deterministic: cameras, classes, tracks and detections are visited in fixed orders, no
 // threads; the same input gives the same output, bit for bit.
@@ -88,7 +88,7 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
                            ProgressReporter* progress = nullptr);
 
 // Copies of the cameras without lens distortion: what the paper's code used for rays and the
-// EKF (paper_mode).
+// EKF (measurement.lens_distortion false).
 std::vector<Camera> WithoutDistortion(const std::vector<Camera>& cameras);
 
 }  // namespace mvtrack

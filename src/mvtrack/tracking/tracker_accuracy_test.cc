@@ -73,7 +73,7 @@ class PaperPresetTrial : public ::testing::Test {
     }
     TrackerOptions options;
     in.config.ReadSection("tracking", &options);
-    options.paper_mode = paper_mode;
+    if (paper_mode) options = WithPreset(options, "paper");
     Scored s;
     s.result = TrackObjects(cameras, detections, in.config.scene, options);
     s.evaluation = EvaluateTrajectories(in.trial.ground_truth, s.result.tracklets, in.config.scene, EvaluationOptions());

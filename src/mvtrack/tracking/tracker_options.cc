@@ -1,83 +1,103 @@
 #include "mvtrack/tracking/tracker_options.h"
 
-#include <cmath>
+#include <yaml-cpp/yaml.h>
 
+#include "mvtrack/io/scene_config.h"
 #include "mvtrack/util/error.h"
 
 namespace mvtrack {
+namespace {
+
+constexpr RenamedKey kRenamed[] = {
+    {"min_confidence", "input.min_confidence"},
+    {"duplicate_box_iou", "input.duplicate_box_iou"},
+    {"max_outside_fraction", "input.max_outside_fraction"},
+    {"measured_point", "measurement.point"},
+    {"sigma_px", "measurement.sigma_px"},
+    {"box_sigma_fraction", "measurement.box_sigma_fraction"},
+    {"confidence_exponent", "measurement.confidence_exponent"},
+    {"confidence_widens_gate", "measurement.confidence_widens_gate"},
+    {"robust_dof", "measurement.robust_dof"},
+    {"estimate_noise", "measurement.estimate_noise"},
+    {"noise_estimate_samples", "measurement.noise_estimate_samples"},
+    {"box_height_log_sigma", "measurement.box_height_log_sigma"},
+    {"box_from_floor", "measurement.box_from_floor"},
+    {"cut_box_probability", "measurement.cut_box_probability"},
+    {"hold_depth_with_one_camera", "measurement.single_camera_depth", "true is 'hold', false 'free'"},
+    {"height_prior_sigma_m", "measurement.height_prior_sigma_m",
+     "a height prior is now chosen with measurement.single_camera_depth: height_prior"},
+    {"rest_model", "motion.model", "true is 'rest_move', false 'constant_velocity'"},
+    {"rest_position_noise_m_per_sqrt_s", "motion.rest_position_noise_m_per_sqrt_s"},
+    {"move_acceleration_noise_m_per_s2", "motion.move_acceleration_noise_m_per_s2"},
+    {"move_vertical_acceleration_noise_m_per_s2", "motion.move_vertical_acceleration_noise_m_per_s2"},
+    {"rest_to_move_rate_per_s", "motion.rest_to_move_rate_per_s"},
+    {"move_to_rest_rate_per_s", "motion.move_to_rest_rate_per_s"},
+    {"initial_velocity_sigma_m_per_s", "motion.initial_velocity_sigma_m_per_s"},
+    {"initial_move_probability", "motion.initial_move_probability"},
+    {"initial_position_sigma_m", "initiation.position_sigma_m"},
+    {"gate_chi2", "association.gate_chi2"},
+    {"association", "association.mode", "association is a section now: write association: {mode: ...}"},
+    {"multi_view_gate_chi2", "association.multi_view_gate_chi2"},
+    {"hypotheses", "hypotheses.count", "hypotheses is a section now: write hypotheses: {count: N}"},
+    {"hypothesis_margin", "hypotheses.margin"},
+    {"hypothesis_merge_chi2", "hypotheses.merge_chi2"},
+    {"detection_probability", "hypotheses.detection_probability"},
+    {"occluded_detection_probability", "hypotheses.occluded_detection_probability"},
+    {"new_track_cost", "hypotheses.new_track_cost"},
+    {"clutter_per_image", "hypotheses.clutter_per_image"},
+    {"exclusion_distance_m", "hypotheses.exclusion_distance_m"},
+    {"exclusion_cost", "hypotheses.exclusion_cost"},
+    {"max_single_camera_s", "ending.max_single_camera_s"},
+    {"max_position_sigma_m", "ending.max_position_sigma_m"},
+    {"max_missed_s", "ending.max_missed_s"},
+    {"min_measured_s", "ending.min_measured_s"},
+    {"init_ray_distance_m", "initiation.ray_distance_m"},
+    {"parallel_angle_rad", "initiation.parallel_angle_rad"},
+    {"unique_class_min_cameras", "initiation.unique_class_min_cameras"},
+    {"multi_class_min_cameras", "initiation.multi_class_min_cameras"},
+    {"init_max_reprojection_px", "initiation.max_reprojection_px"},
+    {"init_refine_iterations", "initiation.refine_iterations"},
+    {"new_track_min_distance_m", "initiation.min_distance_m"},
+    {"new_track_relaxed_distance_m", "initiation.relaxed_distance_m"},
+    {"relax_every_s", "initiation.relax_every_s"},
+    {"young_track_s", "duplicates.young_track_s"},
+    {"merge_distance_m", "duplicates.merge_distance_m"},
+    {"unique_merge_distance_m", "duplicates.unique_merge_distance_m"},
+    {"merge_after_s", "duplicates.merge_after_s"},
+    {"link", "linking.enabled"},
+    {"link_max_gap_s", "linking.max_gap_s"},
+    {"link_max_overlap_s", "linking.max_overlap_s"},
+    {"link_distance_m", "linking.distance_m"},
+    {"link_speed_m_per_s", "linking.speed_m_per_s"},
+    {"smooth", "smoothing.enabled"},
+    {"paper_mode", "preset: paper", "the paper's configuration is the 'paper' preset (or `mvtrack track --paper-mode`)"},
+    {"paper_position_variance_m2", "motion.random_walk_variance_m2_per_s", "now per second (0.1 m² per frame at 30 fps is 3.0)"},
+    {"paper_association_distance_m", "association.nearest_ray_distance_m"},
+};
+
+}  // namespace
+
+std::span<const RenamedKey> TrackerOptions::RenamedKeys() { return kRenamed; }
 
 void TrackerOptions::Check() const {
-  MVTRACK_CHECK_OPTION(min_confidence >= 0.0 && min_confidence <= 1.0, "tracking.min_confidence must be in [0, 1], got {}", min_confidence);
-  MVTRACK_CHECK_OPTION(max_outside_fraction >= 0.0, "tracking.max_outside_fraction must be >= 0, got {}", max_outside_fraction);
-  MVTRACK_CHECK_OPTION(measured_point == "centre" || measured_point == "bottom",
-                       "tracking.measured_point must be 'centre' or 'bottom', got '{}'", measured_point);
-  MVTRACK_CHECK_OPTION(sigma_px > 0.0, "tracking.sigma_px must be > 0, got {}", sigma_px);
-  MVTRACK_CHECK_OPTION(box_sigma_fraction >= 0.0, "tracking.box_sigma_fraction must be >= 0, got {}", box_sigma_fraction);
-  MVTRACK_CHECK_OPTION(confidence_exponent >= 0.0, "tracking.confidence_exponent must be >= 0, got {}", confidence_exponent);
-  MVTRACK_CHECK_OPTION(duplicate_box_iou > 0.0 && duplicate_box_iou <= 1.0,
-                       "tracking.duplicate_box_iou must be in (0, 1] (1: off), got {}", duplicate_box_iou);
-  MVTRACK_CHECK_OPTION(noise_estimate_samples >= 20, "tracking.noise_estimate_samples must be >= 20, got {}",
-                       noise_estimate_samples);
-  MVTRACK_CHECK_OPTION(robust_dof >= 0.0, "tracking.robust_dof must be >= 0 (0: Gaussian), got {}", robust_dof);
-  MVTRACK_CHECK_OPTION(rest_position_noise_m_per_sqrt_s > 0.0, "tracking.rest_position_noise_m_per_sqrt_s must be > 0");
-  MVTRACK_CHECK_OPTION(move_acceleration_noise_m_per_s2 > 0.0, "tracking.move_acceleration_noise_m_per_s2 must be > 0");
-  MVTRACK_CHECK_OPTION(move_vertical_acceleration_noise_m_per_s2 >= 0.0,
-                       "tracking.move_vertical_acceleration_noise_m_per_s2 must be >= 0 (0: as the horizontal), got {}",
-                       move_vertical_acceleration_noise_m_per_s2);
-  MVTRACK_CHECK_OPTION(rest_to_move_rate_per_s > 0.0, "tracking.rest_to_move_rate_per_s must be > 0, got {}", rest_to_move_rate_per_s);
-  MVTRACK_CHECK_OPTION(move_to_rest_rate_per_s > 0.0, "tracking.move_to_rest_rate_per_s must be > 0, got {}", move_to_rest_rate_per_s);
-  MVTRACK_CHECK_OPTION(initial_position_sigma_m > 0.0 && initial_velocity_sigma_m_per_s > 0.0, "tracking initial sigmas must be > 0");
-  MVTRACK_CHECK_OPTION(initial_move_probability > 0.0 && initial_move_probability < 1.0, "tracking.initial_move_probability must be in (0, 1)");
-  MVTRACK_CHECK_OPTION(box_height_log_sigma >= 0.0, "tracking.box_height_log_sigma must be >= 0 (0: off), got {}",
-                       box_height_log_sigma);
-  MVTRACK_CHECK_OPTION(cut_box_probability >= 0.0 && cut_box_probability < 1.0,
-                       "tracking.cut_box_probability must be in [0, 1) (0: off), got {}", cut_box_probability);
-  // A box is read as cut by comparing its height with the predicted one.
-  MVTRACK_CHECK_OPTION(cut_box_probability == 0.0 || box_height_log_sigma > 0.0,
-                       "tracking.cut_box_probability {} needs tracking.box_height_log_sigma > 0 (0: off)",
-                       cut_box_probability);
-  MVTRACK_CHECK_OPTION(!BoxFromFloor() || box_height_log_sigma > 0.0,
-                       "tracking.box_from_floor (true in the people preset) needs box_height_log_sigma > 0: set "
-                       "box_from_floor: false to track without box heights");
-  MVTRACK_CHECK_OPTION(gate_chi2 > 0.0, "tracking.gate_chi2 must be > 0, got {}", gate_chi2);
-  MVTRACK_CHECK_OPTION(association == "per_camera" || association == "multi_view",
-                       "tracking.association must be 'per_camera' or 'multi_view', got '{}'", association);
-  link.Check();
-  MVTRACK_CHECK_OPTION(hypotheses >= 1 && hypotheses <= 1000, "tracking.hypotheses must be in [1, 1000], got {}",
-                       hypotheses);
-  MVTRACK_CHECK_OPTION(detection_probability > 0.0 && detection_probability < 1.0,
-                       "tracking.detection_probability must be in (0, 1), got {}", detection_probability);
-  MVTRACK_CHECK_OPTION(occluded_detection_probability > 0.0 && occluded_detection_probability < 1.0,
-                       "tracking.occluded_detection_probability must be in (0, 1), got {}",
-                       occluded_detection_probability);
-  MVTRACK_CHECK_OPTION(clutter_per_image > 0.0, "tracking.clutter_per_image must be > 0, got {}", clutter_per_image);
-  MVTRACK_CHECK_OPTION(new_track_cost >= 0.0, "tracking.new_track_cost must be >= 0, got {}", new_track_cost);
-  MVTRACK_CHECK_OPTION(exclusion_distance_m >= 0.0 && std::isfinite(exclusion_distance_m),
-                       "tracking.exclusion_distance_m must be >= 0, got {}", exclusion_distance_m);
-  MVTRACK_CHECK_OPTION(exclusion_cost >= 0.0 && std::isfinite(exclusion_cost),
-                       "tracking.exclusion_cost must be >= 0, got {}", exclusion_cost);
-  MVTRACK_CHECK_OPTION(hypothesis_margin > 0.0, "tracking.hypothesis_margin must be > 0, got {}", hypothesis_margin);
-  MVTRACK_CHECK_OPTION(hypothesis_merge_chi2 >= 0.0 && std::isfinite(hypothesis_merge_chi2),
-                       "tracking.hypothesis_merge_chi2 must be >= 0, got {}", hypothesis_merge_chi2);
-  MVTRACK_CHECK_OPTION(height_prior_sigma_m >= 0.0, "tracking.height_prior_sigma_m must be >= 0, got {}",
-                       height_prior_sigma_m);
-  MVTRACK_CHECK_OPTION(multi_view_gate_chi2 > 0.0, "tracking.multi_view_gate_chi2 must be > 0, got {}",
-                       multi_view_gate_chi2);
-  MVTRACK_CHECK_OPTION(max_single_camera_s > 0.0, "tracking.max_single_camera_s must be > 0, got {}", max_single_camera_s);
-  MVTRACK_CHECK_OPTION(max_position_sigma_m > 0.0, "tracking.max_position_sigma_m must be > 0, got {}", max_position_sigma_m);
+  input.Check();
+  measurement.Check();
+  motion.Check();
+  association.Check();
+  hypotheses.Check();
+  initiation.Check();
+  duplicates.Check();
+  ending.Check();
   volume.Check();
-  MVTRACK_CHECK_OPTION(init_ray_distance_m > 0.0, "tracking.init_ray_distance_m must be > 0");
-  MVTRACK_CHECK_OPTION(parallel_angle_rad >= 0.0 && parallel_angle_rad < 1.5707963267948966, "tracking.parallel_angle_rad must be in [0, pi/2)");
-  MVTRACK_CHECK_OPTION(unique_class_min_cameras >= 2 && multi_class_min_cameras >= 2, "tracking: initiation needs at least 2 cameras");
-  MVTRACK_CHECK_OPTION(init_max_reprojection_px > 0.0, "tracking.init_max_reprojection_px must be > 0");
-  MVTRACK_CHECK_OPTION(init_refine_iterations >= 0, "tracking.init_refine_iterations must be >= 0");
-  MVTRACK_CHECK_OPTION(new_track_min_distance_m >= 0.0 && new_track_relaxed_distance_m >= 0.0, "tracking new-track distances must be >= 0");
-  MVTRACK_CHECK_OPTION(relax_every_s > 0.0, "tracking.relax_every_s must be > 0, got {}", relax_every_s);
-  MVTRACK_CHECK_OPTION(young_track_s >= 0.0 && merge_distance_m >= 0.0 && unique_merge_distance_m >= 0.0 && merge_after_s >= 0.0,
-                       "tracking merge options must be >= 0");
-  MVTRACK_CHECK_OPTION(max_missed_s > 0.0, "tracking.max_missed_s must be > 0, got {}", max_missed_s);
-  MVTRACK_CHECK_OPTION(min_measured_s >= 0.0, "tracking.min_measured_s must be >= 0, got {}", min_measured_s);
-  MVTRACK_CHECK_OPTION(paper_position_variance_m2 > 0.0 && paper_association_distance_m > 0.0, "tracking paper-mode options must be > 0");
+  linking.Check();
+}
+
+TrackerOptions WithPreset(const TrackerOptions& base, const std::string& preset) {
+  RigConfig config = BuiltinTsdConfig();
+  YAML::Emitter out;
+  WriteOptions(out, base);
+  config.sections[TrackerOptions::kSection] = YAML::Load(out.c_str());
+  return WithPresetApplied(config, preset).Read<TrackerOptions>();
 }
 
 }  // namespace mvtrack

@@ -1,4 +1,4 @@
-// People tracked from their boxes (tracking.box_from_floor): a CMC-like room, whose four
+// People tracked from their boxes (tracking.measurement.box_from_floor): a CMC-like room, whose four
 // cameras hang at its two ends and look along it, and people of different heights walking
 // back and forth in file along that axis, where a box's centre alone tells little depth.
 
@@ -92,26 +92,27 @@ struct Room : PeopleScene {
 // (false) or each track's own (true).
 TrackerOptions PeopleOptions(bool box_from_floor) {
   TrackerOptions o;
-  o.min_confidence = 0.3;
-  o.sigma_px = 2.0;
-  o.box_sigma_fraction = 0.08;
-  o.confidence_widens_gate = false;
-  o.gate_chi2 = 20.0;
-  o.estimate_noise = false;
-  o.rest_model = false;
-  o.move_acceleration_noise_m_per_s2 = 0.5;
-  o.initial_position_sigma_m = 0.2;
-  o.initial_velocity_sigma_m_per_s = 1.0;
-  o.initial_move_probability = 0.5;
-  o.init_ray_distance_m = 0.3;
-  o.init_max_reprojection_px = 60.0;
-  o.new_track_min_distance_m = o.new_track_relaxed_distance_m = 0.5;
-  o.merge_distance_m = 0.3;
-  o.max_single_camera_s = 1.0;
-  o.height_prior_sigma_m = 0.1;
-  o.box_height_log_sigma = box_from_floor ? 0.1 : 0.2;
-  o.box_from_floor = box_from_floor;
-  if (box_from_floor) o.move_vertical_acceleration_noise_m_per_s2 = 0.1;
+  o.input.min_confidence = 0.3;
+  o.measurement.sigma_px = 2.0;
+  o.measurement.box_sigma_fraction = 0.08;
+  o.measurement.confidence_widens_gate = false;
+  o.association.gate_chi2 = 20.0;
+  o.measurement.estimate_noise = false;
+  o.motion.model = MotionKind::kConstantVelocity;
+  o.motion.move_acceleration_noise_m_per_s2 = 0.5;
+  o.initiation.position_sigma_m = 0.2;
+  o.motion.initial_velocity_sigma_m_per_s = 1.0;
+  o.motion.initial_move_probability = 0.5;
+  o.initiation.ray_distance_m = 0.3;
+  o.initiation.max_reprojection_px = 60.0;
+  o.initiation.min_distance_m = o.initiation.relaxed_distance_m = 0.5;
+  o.duplicates.merge_distance_m = 0.3;
+  o.ending.max_single_camera_s = 1.0;
+  o.measurement.height_prior_sigma_m = 0.1;
+  o.measurement.single_camera_depth = SingleCameraDepth::kHeightPrior;
+  o.measurement.box_height_log_sigma = box_from_floor ? 0.1 : 0.2;
+  o.measurement.box_from_floor = box_from_floor;
+  if (box_from_floor) o.motion.move_vertical_acceleration_noise_m_per_s2 = 0.1;
   return o;
 }
 
@@ -256,10 +257,10 @@ struct Passing : PeopleScene {
 TEST(TrackerPeople, TwoPeopleCannotStandInOnePlace) {
   const Passing scene;
   TrackerOptions o = PeopleOptions(true);
-  o.hypotheses = 32;
-  o.cut_box_probability = 0.12;
+  o.hypotheses.count = 32;
+  o.measurement.cut_box_probability = 0.12;
   const TrackerResult anywhere = TrackObjects(scene.cameras, scene.detections, scene.config, o);
-  o.exclusion_distance_m = 0.4;
+  o.hypotheses.exclusion_distance_m = 0.4;
   const TrackerResult apart = TrackObjects(scene.cameras, scene.detections, scene.config, o);
   const Score a = ScoreAgainstTruth(scene.people, anywhere), b = ScoreAgainstTruth(scene.people, apart);
   std::printf("frames on one track %d -> %d of %d, RMS %.3f -> %.3f m\n", a.frames_on_one_track,
@@ -272,14 +273,14 @@ TEST(TrackerPeople, TwoPeopleCannotStandInOnePlace) {
 TEST(TrackerPeople, BoxFromFloorNeedsBoxHeightsAndAppliesToTheCentre) {
   TrackerOptions o = PeopleOptions(true);
   EXPECT_NO_THROW(o.Check());
-  o.box_height_log_sigma = 0.0;
+  o.measurement.box_height_log_sigma = 0.0;
   EXPECT_THROW(o.Check(), OptionError);
   // A track of a box's bottom has no height of its own: there the option is off.
-  o.measured_point = "bottom";
-  EXPECT_FALSE(o.BoxFromFloor());
+  o.measurement.point = MeasuredPoint::kBottom;
+  EXPECT_FALSE(o.measurement.BoxFromFloor());
   EXPECT_NO_THROW(o.Check());
   o = PeopleOptions(true);
-  o.move_vertical_acceleration_noise_m_per_s2 = -0.1;
+  o.motion.move_vertical_acceleration_noise_m_per_s2 = -0.1;
   EXPECT_THROW(o.Check(), OptionError);
 }
 

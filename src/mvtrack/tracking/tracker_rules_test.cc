@@ -88,8 +88,8 @@ TEST(TrackerRules, TheTrackThatArrivesIsTheDuplicateThatEnds) {
     for (int f = 0; f < first_b_frame; ++f)
       cam.frames[f].erase(cam.frames[f].begin() + 1, cam.frames[f].end());  // b is not there yet
   TrackerOptions options;
-  options.link.enabled = false;
-  options.duplicate_box_iou = 1.0;  // both plates' boxes kept: two tracks that meet
+  options.linking.enabled = false;
+  options.input.duplicate_box_iou = 1.0;  // both plates' boxes kept: two tracks that meet
   const TrackerResult r = TrackObjects(cameras, dets, Classes(), options);
   ASSERT_EQ(r.tracklets.size(), 2u);
   EXPECT_EQ(r.report.tracks_merged, 1);
@@ -132,7 +132,7 @@ TEST(TrackerRules, DurationsAreSecondsAtAnyFrameRate) {
     for (auto& cam : dets)
       for (int f = static_cast<int>(3 * fps); f < static_cast<int>(7 * fps); ++f) cam.frames[f].clear();
     TrackerOptions unlinked;  // the tracker's own rule; tracklet linking would join the two again
-    unlinked.link.enabled = false;
+    unlinked.linking.enabled = false;
     const TrackerResult split = TrackObjects(cameras, dets, test::MakeScene({{"cereal", true}}, fps), unlinked);
     EXPECT_EQ(split.tracklets.size(), 2u) << fps;
   }

@@ -143,20 +143,19 @@ TEST(Tracker, ShortAndLostTracksFollowTheOptions) {
   ASSERT_EQ(linked.tracklets.size(), 1u);
   EXPECT_EQ(linked.report.tracklets_linked, 1);
   EXPECT_EQ(linked.tracklets[0].points.size(), static_cast<size_t>(kFrames - 150));
-  o.link.enabled = false;
+  o.linking.enabled = false;
   const TrackerResult r = TrackObjects(s.cameras, dets, s.config, o);
   ASSERT_EQ(r.tracklets.size(), 2u);
   EXPECT_EQ(r.tracklets[0].points.back().frame, 99);
   EXPECT_EQ(r.tracklets[1].points.front().frame, 250);
-  o.min_measured_s = 2.0;  // the second track has only 50 measured frames (1.7 s)
+  o.ending.min_measured_s = 2.0;  // the second track has only 50 measured frames (1.7 s)
   EXPECT_EQ(TrackObjects(s.cameras, dets, s.config, o).tracklets.size(), 1u);
 }
 
 TEST(Tracker, DefaultBeatsPaperModeOnTheCarriedObject) {
   const Scene s;
   const auto dets = test::ProjectObjects(s.cameras, s.objects, kFrames, 1.0, 13);
-  TrackerOptions paper;
-  paper.paper_mode = true;
+  const TrackerOptions paper = WithPreset(TrackerOptions(), "paper");
   const TrackerResult p = TrackObjects(s.cameras, dets, s.config, paper);
   const TrackerResult d = TrackObjects(s.cameras, dets, s.config, TrackerOptions());
   const auto error = [&](const TrackerResult& r, int from, int to) {
@@ -179,7 +178,7 @@ TEST(Tracker, EstimatesAPixelNoiseLargerThanConfigured) {
   const TrackerResult r = TrackObjects(s.cameras, dets, s.config, options);
   ASSERT_EQ(r.report.noise.configured_px_to_scale.size(), 1u);
   EXPECT_DOUBLE_EQ(r.report.noise.configured_px_to_scale[0].first, 0.5);  // the level of 0.91 px
-  const double configured_px = options.sigma_px * std::pow(2.0 - 0.9, options.confidence_exponent);
+  const double configured_px = options.measurement.sigma_px * std::pow(2.0 - 0.9, options.measurement.confidence_exponent);
   const double estimated_px = configured_px * r.report.noise.configured_px_to_scale[0].second;
   EXPECT_NEAR(estimated_px, 3.0, 0.45);
   EXPECT_GT(r.report.noise.samples, 1000);
@@ -189,7 +188,7 @@ TEST(Tracker, EstimatesAPixelNoiseLargerThanConfigured) {
     if (t.class_name == "cereal") continue;
     EXPECT_LT(RmsToObject(t, Nearest(s, t), 30, kFrames), 0.01) << t.class_name;
   }
-  options.estimate_noise = false;
+  options.measurement.estimate_noise = false;
   const TrackerResult fixed = TrackObjects(s.cameras, dets, s.config, options);
   EXPECT_TRUE(fixed.report.noise.configured_px_to_scale.empty());
   EXPECT_EQ(fixed.report.noise.samples, 0);

@@ -68,7 +68,9 @@ TrackingVolume TrackingVolume::FromOptions(const TrackingVolumeOptions& options,
     polygon = {xy_lo, {xy_hi.x(), xy_lo.y()}, xy_hi, {xy_lo.x(), xy_hi.y()}};
   }
   MVTRACK_CHECK_OPTION(min_z < max_z, "tracking.volume: the floor (z = {}) is not below the ceiling (z = {})", min_z, max_z);
-  return TrackingVolume(std::move(polygon), min_z, max_z);
+  TrackingVolume volume(std::move(polygon), min_z, max_z);
+  volume.end_margin_m_ = options.end_margin_m;
+  return volume;
 }
 
 bool TrackingVolume::ContainsXy(const Eigen::Vector2d& xy) const {

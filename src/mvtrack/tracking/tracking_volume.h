@@ -67,6 +67,9 @@ class TrackingVolume {
   // the first entry to the last exit.
   std::optional<std::pair<double, double>> RayInterval(const Ray& ray) const;
   bool RayMeets(const Ray& ray) const { return RayInterval(ray).has_value(); }
+  // Whether a track at the point has left the volume: it is further outside than the
+  // options' end_margin_m (0 for a volume not made from options).
+  bool HasLeft(const Eigen::Vector3d& point_in_world) const { return DistanceOutside(point_in_world) > end_margin_m_; }
 
   const std::vector<Eigen::Vector2d>& floor_polygon() const { return polygon_; }
   double min_z_m() const { return min_z_; }
@@ -77,6 +80,7 @@ class TrackingVolume {
 
   std::vector<Eigen::Vector2d> polygon_;  // empty: unbounded
   double min_z_ = 0.0, max_z_ = 0.0;
+  double end_margin_m_ = 0.0;
 };
 
 }  // namespace mvtrack

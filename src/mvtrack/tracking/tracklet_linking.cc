@@ -30,10 +30,10 @@ const TrajectoryPoint& LastFixed(const Tracklet& t) {
 }  // namespace
 
 void TrackletLinkOptions::Check() const {
-  MVTRACK_CHECK_OPTION(max_gap_s >= 0.0, "tracking.link_max_gap_s must be >= 0, got {}", max_gap_s);
-  MVTRACK_CHECK_OPTION(max_overlap_s >= 0.0, "tracking.link_max_overlap_s must be >= 0, got {}", max_overlap_s);
-  MVTRACK_CHECK_OPTION(distance_m > 0.0, "tracking.link_distance_m must be > 0, got {}", distance_m);
-  MVTRACK_CHECK_OPTION(speed_m_per_s >= 0.0, "tracking.link_speed_m_per_s must be >= 0, got {}", speed_m_per_s);
+  MVTRACK_CHECK_OPTION(max_gap_s >= 0.0, "tracking.linking.max_gap_s must be >= 0, got {}", max_gap_s);
+  MVTRACK_CHECK_OPTION(max_overlap_s >= 0.0, "tracking.linking.max_overlap_s must be >= 0, got {}", max_overlap_s);
+  MVTRACK_CHECK_OPTION(distance_m > 0.0, "tracking.linking.distance_m must be > 0, got {}", distance_m);
+  MVTRACK_CHECK_OPTION(speed_m_per_s >= 0.0, "tracking.linking.speed_m_per_s must be >= 0, got {}", speed_m_per_s);
 }
 
 TrackletLinkReport LinkTracklets(const TrackletLinkOptions& options, double fps, std::vector<Tracklet>* tracklets) {

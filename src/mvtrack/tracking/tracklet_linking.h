@@ -17,18 +17,25 @@
 
 namespace mvtrack {
 
-// The `tracking:` keys link_* (TrackerOptions holds one).
+// `tracking: linking:`.
 struct TrackletLinkOptions {
   bool enabled = true;
   // Defaults for objects handled at a table: hidden by a hand or carried for up to 10 s,
-  // coming back within 20 cm plus the reach of a hand moving them at up to 1.5 m/s (a fork
-  // snatched from beside the milk on the independent simulator went 2.1 m in the 1.5 s its
-  // track was lost; 1 m/s left it a second identity).
+  // coming back within 20 cm plus the reach of a hand moving them at up to 1.5 m/s (a hand
+  // carrying tableware across a table).
   double max_gap_s = 10.0;        // longest gap between an end and a start
   double max_overlap_s = 1.0;     // a start may come this long before the end (a duplicate born early)
   double distance_m = 0.2;        // largest end-to-start distance at no gap
   double speed_m_per_s = 1.5;     // ... growing by this per second of gap
 
+  template <typename V>
+  void VisitFields(V& v) {
+    v("enabled", enabled, "join a tracklet that ends to one of its class that starts soon after nearby (one object, one id)");
+    v("max_gap_s", max_gap_s, "longest gap between the tracklets joined [s]");
+    v("max_overlap_s", max_overlap_s, "the later tracklet may start this long before the earlier one ends [s]");
+    v("distance_m", distance_m, "largest distance from the earlier tracklet's end to the later one's start at no gap [m]");
+    v("speed_m_per_s", speed_m_per_s, "... growing by this per second of gap [m/s]");
+  }
   void Check() const;
 };
 

@@ -18,10 +18,21 @@
 // ReadOptions() then fills it from a YAML map: unknown keys and wrong types are ParseErrors
 // naming the file, line and key; missing keys keep their defaults. WriteOptions() emits every
 // field, so a config round-trips. Supported field types: bool, int, double, std::string,
-// std::vector<double>, std::vector<int>, std::vector<std::string>, and nested structs that
-// have VisitFields themselves.
+// std::vector<double>, std::vector<int>, std::vector<std::string>, nested structs that
+// have VisitFields themselves, and enums (and lists of them) that name their values with an
+// `EnumNames(E)` function found by argument-dependent lookup:
+//
+//   enum class MotionKind { kRestMove, kConstantVelocity };
+//   constexpr std::span<const EnumName<MotionKind>> EnumNames(MotionKind) { ... }
+//
+// read and written by name ("rest_move"); any other name is a ParseError listing the allowed
+// ones. A struct that moved keys lists them in `static std::span<const RenamedKey>
+// RenamedKeys()`: an old key in a file is an error naming its new place, so an old config never
+// silently changes meaning. Any other unknown key suggests the nearest known one.
 
+#include <algorithm>
 #include <cmath>
+#include <span>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -36,6 +47,79 @@ template <typename T>
 concept HasVisitFields = requires(T& t) {
   t.VisitFields(std::declval<int (&)(const char*, int&)>());
 };
+
+// One value of an enum option and its name in files.
+template <typename E>
+struct EnumName {
+  E value;
+  const char* name;
+};
+
+template <typename T>
+concept NamedEnum = std::is_enum_v<T> && requires(T t) {
+  { EnumNames(t) } -> std::convertible_to<std::span<const EnumName<T>>>;
+};
+
+// The file name of an enum value ("?" for a value without one: a bug).
+template <NamedEnum E>
+const char* EnumToString(E value) {
+  for (const EnumName<E>& n : EnumNames(value))
+    if (n.value == value) return n.name;
+  return "?";
+}
+
+// "a, b or c": the allowed names, for messages and option descriptions.
+template <NamedEnum E>
+std::string EnumNameList() {
+  const auto names = EnumNames(E{});
+  std::string list;
+  for (size_t i = 0; i < names.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + std::string(names[i].name);
+  return list;
+}
+
+// A key that moved: `old_key` of this struct's section is now `new_key` (a dotted path from the
+// same section, e.g. "measurement.sigma_px"); `note` says what else changed (may be empty).
+struct RenamedKey {
+  const char* old_key;
+  const char* new_key;
+  const char* note = "";
+};
+
+template <typename T>
+concept HasRenamedKeys = requires {
+  { T::RenamedKeys() } -> std::convertible_to<std::span<const RenamedKey>>;
+};
+
+// Edit distance (insertions, deletions, substitutions), for "did you mean" suggestions.
+inline size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// The candidate nearest to `key` when it is near enough to be a slip (at most a third of its
+// letters, at least 2, differ; or one contains the other); empty otherwise.
+inline std::string NearestKey(const std::string& key, const std::vector<std::string>& candidates) {
+  std::string best;
+  size_t best_distance = std::max<size_t>(2, key.size() / 3) + 1;
+  for (const std::string& c : candidates) {
+    size_t d = EditDistance(key, c);
+    if (d >= best_distance && key.size() >= 4 && (c.find(key) != std::string::npos || key.find(c) != std::string::npos))
+      d = best_distance - 1;
+    if (d < best_distance) best_distance = d, best = c;
+  }
+  return best;
+}
 
 // The shortest decimal that reads back as `value` (finite), always with a '.' in the mantissa
 // ("750.0", "0.15", "1.0e-12") so YAML 1.1 readers (PyYAML) read a number. For files people
@@ -84,8 +168,9 @@ void ReadValue(const YAML::Node& node, const std::string& file, const std::strin
 
 class FieldReader {
  public:
-  FieldReader(const YAML::Node& map, std::string file, std::string section)
-      : map_(map), file_(std::move(file)), section_(std::move(section)) {}
+  FieldReader(const YAML::Node& map, std::string file, std::string section,
+              std::span<const RenamedKey> renamed = {})
+      : map_(map), file_(std::move(file)), section_(std::move(section)), renamed_(renamed) {}
 
   template <typename T>
   void operator()(const char* name, T& field, const char* /*doc*/) {
@@ -96,40 +181,81 @@ class FieldReader {
     known_.emplace_back(name);
     const YAML::Node child = map_[name];
     if (!child) return;
-    ReadValue(child, file_, section_.empty() ? std::string(name) : section_ + "." + name, field);
+    // A key that was a value and is now a section (`hypotheses: 32` -> `hypotheses: {count: 32}`).
+    if constexpr (HasVisitFields<T>) {
+      if (!child.IsMap() && !child.IsNull())
+        for (const RenamedKey& r : renamed_)
+          if (name == std::string(r.old_key)) throw Moved(child, r);
+    }
+    ReadValue(child, file_, Path(name), field);
   }
 
-  // Throws when the map has a key that no field claimed.
+  // Throws when the map has a key that no field claimed: naming its new place when it moved,
+  // else the nearest known key.
   void CheckNoUnknownKeys() const {
     for (const auto& kv : map_) {
       const std::string key = kv.first.as<std::string>();
-      bool found = false;
-      for (const auto& k : known_) found = found || (k == key);
-      if (!found) {
-        std::string list;
-        for (const auto& k : known_) list += (list.empty() ? "" : ", ") + k;
-        throw ParseError(file_, YamlLine(kv.first),
-                         fmt::format("unknown key '{}'{} (known keys: {})", key,
-                                     section_.empty() ? "" : " in '" + section_ + "'", list));
-      }
+      if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
+      for (const RenamedKey& r : renamed_)
+        if (key == r.old_key) throw Moved(kv.first, r);
+      const std::string nearest = NearestKey(key, known_);
+      std::string list;
+      for (const auto& k : known_) list += (list.empty() ? "" : ", ") + k;
+      throw ParseError(file_, YamlLine(kv.first),
+                       fmt::format("unknown key '{}'{}{} (known keys: {})", key,
+                                   section_.empty() ? "" : " in '" + section_ + "'",
+                                   nearest.empty() ? "" : fmt::format(": did you mean '{}'?", nearest), list));
     }
   }
 
  private:
+  std::string Path(const std::string& key) const { return section_.empty() ? key : section_ + "." + key; }
+  ParseError Moved(const YAML::Node& at, const RenamedKey& r) const {
+    return ParseError(file_, YamlLine(at),
+                      fmt::format("'{}' has moved: it is now '{}'{}{}", Path(r.old_key),
+                                  std::string(r.new_key).find(' ') == std::string::npos ? Path(r.new_key) : r.new_key,
+                                  *r.note ? "; " : "", r.note));
+  }
+
   const YAML::Node& map_;
   std::string file_;
   std::string section_;
+  std::span<const RenamedKey> renamed_;
   std::vector<std::string> known_;
 };
+
+template <NamedEnum E>
+E ConvertEnum(const YAML::Node& node, const std::string& file, const std::string& key) {
+  if (!node.IsScalar())
+    throw ParseError(file, YamlLine(node), fmt::format("{}: expected one of {}", key, EnumNameList<E>()));
+  for (const EnumName<E>& n : EnumNames(E{}))
+    if (node.Scalar() == n.name) return n.value;
+  throw ParseError(file, YamlLine(node),
+                   fmt::format("{}: expected {}, got '{}'", key, EnumNameList<E>(), node.Scalar()));
+}
+
+template <typename T>
+struct IsEnumList : std::false_type {};
+template <NamedEnum E>
+struct IsEnumList<std::vector<E>> : std::true_type {};
 
 template <typename T>
 void ReadValue(const YAML::Node& node, const std::string& file, const std::string& key, T& out) {
   if constexpr (HasVisitFields<T>) {
     if (!node.IsMap())
       throw ParseError(file, YamlLine(node), fmt::format("{}: expected a map", key));
-    FieldReader reader(node, file, key);
+    std::span<const RenamedKey> renamed;
+    if constexpr (HasRenamedKeys<T>) renamed = T::RenamedKeys();
+    FieldReader reader(node, file, key, renamed);
     out.VisitFields(reader);
     reader.CheckNoUnknownKeys();
+  } else if constexpr (NamedEnum<T>) {
+    out = ConvertEnum<T>(node, file, key);
+  } else if constexpr (IsEnumList<T>::value) {
+    if (!node.IsSequence())
+      throw ParseError(file, YamlLine(node), fmt::format("{}: expected a list", key));
+    out.clear();
+    for (const auto& item : node) out.push_back(ConvertEnum<typename T::value_type>(item, file, key));
   } else if constexpr (std::is_same_v<T, std::vector<double>> || std::is_same_v<T, std::vector<int>> ||
                        std::is_same_v<T, std::vector<std::string>>) {
     if (!node.IsSequence())
@@ -168,7 +294,7 @@ class FieldWriter {
       field.VisitFields(*this);
       out_ << YAML::EndMap;
     } else if constexpr (std::is_same_v<T, std::vector<double>> || std::is_same_v<T, std::vector<int>> ||
-                         std::is_same_v<T, std::vector<std::string>>) {
+                         std::is_same_v<T, std::vector<std::string>> || IsEnumList<T>::value) {
       out_ << YAML::Flow << YAML::BeginSeq;
       for (const auto& v : field) WriteScalar(v);
       out_ << YAML::EndSeq;
@@ -179,6 +305,7 @@ class FieldWriter {
   template <typename T>
   void WriteScalar(const T& value) {
     if constexpr (std::is_same_v<T, double>) out_ << YamlDouble(value);
+    else if constexpr (NamedEnum<T>) out_ << EnumToString(value);
     else out_ << value;
   }
   YAML::Emitter& out_;

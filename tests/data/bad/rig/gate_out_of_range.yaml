@@ -77,7 +77,7 @@ class_merges:
 # Stage options. Absent keys keep their defaults; `mvtrack config show` prints them all.
 calibration: {}
 detection: {}
-tracking: {gate_chi2: -1}
+tracking: {association: {gate_chi2: -1}}
 simulation: {}
 evaluation: {}
 plotting: {}

@@ -1,4 +1,4 @@
-#include "mvtrack/tracking/association.h"
+#include "mvtrack/tracking/assignment.h"
 
 #include <gtest/gtest.h>
 
@@ -154,8 +154,8 @@ TwoOnOneRay PeopleOnOneRay(const Camera& cam, double closer_m, double aside_m) {
   const Eigen::Vector3d to_cam = (cam.centre_in_world() - r.far).normalized();
   const Eigen::Vector3d side = to_cam.cross(Eigen::Vector3d::UnitZ()).normalized();
   r.near = r.far + closer_m * to_cam + aside_m * side;
-  r.far_h = PredictedBoxHeightPx(cam, r.far, 1.7, false);
-  r.near_h = PredictedBoxHeightPx(cam, r.near, 1.7, false);
+  r.far_h = PredictedBoxHeightPx(cam, r.far, 1.7, MeasuredPoint::kCentre);
+  r.near_h = PredictedBoxHeightPx(cam, r.near, 1.7, MeasuredPoint::kCentre);
   return r;
 }
 
@@ -294,29 +294,29 @@ TEST(CutBoxCost, IsTheLogPriorOddsOfTheReading) {
   EXPECT_EQ(CutBoxCost(0.0), -1.0);
   // The option: a probability, and only with box heights to tell a short box.
   TrackerOptions o;
-  o.cut_box_probability = 0.12;
+  o.measurement.cut_box_probability = 0.12;
   EXPECT_THROW(o.Check(), OptionError);
-  o.box_height_log_sigma = 0.2;
+  o.measurement.box_height_log_sigma = 0.2;
   EXPECT_NO_THROW(o.Check());
-  o.cut_box_probability = 1.0;
+  o.measurement.cut_box_probability = 1.0;
   EXPECT_THROW(o.Check(), OptionError);
 }
 
 TEST(PredictedBoxHeightPx, ProjectsTheUprightExtent) {
   const Camera cam = test::RingCameras(4)[0];
   const Eigen::Vector3d centre(0.8, -0.8, 0.85);
-  const double h = PredictedBoxHeightPx(cam, centre, 1.7, false);
+  const double h = PredictedBoxHeightPx(cam, centre, 1.7, MeasuredPoint::kCentre);
   const Eigen::Vector2d top = *cam.ProjectWorld(Eigen::Vector3d(0.8, -0.8, 1.7));
   const Eigen::Vector2d bottom = *cam.ProjectWorld(Eigen::Vector3d(0.8, -0.8, 0.0));
   EXPECT_NEAR(h, (top - bottom).norm(), 1e-9);
   // The bottom centre on the floor spans the same extent.
-  EXPECT_NEAR(PredictedBoxHeightPx(cam, Eigen::Vector3d(0.8, -0.8, 0.0), 1.7, true), h, 1e-9);
+  EXPECT_NEAR(PredictedBoxHeightPx(cam, Eigen::Vector3d(0.8, -0.8, 0.0), 1.7, MeasuredPoint::kBottom), h, 1e-9);
   // About focal length x height / depth for a camera 3.4 m away looking down at it.
   const double depth = cam.Depth(centre);
   EXPECT_NEAR(h, cam.intrinsics().fy * 1.7 / depth, 0.15 * h);
-  EXPECT_EQ(PredictedBoxHeightPx(cam, centre, 0.0, false), 0.0);
+  EXPECT_EQ(PredictedBoxHeightPx(cam, centre, 0.0, MeasuredPoint::kCentre), 0.0);
   const Eigen::Vector3d behind = cam.centre_in_world() + (cam.centre_in_world() - centre);
-  EXPECT_EQ(PredictedBoxHeightPx(cam, behind, 1.7, false), 0.0);
+  EXPECT_EQ(PredictedBoxHeightPx(cam, behind, 1.7, MeasuredPoint::kCentre), 0.0);
 }
 
 TEST(AssociateNearestRay, PicksTheNearestTrackInFront) {

@@ -1,4 +1,4 @@
-#include "mvtrack/tracking/initiation.h"
+#include "mvtrack/tracking/initiator.h"
 
 #include <gtest/gtest.h>
 
@@ -59,7 +59,7 @@ std::vector<InitiationRay> RaysOf(const std::vector<Camera>& cams, const std::ve
 TEST(Initiation, UniqueClassesNeedTwoCamerasOthersThree) {
   const auto cams = test::RingCameras(4);
   const Eigen::Vector3d object(0.8, -0.7, 0.8);
-  const TrackerOptions options;
+  const InitiationOptions options;
   const auto two = RaysOf(cams, {0, 1}, object);
   const auto found = FindNewObjects(cams, two, 2, {}, 0.25, options);
   ASSERT_EQ(found.size(), 1u);
@@ -79,7 +79,7 @@ TEST(Initiation, NearlyParallelRaysCountAsOneCamera) {
       test::LookAtCamera("b", Eigen::Vector3d(3, -0.8, 2), Eigen::Vector3d(0.8, -0.8, 0.75)),
       test::LookAtCamera("c", Eigen::Vector3d(0.8, 2.0, 2.5), Eigen::Vector3d(0.8, -0.8, 0.75))};
   const Eigen::Vector3d object(0.8, -0.8, 0.8);
-  const TrackerOptions options;
+  const InitiationOptions options;
   const auto ab = RaysOf(cams, {0, 1}, object);
   EXPECT_EQ(CountEffectiveCameras({ab[0].ray, ab[1].ray}, options.parallel_angle_rad), 1);
   EXPECT_TRUE(FindNewObjects(cams, ab, 2, {}, 0.25, options).empty());
@@ -96,7 +96,7 @@ TEST(Initiation, NoNewObjectNearAnExistingTrackAndTwoObjectsApart) {
   const Eigen::Vector3d a(0.6, -0.6, 0.8), b(1.0, -1.1, 0.8);
   std::vector<InitiationRay> rays = RaysOf(cams, {0, 1, 2, 3}, a);
   for (const auto& r : RaysOf(cams, {0, 1, 2, 3}, b)) rays.push_back(r);
-  const TrackerOptions options;
+  const InitiationOptions options;
   const auto both = FindNewObjects(cams, rays, 3, {}, 0.25, options);
   ASSERT_EQ(both.size(), 2u);
   // Every ray is used at most once.
@@ -116,7 +116,7 @@ TEST(Initiation, RaysThatMissEachOtherStartNothing) {
   std::vector<InitiationRay> rays = RaysOf(cams, {0}, Eigen::Vector3d(0.6, -0.6, 0.8));
   for (const auto& r : RaysOf(cams, {1}, Eigen::Vector3d(1.1, -1.1, 0.8))) rays.push_back(r);
   for (const auto& r : RaysOf(cams, {2}, Eigen::Vector3d(0.2, -1.4, 0.8))) rays.push_back(r);
-  EXPECT_TRUE(FindNewObjects(cams, rays, 2, {}, 0.25, TrackerOptions()).empty());
+  EXPECT_TRUE(FindNewObjects(cams, rays, 2, {}, 0.25, InitiationOptions()).empty());
 }
 
 }  // namespace

@@ -1,8 +1,10 @@
 #pragma once
-// Association of one camera's detections of one class with the predicted tracks of that
-// class (conventions.md §10): a global assignment on the negative log-likelihood of the pixel
-// innovation, gated by a chi-square test. At most one detection per track, one track per
-// detection. The paper's greedy nearest-ray rule is here too, for paper_mode.
+// The assignment component: one camera's detections of one class to the predicted tracks of
+// that class (conventions.md §10), on the hypothesiser's gated pair costs (hypothesiser.h): a
+// global minimum-cost assignment in which a track may stay unassigned at the cost of a
+// detection on its gate, and, for multi-hypothesis tracking, the second-best assignment
+// (Murty's first partition). At most one detection per track, one track per detection. The
+// paper's greedy nearest-ray rule is here too (association mode nearest_ray).
 
 #include <span>
 #include <vector>
@@ -11,7 +13,9 @@
 
 #include "mvtrack/camera/camera.h"
 #include "mvtrack/tracking/ekf_update.h"
+#include "mvtrack/tracking/hypothesiser.h"
 #include "mvtrack/tracking/imm_filter.h"
+#include "mvtrack/tracking/measurement_model.h"
 #include "mvtrack/tracking/pixel_observation.h"
 
 namespace mvtrack {
@@ -26,53 +30,9 @@ std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussia
 // Buffers AssociateGlobal reuses between calls, so the tracker's per-frame loop does not
 // allocate once they have grown.
 struct AssociationScratch {
-  Eigen::MatrixXd cost;
+  PairCosts pairs;
   Eigen::MatrixXd augmented;  // cost plus one "unassigned" column per track
-  Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> cut;  // the pair's cheaper reading: a cut box
-  std::vector<double> min_log_det;
-  std::vector<int> candidates_per_detection;
 };
-
-// A track as one camera sees it: its position part linearised in that camera (LinearisePixel),
-// or not visible there. The tracker keeps these for the update of the matched tracks.
-struct LinearisedTrack {
-  bool visible = false;
-  PixelInnovation pixel;
-  double predicted_height_px = 0.0;  // its class's box height there (0: no height term)
-  // Its top (half its class's height above the tracked point) linearised in the camera, for a
-  // box cut at the bottom; `top.linearised_at` is the tracked point, so the update applies to it.
-  bool top_visible = false;
-  PixelInnovation top;
-};
-
-// The box-height term's truncation, two sigmas squared (AssociateGlobal below): a box cut by
-// an occluder or the image's edge costs no more, and with tracking.box_from_floor does not
-// update its track's height.
-inline constexpr double kBoxHeightTruncationD2 = 4.0;
-
-// What a box's extent adds to the pixel cost (AssociateGlobal below).
-struct BoxTerms {
-  double height_log_sigma = 0.0;  // > 0: box heights compared with the predicted ones
-  double cut_box_cost = -1.0;     // >= 0: a shorter box may be cut at the bottom, at this cost
-};
-
-// Whether track `a`'s lower part may be hidden in `camera`: its predicted box reaches the
-// image's bottom edge, or a nearer visible track's predicted box overlaps it across (widths:
-// predicted_height_px x width_over_height). `depth_m` per track.
-bool MayBeCutAtTheBottom(const Camera& camera, double width_over_height, const std::vector<double>& depth_m,
-                         const std::vector<LinearisedTrack>& tracks, size_t a);
-
-// Keeps `top_visible` only where the camera can see the track's box cut at the bottom
-// (MayBeCutAtTheBottom; width_over_height is the class's size_m x / z): the association reads
-// the other tracks' boxes as whole, since without an occluder a short box is a short view, not
-// a cut one. `depth_m` per track.
-void KeepCutReadingsWhereOccluded(const Camera& camera, double width_over_height, const std::vector<double>& depth_m,
-                                  std::vector<LinearisedTrack>* tracks);
-
-// The cost of reading a box as cut at the bottom, for a prior probability p of such boxes
-// (tracking.cut_box_probability): 2 ln((1 - p) / p), in the units of a squared Mahalanobis
-// distance; -1 (off) for p = 0.
-double CutBoxCost(double probability);
 
 // What an assignment costs and the best other one, for multi-hypothesis tracking
 // (tracking.hypotheses): the sums of the chosen pairs' costs (each d² + ln det S, plus the
@@ -106,13 +66,6 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
                      double gate_chi2, AssociationScratch* scratch, std::vector<int>* match,
                      const BoxTerms& box = {}, std::vector<bool>* cut = nullptr,
                      AssociationChoice* choice = nullptr);
-
-// The height in `camera`'s image of an upright object `height_m` tall whose measured point is
-// `point_in_world`: its centre (the object spans half its height below and above) or, with
-// point_is_bottom, its bottom. The distance between the projections of its bottom and top;
-// 0 when height_m is not positive or either end is not in front of the camera.
-double PredictedBoxHeightPx(const Camera& camera, const Eigen::Vector3d& point_in_world, double height_m,
-                            bool point_is_bottom);
 
 // The paper's rule: each detection goes to the track whose position is nearest to its ray
 // (in front of the camera), when nearer than max_distance_m. Several detections may go to

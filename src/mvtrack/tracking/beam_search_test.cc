@@ -1,4 +1,4 @@
-// Multi-hypothesis association (tracking.hypotheses): a crowd of one class that each camera's
+// Multi-hypothesis association (tracking.hypotheses.count): a crowd of one class that each camera's
 // best assignment alone gets wrong now and then.
 
 #include <cmath>
@@ -45,16 +45,16 @@ struct Crowd {
 
 TrackerOptions CrowdOptions(int hypotheses, double margin) {
   TrackerOptions o;
-  o.sigma_px = 4.0;
-  o.confidence_exponent = 0.0;
-  o.estimate_noise = false;
-  o.rest_model = false;
-  o.move_acceleration_noise_m_per_s2 = 1.0;
-  o.init_ray_distance_m = 0.02;
-  o.new_track_min_distance_m = o.new_track_relaxed_distance_m = 0.05;
-  o.merge_distance_m = 0.03;
-  o.hypotheses = hypotheses;
-  o.hypothesis_margin = margin;
+  o.measurement.sigma_px = 4.0;
+  o.measurement.confidence_exponent = 0.0;
+  o.measurement.estimate_noise = false;
+  o.motion.model = MotionKind::kConstantVelocity;
+  o.motion.move_acceleration_noise_m_per_s2 = 1.0;
+  o.initiation.ray_distance_m = 0.02;
+  o.initiation.min_distance_m = o.initiation.relaxed_distance_m = 0.05;
+  o.duplicates.merge_distance_m = 0.03;
+  o.hypotheses.count = hypotheses;
+  o.hypotheses.margin = margin;
   return o;
 }
 
@@ -105,7 +105,7 @@ TEST(TrackerHypotheses, DropCopiesOfAHistorySoTheBeamKeepsHistoriesThatDiffer) {
   // Eight histories, copies kept: most of the beam is one history with a choice of no
   // consequence made otherwise, and what later frames favour has been pruned.
   TrackerOptions keep_copies = CrowdOptions(8, 8.0);
-  keep_copies.hypothesis_merge_chi2 = 0.0;
+  keep_copies.hypotheses.merge_chi2 = 0.0;
   const TrackerResult copies = TrackObjects(crowd.cameras, crowd.detections, crowd.config, keep_copies);
   EXPECT_EQ(copies.report.hypotheses_merged, 0);
   // Copies dropped (the default): the same eight find a far likelier history, and the cups
@@ -127,16 +127,16 @@ TEST(TrackerHypotheses, OptionsAreChecked) {
     set(o);
     return o;
   };
-  EXPECT_THROW(bad([](TrackerOptions& o) { o.hypotheses = 0; }).Check(), OptionError);
-  EXPECT_THROW(bad([](TrackerOptions& o) { o.detection_probability = 1.0; }).Check(), OptionError);
-  EXPECT_THROW(bad([](TrackerOptions& o) { o.occluded_detection_probability = 0.0; }).Check(), OptionError);
-  EXPECT_THROW(bad([](TrackerOptions& o) { o.clutter_per_image = 0.0; }).Check(), OptionError);
-  EXPECT_THROW(bad([](TrackerOptions& o) { o.hypothesis_margin = 0.0; }).Check(), OptionError);
-  EXPECT_THROW(bad([](TrackerOptions& o) { o.new_track_cost = -1.0; }).Check(), OptionError);
-  EXPECT_THROW(bad([](TrackerOptions& o) { o.hypothesis_merge_chi2 = -0.1; }).Check(), OptionError);
-  EXPECT_THROW(bad([](TrackerOptions& o) { o.exclusion_distance_m = -0.4; }).Check(), OptionError);
-  EXPECT_THROW(bad([](TrackerOptions& o) { o.exclusion_cost = -1.0; }).Check(), OptionError);
-  EXPECT_NO_THROW(bad([](TrackerOptions& o) { o.hypotheses = 32; }).Check());
+  EXPECT_THROW(bad([](TrackerOptions& o) { o.hypotheses.count = 0; }).Check(), OptionError);
+  EXPECT_THROW(bad([](TrackerOptions& o) { o.hypotheses.detection_probability = 1.0; }).Check(), OptionError);
+  EXPECT_THROW(bad([](TrackerOptions& o) { o.hypotheses.occluded_detection_probability = 0.0; }).Check(), OptionError);
+  EXPECT_THROW(bad([](TrackerOptions& o) { o.hypotheses.clutter_per_image = 0.0; }).Check(), OptionError);
+  EXPECT_THROW(bad([](TrackerOptions& o) { o.hypotheses.margin = 0.0; }).Check(), OptionError);
+  EXPECT_THROW(bad([](TrackerOptions& o) { o.hypotheses.new_track_cost = -1.0; }).Check(), OptionError);
+  EXPECT_THROW(bad([](TrackerOptions& o) { o.hypotheses.merge_chi2 = -0.1; }).Check(), OptionError);
+  EXPECT_THROW(bad([](TrackerOptions& o) { o.hypotheses.exclusion_distance_m = -0.4; }).Check(), OptionError);
+  EXPECT_THROW(bad([](TrackerOptions& o) { o.hypotheses.exclusion_cost = -1.0; }).Check(), OptionError);
+  EXPECT_NO_THROW(bad([](TrackerOptions& o) { o.hypotheses.count = 32; }).Check());
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "mvtrack/tracking/association.h"
+#include "mvtrack/tracking/assignment.h"
 
 #include <algorithm>
 #include <cmath>
@@ -21,75 +21,7 @@ std::vector<int> AssociateGlobal(const Camera& camera, const std::vector<Gaussia
   return match;
 }
 
-bool MayBeCutAtTheBottom(const Camera& camera, double width_over_height, const std::vector<double>& depth_m,
-                         const std::vector<LinearisedTrack>& tracks, size_t a) {
-  const double image_bottom_px = camera.intrinsics().height_px - kImageBorderPx;
-  if (tracks[a].pixel.predicted_px.y() + 0.5 * tracks[a].predicted_height_px >= image_bottom_px) return true;
-  for (size_t b = 0; b < tracks.size(); ++b) {
-    if (b == a || !tracks[b].visible || !(depth_m[b] < depth_m[a])) continue;
-    const double half_widths = 0.5 * width_over_height * (tracks[a].predicted_height_px + tracks[b].predicted_height_px);
-    if (std::abs(tracks[a].pixel.predicted_px.x() - tracks[b].pixel.predicted_px.x()) < half_widths) return true;
-  }
-  return false;
-}
-
-void KeepCutReadingsWhereOccluded(const Camera& camera, double width_over_height, const std::vector<double>& depth_m,
-                                  std::vector<LinearisedTrack>* tracks) {
-  // Occluders are judged by `visible` alone, so clearing top_visible on the way is safe.
-  for (size_t a = 0; a < tracks->size(); ++a)
-    if ((*tracks)[a].top_visible)
-      (*tracks)[a].top_visible = MayBeCutAtTheBottom(camera, width_over_height, depth_m, *tracks, a);
-}
-
-double CutBoxCost(double probability) {
-  if (!(probability > 0.0 && probability < 1.0)) return -1.0;
-  return 2.0 * std::log((1.0 - probability) / probability);
-}
-
 namespace {
-
-// The negative log-likelihood of `detection` for `track`, in units of a squared Mahalanobis
-// distance, with its log det S and whether the cut-box reading gave it; +infinity outside the
-// gates.
-struct PairCost {
-  double cost = std::numeric_limits<double>::infinity();
-  double log_det = 0.0;
-  bool cut = false;
-};
-
-// Gates `pixel` with the detection's GateSigmaPx; inside the gate, *d2 and *log_det are those
-// of its sigma_px (the cost), and the result is true.
-bool GatedMahalanobis(const PixelInnovation& lin, const Eigen::Vector2d& pixel, const PixelObservation& detection,
-                      double gate_chi2, double* d2, double* log_det) {
-  PixelMahalanobis(lin, pixel, detection.GateSigmaPx(), d2, log_det);
-  if (!(*d2 <= gate_chi2)) return false;
-  if (detection.sigma_px != detection.GateSigmaPx()) PixelMahalanobis(lin, pixel, detection.sigma_px, d2, log_det);
-  return true;
-}
-
-PairCost ScorePair(const LinearisedTrack& track, const PixelObservation& detection, double gate_chi2,
-                   const BoxTerms& box) {
-  PairCost best;
-  double d2 = 0.0, log_det = 0.0;
-  const bool heights = box.height_log_sigma > 0.0 && track.predicted_height_px > 0.0 && detection.box_height_px > 0.0;
-  if (GatedMahalanobis(track.pixel, detection.pixel, detection, gate_chi2, &d2, &log_det)) {
-    // Negative log-likelihood: pure Mahalanobis distance would favour uncertain tracks.
-    best.cost = d2 + log_det;
-    best.log_det = log_det;
-    if (heights) {
-      const double z = std::log(detection.box_height_px / track.predicted_height_px) / box.height_log_sigma;
-      best.cost += std::min(z * z, kBoxHeightTruncationD2);
-    }
-  }
-  // A box cut at the bottom keeps its top: scored there, at the prior cost of the reading.
-  if (box.cut_box_cost >= 0.0 && heights && track.top_visible && detection.top_known &&
-      detection.box_height_px < track.predicted_height_px &&
-      GatedMahalanobis(track.top, detection.top_px, detection, gate_chi2, &d2, &log_det)) {
-    const double cut = d2 + log_det + box.cut_box_cost;
-    if (cut < best.cost) best = {cut, log_det, true};
-  }
-  return best;
-}
 
 // The "unassigned" column of each track: the cost of a detection on its gate.
 void FillAugmented(const Eigen::MatrixXd& cost, const std::vector<double>& min_log_det, double gate_chi2,
@@ -245,48 +177,27 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
     choice->find_alternative = find_alternative;
   }
   if (nt == 0 || nd == 0) return;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  Eigen::MatrixXd& cost = scratch->cost;
-  if (cost.rows() != nt || cost.cols() != nd) cost.resize(nt, nd);
-  cost.setConstant(kInf);
-  scratch->cut.setConstant(nt, nd, false);
-  std::vector<int>& per_detection = scratch->candidates_per_detection;
-  per_detection.assign(nd, 0);
-  std::vector<double>& min_log_det = scratch->min_log_det;  // per track, over its candidates
-  min_log_det.assign(nt, kInf);
+  PairCosts& pairs = scratch->pairs;
+  ScorePairs(tracks, detections, gate_chi2, box, &pairs);
+  const Eigen::MatrixXd& cost = pairs.cost;
+  const std::vector<double>& min_log_det = pairs.min_log_det;
   // Which reading each track's match had, once the assignment is made; and, when asked, what
   // it cost and the second best.
   bool solved = false;  // the decision is the augmented assignment's optimum
   const auto report = [&] {
     if (cut)
-      for (int t = 0; t < nt; ++t) (*cut)[t] = result[t] >= 0 && scratch->cut(t, result[t]);
+      for (int t = 0; t < nt; ++t) (*cut)[t] = result[t] >= 0 && pairs.cut(t, result[t]);
     if (!choice) return;
     FindAlternative(cost, min_log_det, gate_chi2, result, solved, scratch, choice);
     choice->alternative_cut.assign(nt, false);
     for (int t = 0; t < nt; ++t)
-      choice->alternative_cut[t] = choice->alternative[t] >= 0 && scratch->cut(t, choice->alternative[t]);
+      choice->alternative_cut[t] = choice->alternative[t] >= 0 && pairs.cut(t, choice->alternative[t]);
   };
-  // True while every track and every detection has at most one candidate: then the only
-  // assignment with the most pairs is "each track its candidate", which is what
-  // MinCostAssignment returns, without solving.
-  bool disjoint = true;
-  bool any = false;
-  for (int t = 0; t < nt; ++t) {
-    if (!tracks[t].visible) continue;
-    int candidates = 0;
-    for (int d = 0; d < nd; ++d) {
-      const PairCost pair = ScorePair(tracks[t], detections[d], gate_chi2, box);
-      if (!std::isfinite(pair.cost)) continue;
-      cost(t, d) = pair.cost;
-      scratch->cut(t, d) = pair.cut;
-      min_log_det[t] = std::min(min_log_det[t], pair.log_det);
-      any = true;
-      if (++candidates > 1 || ++per_detection[d] > 1) disjoint = false;
-      if (disjoint) result[t] = d;
-    }
-  }
-  if (!any) return;
-  if (disjoint) {
+  if (!pairs.any) return;
+  if (pairs.disjoint) {
+    for (int t = 0; t < nt; ++t)
+      for (int d = 0; d < nd && result[t] < 0; ++d)
+        if (std::isfinite(cost(t, d))) result[t] = d;
     report();
     return;
   }
@@ -294,7 +205,7 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
     // The common case (one object of a class in view): the best allowed entry; ties go to the
     // lowest index, as in MinCostAssignment.
     Eigen::Index rt = 0, rd = 0;
-    cost.minCoeff(&rt, &rd);
+    pairs.cost.minCoeff(&rt, &rd);
     result.assign(nt, -1);
     result[rt] = static_cast<int>(rd);
     report();
@@ -311,16 +222,6 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
     if (r >= nd) r = -1;
   solved = true;
   report();
-}
-
-double PredictedBoxHeightPx(const Camera& camera, const Eigen::Vector3d& point_in_world, double height_m,
-                            bool point_is_bottom) {
-  if (!(height_m > 0.0)) return 0.0;
-  Eigen::Vector3d bottom = point_in_world;
-  if (!point_is_bottom) bottom.z() -= 0.5 * height_m;
-  const auto bottom_px = camera.ProjectWorld(bottom);
-  const auto top_px = camera.ProjectWorld(bottom + Eigen::Vector3d(0.0, 0.0, height_m));
-  return bottom_px && top_px ? (*top_px - *bottom_px).norm() : 0.0;
 }
 
 std::vector<int> AssociateNearestRay(const std::vector<Ray>& rays, const std::vector<Eigen::Vector3d>& track_positions,

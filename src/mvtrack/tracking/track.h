@@ -1,0 +1,52 @@
+#pragma once
+// One tracked object as the tracker's components see it: its IMM state, its history of
+// filter steps (one per frame since birth, for the smoother) and the bookkeeping the end rules
+// and the duplicate merger read.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "mvtrack/tracking/imm_filter.h"
+#include "mvtrack/tracking/rts_smoother.h"
+#include "mvtrack/util/chunked_vector.h"
+
+namespace mvtrack {
+
+struct Track {
+  int id = 0;
+  int class_index = 0;
+  int birth_frame = 0;
+  int last_measurement_frame = 0;    // last frame any camera updated it
+  int last_multi_camera_frame = 0;   // last frame two or more cameras did
+  int num_measurements = 0;          // frames with at least one update
+  int num_multi_camera_frames = 0;   // frames with updates from two or more cameras
+  // >= 0 once the track has ended: the last frame of its good part (what is written).
+  int keep_until_frame = -1;
+  // The track of its class it has stayed within the duplicate distance of, and since when.
+  int close_to_id = -1;
+  int close_since_frame = 0;
+  // The models' means before this frame's first update, and that update's camera: a frame
+  // with one camera moves the track only across that camera's ray (single_camera_depth hold).
+  std::array<Vector6d, kMaxModels> mean_before_update;
+  int first_update_camera = -1;
+  uint64_t cameras_this_frame = 0;  // bit c: camera c updated the track in this frame
+  ImmState state;
+  // One per frame since birth. With hypotheses, small chunks: the hypotheses' copies of a
+  // track share all but the chunk they write to (chunked_vector.h).
+  ChunkedVector<FilterStep> steps;
+
+  bool ended() const { return keep_until_frame >= 0; }
+  // Ends the track; its good part runs to `last_good_frame` (never before frame 0).
+  void End(int last_good_frame) { keep_until_frame = std::max(0, last_good_frame); }
+};
+
+// The bit of camera c in Track::cameras_this_frame (cameras beyond 64 have none: the
+// multi-view association refuses such rigs, the per-camera one needs none).
+inline uint64_t CameraBit(int camera) { return camera < 64 ? uint64_t{1} << camera : 0; }
+
+// Whole frames in a duration (at least one).
+inline int FramesIn(double seconds, double fps) { return std::max(1, static_cast<int>(std::lround(seconds * fps))); }
+
+}  // namespace mvtrack
