@@ -124,10 +124,15 @@ void Tracker::FinishEnded() {
 void Tracker::Finish(Track&& track) {
   if (!deleter_.LongEnough(track)) return;
   // Frames after the last measurement are extrapolation only, frames after an ended track's
-  // good part are not trusted: neither is written.
+  // good part are not trusted: neither is written. A rule that ends a track in a frame a
+  // camera measured it ends its good part before that frame (outside_volume, uncertain,
+  // behind_camera: the frame before; the duplicate merger: the frame before the two met),
+  // where the track may have been coasting: the good part then ends at its last measurement
+  // before (the first step, the birth, always has one).
   const int last = track.ended() ? std::min(track.keep_until_frame, track.last_measurement_frame)
                                  : track.last_measurement_frame;
-  while (!track.steps.empty() && track.steps.back().frame > last) track.steps.pop_back();
+  while (!track.steps.empty() && (track.steps.back().frame > last || track.steps.back().num_cameras == 0))
+    track.steps.pop_back();
   if (track.steps.empty()) return;
   finished_.push_back(std::move(track));
 }
