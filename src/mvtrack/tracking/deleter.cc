@@ -32,8 +32,9 @@ Deleter::Deleter(const EndingOptions& options, double fps)
       min_measured_frames_(FramesIn(options.min_measured_s, fps)) {}
 
 void Deleter::AfterUpdate(const Camera& camera, Track* t) {
-  if (!behind_camera_ || t->ended() || t->state.num_models != 2) return;
-  // Its good part ends before this frame.
+  // Whatever the motion model: a point behind a camera that measured it is a geometric fact,
+  // not a property of the filter. Its good part ends before this frame.
+  if (!behind_camera_ || t->ended()) return;
   if (camera.Depth(t->state.CombinedPosition().mean) <= 0.0) {
     t->keep_until_frame = std::max(0, t->steps.back().frame - 1);
     ++counts_.behind_camera;
