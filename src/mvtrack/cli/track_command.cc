@@ -17,8 +17,7 @@ struct TrackCommandOptions {
 
 void RunTrackCommand(const TrackCommandOptions& options) {
   const RigConfig config = options.paper_mode ? WithPresetApplied(LoadConfigOption(), "paper") : LoadConfigOption();
-  const TrackerOptions tracker_options = config.Read<TrackerOptions>();
-  const TrackTrialReport report = TrackTrial(config, options.trial_dir, tracker_options);
+  const TrackTrialReport report = TrackTrial(config, options.trial_dir, config.Read<TrackerOptions>());
 
   const TrackerReport& r = report.result.report;
   std::cout << fmt::format("{} frames, {} cameras{}: {} detections, {} used, rejected {} low-confidence, {} invalid, "
@@ -26,15 +25,15 @@ void RunTrackCommand(const TrackCommandOptions& options) {
                            r.num_frames, r.num_cameras, options.paper_mode ? " (paper mode)" : "",
                            r.detections.total, r.detections_used, r.detections.low_confidence, r.detections.invalid,
                            r.detections.unknown_class, r.detections.duplicate);
-  if (tracker_options.hypotheses.count > 1)
+  if (r.hypotheses > 1)
     std::cout << fmt::format("{} hypotheses kept, {} branches ({} dropped as the same as a likelier one): the chosen "
                              "history's cost {:.1f}, deciding each camera's assignment at once {:.1f} (twice the "
                              "negative log-likelihood ratio)\n",
-                             tracker_options.hypotheses.count, r.hypothesis_branches, r.hypotheses_merged, r.hypothesis_cost,
+                             r.hypotheses, r.hypothesis_branches, r.hypotheses_merged, r.hypothesis_cost,
                              r.greedy_cost);
-  if (tracker_options.measurement.cut_box_probability > 0.0)
+  if (r.cut_boxes_used > 0)
     std::cout << fmt::format("{} updates read a box as cut at the bottom (its top measured)\n", r.cut_boxes_used);
-  if (tracker_options.measurement.BoxFromFloor())
+  if (r.box_heights_used > 0)
     std::cout << fmt::format("{} boxes' heights updated their track's depth and height\n", r.box_heights_used);
   std::cout << fmt::format("{} tracklets ({} started, {} duplicates deleted, {} too short, {} linked onto an earlier "
                            "one) in {:.2f} s ({:.0f} frames/s)\n",
@@ -55,7 +54,7 @@ void RunTrackCommand(const TrackCommandOptions& options) {
     std::cout << fmt::format("pixel noise estimated from {} innovations: configured noise x {:.2f} (too few per level "
                              "for levels of their own)\n",
                              r.noise.samples, r.noise.pooled_scale);
-  } else if (tracker_options.measurement.estimate_noise) {
+  } else if (r.noise_estimated) {
     std::cout << fmt::format("pixel noise as configured: {} innovations of established tracks that the noise "
                              "dominates, fewer than tracking.measurement.noise_estimate_samples\n",
                              r.noise.samples);

@@ -33,6 +33,11 @@ void AssociationOptions::Check() const {
                        nearest_ray_distance_m);
 }
 
+void Associator::CheckRig(int num_cameras) const {
+  MVTRACK_CHECK_OPTION(options_.mode != AssociationMode::kMultiView || num_cameras <= 64,
+                       "tracking.association.mode: multi_view supports up to 64 cameras, the rig has {}", num_cameras);
+}
+
 // Per class, the frame's detections are clustered across cameras and the clusters matched to
 // the tracks in 3D; every member of a matched cluster updates its track.
 void Associator::AssociateMultiView(const AssociationContext& context, const std::vector<PixelObservation>& obs,

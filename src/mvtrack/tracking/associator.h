@@ -94,6 +94,9 @@ class Associator {
   explicit Associator(const AssociationOptions& options) : options_(options) {}
 
   const AssociationOptions& options() const { return options_; }
+  // Throws OptionError when the mode cannot serve a rig of this many cameras (multi_view keeps
+  // a bit per camera: at most 64).
+  void CheckRig(int num_cameras) const;
 
   // Associates the frame's observations `obs` (sorted by camera, class) with `tracks`, calling
   // `updater` for each match and marking `used` (sized to obs) for each detection that updated

@@ -97,6 +97,14 @@ void AddExclusionCost(const HypothesesOptions& options, const std::vector<Track>
     }
 }
 
+void HistoryScorer::AddFrameTerms(const std::vector<Camera>& cameras, const std::vector<ClassConfig>& classes,
+                                  const MeasurementModel& measurement, const std::vector<Track>& tracks,
+                                  double* cost) const {
+  if (!active()) return;
+  AddDetectionCost(options_, cameras, classes, measurement, tracks, cost);
+  AddExclusionCost(options_, tracks, cost);
+}
+
 namespace tracker_internal {
 
 HypothesesResult::HypothesesResult() = default;
@@ -149,6 +157,16 @@ HypothesesResult TrackWithHypotheses(const Tracker& initial, const DetectionSour
                                      const HypothesesOptions& options, DetectionCounts* counts,
                                      ProgressReporter* progress) {
   HypothesesResult result;
+  if (options.count == 1) {
+    result.tracker = std::make_unique<Tracker>(initial);
+    std::vector<PixelObservation> obs;
+    for (int f = 0; f < source.num_frames(); ++f) {
+      source.Frame(f, &obs, counts);
+      result.tracker->ProcessFrame(f, &obs);
+      if (progress) progress->Update(f + 1);
+    }
+    return result;
+  }
   struct Hypothesis {
     double cost = 0.0;
     std::unique_ptr<Tracker> tracker;

@@ -76,6 +76,30 @@ void AddDetectionCost(const HypothesesOptions& options, const std::vector<Camera
 // added to *cost pair by pair.
 void AddExclusionCost(const HypothesesOptions& options, const std::vector<Track>& tracks, double* cost);
 
+// The terms above that a history adds in a frame, for the tracker's frame loop: none with
+// count = 1 (deciding at once compares no histories).
+class HistoryScorer {
+ public:
+  explicit HistoryScorer(const HypothesesOptions& options) : options_(options) {}
+
+  // Whether histories are compared (count > 1).
+  bool active() const { return options_.count > 1; }
+  // After the frame's association: which cameras detected each track, two in one place.
+  void AddFrameTerms(const std::vector<Camera>& cameras, const std::vector<ClassConfig>& classes,
+                     const MeasurementModel& measurement, const std::vector<Track>& tracks, double* cost) const;
+  // For each new track.
+  void AddNewTrack(double* cost) const { *cost += options_.new_track_cost; }
+  // Steps per chunk of a new track's history: with histories, small chunks, so that the copies
+  // of a track share all but the chunk they write to (chunked_vector.h); 0: the default.
+  size_t StepChunk() const { return active() ? kHistoryStepChunk : 0; }
+
+ private:
+  // A copy's first write copies this many steps at most (the default 1024 fills faster but
+  // would copy a whole history per hypothesis).
+  static constexpr size_t kHistoryStepChunk = 32;
+  HypothesesOptions options_;
+};
+
 namespace tracker_internal {
 class Tracker;
 
@@ -91,7 +115,8 @@ struct HypothesesResult {
   ~HypothesesResult();
 };
 
-// The beam search from `initial` (a tracker before the first frame) over the source's frames.
+// The beam search from `initial` (a tracker before the first frame) over the source's frames;
+// with count = 1 the one history of every best assignment, without the search's costs.
 HypothesesResult TrackWithHypotheses(const Tracker& initial, const DetectionSource& source,
                                      const HypothesesOptions& options, DetectionCounts* counts,
                                      ProgressReporter* progress);

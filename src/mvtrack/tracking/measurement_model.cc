@@ -34,6 +34,18 @@ void MeasurementOptions::Check() const {
                        "tracking.measurement.height_prior_sigma_m must be > 0, got {}", height_prior_sigma_m);
 }
 
+std::vector<Camera> ModelledCameras(const MeasurementOptions& options, const std::vector<Camera>& cameras) {
+  if (options.lens_distortion) return cameras;
+  std::vector<Camera> out;
+  out.reserve(cameras.size());
+  for (const Camera& c : cameras) {
+    Intrinsics intr = c.intrinsics();
+    intr.k1 = intr.k2 = intr.k3 = intr.p1 = intr.p2 = 0.0;
+    out.emplace_back(c.name(), intr, c.world_from_cam());
+  }
+  return out;
+}
+
 double CutBoxCost(double probability) {
   if (!(probability > 0.0 && probability < 1.0)) return -1.0;
   return 2.0 * std::log((1.0 - probability) / probability);

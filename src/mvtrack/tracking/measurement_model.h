@@ -113,6 +113,10 @@ struct MeasurementOptions {
   void Check() const;
 };
 
+// The cameras as the measurement model sees them: as calibrated, or without their lens
+// distortion (lens_distortion false: what the paper's code used for rays and the EKF).
+std::vector<Camera> ModelledCameras(const MeasurementOptions& options, const std::vector<Camera>& cameras);
+
 // A track as one camera sees it: its position linearised in that camera (LinearisePixel), or
 // not visible there. The tracker keeps these for the update of the matched tracks.
 struct LinearisedTrack {

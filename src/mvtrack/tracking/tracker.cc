@@ -9,19 +9,15 @@
 
 namespace mvtrack {
 namespace tracker_internal {
-namespace {
-// Steps per chunk of a track's history with hypotheses: a copy's first write copies this many
-// at most (the default 1024 fills faster but would copy a whole history per hypothesis).
-constexpr size_t kHypothesisStepChunk = 32;
-}  // namespace
 
 Tracker::Tracker(const std::vector<Camera>& cameras, const SceneConfig& scene, const TrackerOptions& options)
     : cameras_(cameras), options_(options), classes_(scene.TrackedClasses()),
       motion_(MakeMotionModels(options.motion, 1.0 / scene.fps)), measurement_(options.measurement, classes_),
       volume_(TrackingVolume::FromOptions(options.volume, scene, cameras)), associator_(options.association),
       initiator_(options.initiation, classes_, scene.fps), duplicates_(options.duplicates, classes_, scene.fps),
-      deleter_(options.ending, scene.fps) {
-  choices_.wanted = options.hypotheses.count > 1;
+      deleter_(options.ending, scene.fps), scorer_(options.hypotheses) {
+  associator_.CheckRig(static_cast<int>(cameras.size()));
+  choices_.wanted = scorer_.active();
   choices_.clutter_per_image = options.hypotheses.clutter_per_image;
 }
 
@@ -40,10 +36,7 @@ void Tracker::ProcessFrame(int frame, std::vector<PixelObservation>* observation
   }
   used_.assign(obs.size(), 0);
   associator_.Associate({cameras_, measurement_, options_.initiation, volume_}, obs, &alive_, this, &used_, &choices_);
-  if (choices_.wanted) {
-    AddDetectionCost(options_.hypotheses, cameras_, classes_, measurement_, alive_, &choices_.cost);
-    AddExclusionCost(options_.hypotheses, alive_, &choices_.cost);
-  }
+  scorer_.AddFrameTerms(cameras_, classes_, measurement_, alive_, &choices_.cost);
   for (char u : used_) detections_used_ += u;
   for (Track& t : alive_) {
     measurement_.ApplyDepthModel(cameras_, &t);
@@ -89,7 +82,7 @@ void Tracker::StartTracks(int frame, const std::vector<NewTrackSeed>& seeds) {
   const double s = options_.initiation.position_sigma_m;
   for (const NewTrackSeed& n : seeds) {
     Track t;
-    if (choices_.wanted) t.steps.SetChunkSize(kHypothesisStepChunk);
+    if (scorer_.StepChunk() > 0) t.steps.SetChunkSize(scorer_.StepChunk());
     t.id = next_id_++;
     t.class_index = n.class_index;
     t.birth_frame = frame;
@@ -104,7 +97,7 @@ void Tracker::StartTracks(int frame, const std::vector<NewTrackSeed>& seeds) {
     detections_used_ += n.num_rays;
     alive_.push_back(std::move(t));
     ++tracks_started_;
-    choices_.cost += options_.hypotheses.new_track_cost;
+    scorer_.AddNewTrack(&choices_.cost);
   }
 }
 
@@ -195,52 +188,30 @@ TrackerResult Tracker::TakeResult() {
   report.tracks_ended_behind_camera = ended.behind_camera;
   report.tracks_too_short = ended.too_short;
   report.noise = measurement_.NoiseSummary();
+  report.noise_estimated = options_.measurement.estimate_noise;
   return result;
 }
 
 }  // namespace tracker_internal
 
-std::vector<Camera> WithoutDistortion(const std::vector<Camera>& cameras) {
-  std::vector<Camera> out;
-  out.reserve(cameras.size());
-  for (const Camera& c : cameras) {
-    Intrinsics intr = c.intrinsics();
-    intr.k1 = intr.k2 = intr.k3 = intr.p1 = intr.p2 = 0.0;
-    out.emplace_back(c.name(), intr, c.world_from_cam());
-  }
-  return out;
-}
-
 TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector<CameraDetections>& detections,
                            const SceneConfig& scene, const TrackerOptions& options, ProgressReporter* progress) {
   options.Check();
   MVTRACK_CHECK_OPTION(scene.fps > 0.0, "scene fps must be > 0, got {}", scene.fps);
-  MVTRACK_CHECK_OPTION(options.association.mode != AssociationMode::kMultiView || cameras.size() <= 64,
-                       "tracking.association.mode: multi_view supports up to 64 cameras, the rig has {}",
-                       cameras.size());
   Timer total;
-  const std::vector<Camera> model_cameras = options.measurement.lens_distortion ? cameras : WithoutDistortion(cameras);
+  const std::vector<Camera> model_cameras = ModelledCameras(options.measurement, cameras);
   const tracker_internal::Tracker initial(model_cameras, scene, options);
   const DetectionSource source(model_cameras, detections, scene, options.input, initial.measurement());
   DetectionCounts counts;
-  tracker_internal::HypothesesResult hypotheses;
-  if (options.hypotheses.count > 1) {
-    hypotheses = tracker_internal::TrackWithHypotheses(initial, source, options.hypotheses, &counts, progress);
-  } else {
-    hypotheses.tracker = std::make_unique<tracker_internal::Tracker>(initial);
-    std::vector<PixelObservation> obs;
-    for (int f = 0; f < source.num_frames(); ++f) {
-      source.Frame(f, &obs, &counts);
-      hypotheses.tracker->ProcessFrame(f, &obs);
-      if (progress) progress->Update(f + 1);
-    }
-  }
+  tracker_internal::HypothesesResult hypotheses =
+      tracker_internal::TrackWithHypotheses(initial, source, options.hypotheses, &counts, progress);
   if (progress) progress->Finish();
   hypotheses.tracker->FinishAll();
   TrackerResult result = hypotheses.tracker->TakeResult();
   TrackerReport& report = result.report;
   report.tracklets_linked = LinkTracklets(options.linking, scene.fps, &result.tracklets).links;
   for (const Tracklet& t : result.tracklets) ++report.tracklets_per_class[t.class_name];
+  report.hypotheses = options.hypotheses.count;
   report.hypothesis_branches = hypotheses.branches;
   report.hypotheses_merged = hypotheses.merged;
   report.hypothesis_cost = hypotheses.cost;

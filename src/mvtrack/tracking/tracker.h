@@ -63,6 +63,7 @@ struct TrackerReport {
   // tracking.hypotheses > 1: the histories branched (a frame's association took a second best),
   // the cost of the one chosen (twice its negative log-likelihood ratio against clutter) and
   // that of the history of each camera's best assignment, which hypotheses = 1 gives.
+  int hypotheses = 1;  // histories kept (tracking.hypotheses.count)
   int64_t hypothesis_branches = 0;
   int64_t hypotheses_merged = 0;  // children dropped as the same as a likelier kept history
   double hypothesis_cost = 0.0;
@@ -70,6 +71,7 @@ struct TrackerReport {
   std::map<std::string, int> tracklets_per_class;
   // tracking.estimate_noise: the scales found for the configured pixel noise.
   PixelNoiseEstimator::Summary noise;
+  bool noise_estimated = false;  // tracking.measurement.estimate_noise was on
   double seconds_total = 0.0;
   double seconds_smoothing = 0.0;
 };
@@ -87,8 +89,5 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
                            const SceneConfig& scene, const TrackerOptions& options,
                            ProgressReporter* progress = nullptr);
 
-// Copies of the cameras without lens distortion: what the paper's code used for rays and the
-// EKF (measurement.lens_distortion false).
-std::vector<Camera> WithoutDistortion(const std::vector<Camera>& cameras);
 
 }  // namespace mvtrack

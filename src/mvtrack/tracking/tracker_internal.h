@@ -59,6 +59,7 @@ class Tracker : public TrackUpdater {
   Initiator initiator_;
   DuplicateMerger duplicates_;
   Deleter deleter_;
+  HistoryScorer scorer_;
   std::vector<Track> alive_;  // in order of birth
   std::vector<Track> finished_;
   int next_id_ = 0;
