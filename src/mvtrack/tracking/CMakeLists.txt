@@ -28,6 +28,8 @@ mvtrack_add_test(NAME tracking_test
        rts_smoother_test.cc tracker_test.cc tracklet_linking_test.cc detection_source_test.cc
        tracker_rules_test.cc tracking_volume_test.cc
        pixel_noise_estimator_test.cc beam_search_test.cc tracker_people_test.cc
+       hypothesiser_test.cc measurement_model_test.cc associator_test.cc deleter_test.cc
+       duplicate_merger_test.cc tracker_options_test.cc
   LINK mvtrack_tracking)
 
 # The accuracy bars on a simulated 3-minute paper-preset trial (simulation + evaluation are

@@ -14,6 +14,7 @@
 #include "mvtrack/tracking/ekf_update.h"
 #include "mvtrack/tracking/motion_model.h"
 #include "mvtrack/tracking/synthetic_scene_test_util.h"
+#include "mvtrack/util/error.h"
 
 namespace mvtrack {
 namespace {
@@ -129,7 +130,9 @@ TEST(Associator, PerCameraMatchesEachCameraInTurnAndUpdatesAtOnce) {
       EXPECT_TRUE(call.whole_box);
       // Linearised where the track was when it was updated: after the previous cameras' updates.
       EXPECT_LT((call.linearised_at - call.track_position).norm(), 1e-12);
-      if (c == 0) EXPECT_LT((call.linearised_at - initial[k].state.CombinedPosition().mean).norm(), 1e-12);
+      if (c == 0) {
+        EXPECT_LT((call.linearised_at - initial[k].state.CombinedPosition().mean).norm(), 1e-12);
+      }
     }
   }
   // Camera 1 saw the tracks camera 0 had moved towards their boxes.
@@ -245,6 +248,15 @@ TEST(Associator, NearestRayGivesEachBoxTheTrackNearestItsRay) {
   used.assign(s.obs.size(), 0);
   wide.Associate(s.Context(), s.obs, &s.tracks, &all, &used, &choices);
   EXPECT_EQ(used, (std::vector<char>{1, 1, 1, 1}));
+}
+
+// multi_view keeps a bit per camera: rigs of more than 64 cameras are refused; the other modes
+// serve any.
+TEST(Associator, CheckRigRefusesMultiViewBeyond64Cameras) {
+  EXPECT_NO_THROW(Associator(Mode(AssociationMode::kMultiView)).CheckRig(64));
+  EXPECT_THROW(Associator(Mode(AssociationMode::kMultiView)).CheckRig(65), OptionError);
+  EXPECT_NO_THROW(Associator(Mode(AssociationMode::kPerCamera)).CheckRig(65));
+  EXPECT_NO_THROW(Associator(Mode(AssociationMode::kNearestRay)).CheckRig(200));
 }
 
 // One cup known to a micrometre, seen by cameras 0 and 1, each with two boxes: one sigma

@@ -170,7 +170,7 @@ TEST(ScorePairs, FillsTheGatedCostMatrix) {
   tracks[2] = tracks[0];
   tracks[2].visible = false;  // the camera cannot see it: never a candidate
   const Eigen::Vector2d pa = tracks[0].pixel.predicted_px, pb = tracks[1].pixel.predicted_px;
-  ASSERT_GT((pa - pb).norm(), 50.0);
+  ASSERT_GT((pa - pb).norm(), 30.0);  // far outside each other's gates (3.7 px)
   const std::vector<PixelObservation> dets = {{0, 0, pb + Eigen::Vector2d(0.5, 0.0), 1.0},
                                               {0, 0, pa + Eigen::Vector2d(0.0, -0.5), 1.0},
                                               {0, 0, Eigen::Vector2d(5.0, 5.0), 1.0}};

@@ -132,6 +132,38 @@ TEST(MeasurementModel, ObserveTakesTheCentreBottomOrTopAndTheBoxNoise) {
   EXPECT_EQ(degenerate.box_height_px, 0.0);
 }
 
+// The cameras as the model sees them: as calibrated, or (lens_distortion false, the paper's)
+// pinholes with the same focal lengths, centre and pose.
+TEST(ModelledCameras, WithoutLensDistortionArePinholes) {
+  const std::vector<Camera> cameras = test::RingCameras(3);
+  ASSERT_NE(cameras[0].intrinsics().k1, 0.0);  // the TSD intrinsics are distorted
+  MeasurementOptions options;
+  const std::vector<Camera> as_calibrated = ModelledCameras(options, cameras);
+  options.lens_distortion = false;
+  const std::vector<Camera> pinholes = ModelledCameras(options, cameras);
+  ASSERT_EQ(as_calibrated.size(), 3u);
+  ASSERT_EQ(pinholes.size(), 3u);
+  const Eigen::Vector3d corner(0.1, -1.6, 0.75);  // far from the image centre
+  for (size_t c = 0; c < 3; ++c) {
+    EXPECT_EQ(as_calibrated[c].intrinsics().k1, cameras[c].intrinsics().k1);
+    EXPECT_EQ(*as_calibrated[c].ProjectWorld(corner), *cameras[c].ProjectWorld(corner));
+    const Intrinsics& in = pinholes[c].intrinsics();
+    EXPECT_EQ(pinholes[c].name(), cameras[c].name());
+    EXPECT_EQ(in.k1, 0.0);
+    EXPECT_EQ(in.k2, 0.0);
+    EXPECT_EQ(in.k3, 0.0);
+    EXPECT_EQ(in.p1, 0.0);
+    EXPECT_EQ(in.p2, 0.0);
+    EXPECT_EQ(in.fx, cameras[c].intrinsics().fx);
+    EXPECT_LT((pinholes[c].centre_in_world() - cameras[c].centre_in_world()).norm(), 1e-12);
+    // u = fx x / z + cx, v = fy y / z + cy in the camera's frame.
+    const Eigen::Vector3d q = cameras[c].cam_from_world() * corner;
+    const Eigen::Vector2d pinhole(in.fx * q.x() / q.z() + in.cx, in.fy * q.y() / q.z() + in.cy);
+    EXPECT_LT((*pinholes[c].ProjectWorld(corner) - pinhole).norm(), 1e-9);
+    EXPECT_GT((*cameras[c].ProjectWorld(corner) - pinhole).norm(), 0.1);  // the distortion there
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Box heights.
 
@@ -388,10 +420,12 @@ TEST(MeasurementModel, UpdateUsesTheHeightOfWholeUnclippedBoxesOnly) {
     ImmState state = initial.state;
     EXPECT_TRUE(model.Update(s.cam, lin, s.Box(), true, false, &state));
     expect_state(state, with_height);
-    // The height brought the depth closer to the truth than the pixel alone.
+    // The height brought the depth closer to the truth than the pixel alone (20 cm along the
+    // ray): 12 cm with a log-ratio sigma of 0.1 against the track's 10 cm.
     const double depth_error = std::abs((state.CombinedPosition().mean - s.person).dot(ray));
     const double pixel_depth_error = std::abs((pixel_only.CombinedPosition().mean - s.person).dot(ray));
-    EXPECT_LT(depth_error, 0.5 * pixel_depth_error);
+    EXPECT_NEAR(pixel_depth_error, 0.2, 0.01);
+    EXPECT_LT(depth_error, 0.7 * pixel_depth_error);
   }
   const auto pixel_update_only = [&](const MeasurementOptions& o, const PixelObservation& box, bool whole) {
     MeasurementModel model(o, PersonAndCup());

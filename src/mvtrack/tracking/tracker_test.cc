@@ -202,5 +202,47 @@ TEST(Tracker, EstimatesAPixelNoiseLargerThanConfigured) {
   }
 }
 
+// A track ended by a rule in a frame a camera measured it is not written with the frames it
+// only predicted before that frame (a plate's tracklet was written for 8 frames after its last
+// update, all num_cameras 0). outside_volume (like uncertain, behind_camera and the duplicate
+// merger) ends a track's good part before the frame in which it fires, and that frame may be
+// one a camera measured: then last_measurement_frame is that frame, Finish's
+// min(keep_until_frame, last_measurement_frame) is keep_until_frame, and every step from the
+// last measurement before it up to it is a prediction (num_cameras 0). Here an object rests
+// 2 cm inside the volume's end (x = 1.5 m), no camera sees it in frames 100..109 (the track
+// coasts), and from frame 110 it is 3 cm outside: frame 110's update puts the track outside and
+// ends it (good part to frame 109). The tracklet must end at frame 99, its last measured frame,
+// not with ten predictions.
+TEST(TrackerFinish, ATrackEndedInAMeasuredFrameEndsAtItsLastMeasurementBefore) {
+  constexpr int kHiddenFrom = 100, kSeenAgain = 110;
+  const auto cameras = test::RingCameras(5);
+  std::vector<Eigen::Vector3d> path(kFrames, Eigen::Vector3d(1.48, -0.8, 0.8));
+  for (int f = kSeenAgain; f < kFrames; ++f) path[f] = Eigen::Vector3d(1.53, -0.8, 0.8);
+  auto dets = test::ProjectObjects(cameras, {{"cereal", path}}, kFrames, 0.3, 7);
+  for (CameraDetections& cam : dets)
+    for (int f = kHiddenFrom; f < kSeenAgain; ++f) cam.frames[f].clear();
+  TrackerOptions options;
+  options.volume.min_m = {-1.0, -2.0, 0.0};
+  options.volume.max_m = {1.5, 1.0, 2.0};
+  const TrackerResult r =
+      TrackObjects(cameras, dets, test::MakeScene({{"cereal", true}, {"plate", false}}), options);
+  // The scene did what it is for: the track ended on the volume rule (at frame 110, measured),
+  // and no track was born outside the volume afterwards.
+  EXPECT_EQ(r.report.tracks_ended_outside_volume, 1);
+  ASSERT_EQ(r.tracklets.size(), 1u);
+  const Tracklet& t = r.tracklets[0];
+  ASSERT_FALSE(t.points.empty());
+  EXPECT_EQ(t.points.front().frame, 0);
+  // Before the fix: frames 0..109, the last ten with num_cameras 0.
+  EXPECT_EQ(t.points.back().frame, kHiddenFrom - 1);
+  EXPECT_EQ(t.points.size(), static_cast<size_t>(kHiddenFrom));
+  EXPECT_GT(t.points.back().num_cameras, 0);
+  for (const TrajectoryPoint& p : t.points) {
+    EXPECT_LT(p.frame, kHiddenFrom) << "a prediction after the last measurement";
+    EXPECT_EQ(p.num_cameras, 5) << p.frame;
+    EXPECT_LT((p.position_in_world - Eigen::Vector3d(1.48, -0.8, 0.8)).norm(), 0.01) << p.frame;
+  }
+}
+
 }  // namespace
 }  // namespace mvtrack
