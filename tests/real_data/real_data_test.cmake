@@ -69,12 +69,13 @@ else()
   run_checked(${MVTRACK} convert wildtrack --annotations ${unpacked}/annotations_positions
               --calibrations ${unpacked}/calibrations ${trial})
   if(CASE STREQUAL "wildtrack-preset")
-    # The people preset as it is, without the importer's settings for annotated boxes
-    # (three cameras to start a track, association camera by camera).
+    # The people preset as it is, without the presets for what the importer knows of the data
+    # (annotated boxes: three cameras to start a track, association camera by camera; truth on
+    # the ground plane: the box centre tracked).
     file(READ ${trial}/rig.yaml rig_yaml)
-    string(REGEX REPLACE "\ntracking:\n(  [^\n]*\n)*" "\n" rig_yaml "${rig_yaml}")
-    if(rig_yaml MATCHES "\ntracking:")
-      message(FATAL_ERROR "could not remove the tracking section of ${trial}/rig.yaml")
+    string(REGEX REPLACE "(^|\n)preset: [^\n]*\n" "\\1preset: people\n" rig_yaml "${rig_yaml}")
+    if(NOT rig_yaml MATCHES "(^|\n)preset: people\n" OR rig_yaml MATCHES "\ntracking:")
+      message(FATAL_ERROR "could not set the people preset alone in ${trial}/rig.yaml")
     endif()
     file(WRITE ${trial}/rig.yaml "${rig_yaml}")
   endif()

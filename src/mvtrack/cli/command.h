@@ -17,7 +17,7 @@ namespace mvtrack {
 void AddGlobalOptions(CLI::App& app);
 void AddConfigOption(CLI::App* command);
 // The rig config named by --config, else the built-in TSD configuration.
-RigConfig LoadConfigOption();
+RigConfig LoadConfigOption(bool cameras_optional = false);
 // The --config path as given ("" when none).
 const std::string& ConfigOptionPath();
 

@@ -27,7 +27,7 @@ std::vector<ConfigSection> AllConfigSections() {
 }
 
 void RunConfigShow(const ConfigCommandOptions& options) {
-  const RigConfig config = LoadConfigOption();
+  const RigConfig config = LoadConfigOption(/*cameras_optional=*/true);
   if (options.output_path.empty()) {
     WriteEffectiveRigConfig(std::cout, config, AllConfigSections());
   } else {
@@ -38,7 +38,7 @@ void RunConfigShow(const ConfigCommandOptions& options) {
 }
 
 void RunConfigCheck() {
-  const RigConfig config = LoadConfigOption();
+  const RigConfig config = LoadConfigOption(/*cameras_optional=*/true);
   // Every section read as its stage reads it: wrong values are found here, not mid-run.
   std::ostringstream sink;
   WriteEffectiveRigConfig(sink, config, AllConfigSections());

@@ -60,7 +60,8 @@ std::pair<int, int> ParseImageSize(const std::string& text) {
 }
 
 void RunConvertCalibration(const ConvertCommandOptions& o) {
-  const RigConfig rig = LoadConfigOption();
+  // The base may be a preset without cameras: these cameras become the rig's.
+  const RigConfig rig = LoadConfigOption(/*cameras_optional=*/true);
   const CalibrationFormat from = o.from.empty() ? GuessCalibrationFormat(o.input) : ParseCalibrationFormat(o.from);
   const bool to_config = Lower(o.to) == "config";
   CalibrationReadOptions read;
@@ -189,7 +190,7 @@ void RunConvertDetections(const ConvertCommandOptions& o) {
 }
 
 void RunConvertTrajectories(const ConvertCommandOptions& o) {
-  const RigConfig rig = LoadConfigOption();
+  const RigConfig rig = LoadConfigOption(/*cameras_optional=*/true);
   const std::string from = Lower(o.from.empty() ? std::filesystem::path(o.input).extension().string() : o.from);
   std::vector<Tracklet> tracklets;
   if (from == ".txt" || from == "mot3d" || from == "mot") {

@@ -40,9 +40,14 @@ void AddConfigOption(CLI::App* command) { command->add_option("-c,--config", Glo
 
 const std::string& ConfigOptionPath() { return Globals().config_path; }
 
-RigConfig LoadConfigOption() {
+RigConfig LoadConfigOption(bool cameras_optional) {
   const std::string& path = Globals().config_path;
-  return LoadRigConfigOrDefault(path.empty() ? std::nullopt : std::optional<std::filesystem::path>(path));
+  RigConfig config = LoadRigConfigOrDefault(path.empty() ? std::nullopt : std::optional<std::filesystem::path>(path));
+  if (!cameras_optional && config.scene.cameras.empty())
+    throw OptionError(fmt::format("{}: no cameras: a preset names none; write a rig config with `preset: {}` and your "
+                                  "cameras (examples/ has one; `mvtrack convert calibration ... --to config` writes one)",
+                                  config.source, config.presets.empty() ? config.scene.name : config.presets[0]));
+  return config;
 }
 
 }  // namespace mvtrack

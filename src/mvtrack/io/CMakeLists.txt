@@ -1,11 +1,14 @@
 # The built-in presets are compiled in so `mvtrack demo` and `--config people.yaml` work from
 # any folder.
-file(READ ${PROJECT_SOURCE_DIR}/configs/tsd.yaml MVTRACK_TSD_CONFIG_YAML)
-file(READ ${PROJECT_SOURCE_DIR}/configs/people.yaml MVTRACK_PEOPLE_CONFIG_YAML)
-file(READ ${PROJECT_SOURCE_DIR}/configs/paper.yaml MVTRACK_PAPER_CONFIG_YAML)
+# Each preset is configs/<name>.yaml; the first is the default rig.
+set(MVTRACK_PRESETS tsd people paper annotated-boxes ground-plane)
+set(MVTRACK_PRESET_TABLE "")
+foreach(preset ${MVTRACK_PRESETS})
+  file(READ ${PROJECT_SOURCE_DIR}/configs/${preset}.yaml preset_yaml)
+  string(APPEND MVTRACK_PRESET_TABLE "    {\"${preset}\", R\"MVTRACK_YAML(${preset_yaml})MVTRACK_YAML\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/${preset}.yaml)
+endforeach()
 configure_file(builtin_config.cc.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_config.cc @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/tsd.yaml
-  ${PROJECT_SOURCE_DIR}/configs/people.yaml ${PROJECT_SOURCE_DIR}/configs/paper.yaml)
 
 mvtrack_add_library(NAME mvtrack_io
   SRCS

@@ -162,7 +162,7 @@ ImportedTrial ImportCmcTrial(const CmcImportOptions& options) {
   }
   for (auto& [camera, d] : trial.detections) d.frames.resize(num_frames);
 
-  trial.rig.preset = "people";
+  trial.rig.presets = {"people"};
   trial.rig.source = options.detections_dir.string();
   trial.rig.scene.name = options.name;
   trial.rig.scene.fps = options.fps;

@@ -162,7 +162,7 @@ TEST(CmcImport, DetectionsInPixelsPosesTruthAndRig) {
   EXPECT_EQ(trial.truth[0].class_name, "person");
   EXPECT_EQ(trial.truth[0].num_cameras, 2);  // the room centre: both see it
   EXPECT_EQ(trial.truth[2].num_cameras, 0);  // behind both cameras, outside their views
-  EXPECT_EQ(trial.rig.preset, "people");
+  EXPECT_EQ(trial.rig.presets, std::vector<std::string>{"people"});
   EXPECT_DOUBLE_EQ(trial.rig.scene.fps, 4.0);
   ASSERT_NE(trial.rig.scene.FindLandmarkGroup("measurement-area"), nullptr);
   EXPECT_DOUBLE_EQ(trial.rig.scene.FindLandmarkGroup("measurement-area")->points[1].position_in_world.x(), 6.3);
@@ -175,7 +175,7 @@ TEST(CmcImport, DetectionsInPixelsPosesTruthAndRig) {
   EXPECT_TRUE(files.camera_poses.has_value());
   EXPECT_TRUE(files.ground_truth.has_value());
   const RigConfig rig = ReadRigConfig(out / kImportedRigFileName);
-  EXPECT_EQ(rig.preset, "people");
+  EXPECT_EQ(rig.presets, std::vector<std::string>{"people"});
   EXPECT_EQ(rig.scene.cameras.size(), 2u);
   EXPECT_EQ(rig.scene.name, "cmc1");
   EXPECT_TRUE(rig.sections.count("tracking"));  // from the preset
@@ -255,11 +255,19 @@ TEST(WildtrackImport, BoxesAsDetectionsGroundTruthFromPositionId) {
   EXPECT_EQ(trial.truth[0].num_cameras, 1);
   EXPECT_NEAR(trial.truth[1].position_in_world.x(), -2.975, 1e-12);
   EXPECT_NEAR(trial.truth[1].position_in_world.y(), -8.975, 1e-12);
+  // What the importer knows of the data, as presets named for it, none of it as keys in code.
+  EXPECT_EQ(trial.rig.presets, (std::vector<std::string>{"people", "annotated-boxes", "ground-plane"}));
+  EXPECT_EQ(trial.rig.sections.count("tracking"), 0u);
+  std::stringstream written;
+  WriteRigConfig(written, trial.rig);
+  const RigConfig back = ReadRigConfig(written, "rig.yaml");
+  const YAML::Node tracking = back.sections.at("tracking");
   // Annotated boxes: matched across cameras in 3D, two cameras start a track.
-  EXPECT_EQ(trial.rig.sections.at("tracking")["association"]["mode"].as<std::string>(), "multi_view");
-  EXPECT_EQ(trial.rig.sections.at("tracking")["initiation"]["multi_class_min_cameras"].as<int>(), 2);
-  // Ground-plane truth: the boxes' bottom centres are tracked.
-  EXPECT_EQ(trial.rig.sections.at("tracking")["measurement"]["point"].as<std::string>(), "bottom");
+  EXPECT_EQ(tracking["association"]["mode"].as<std::string>(), "multi_view");
+  EXPECT_EQ(tracking["initiation"]["multi_class_min_cameras"].as<int>(), 2);
+  // Ground-plane truth: the boxes' bottom centres are tracked; the people preset's other keys stay.
+  EXPECT_EQ(tracking["measurement"]["point"].as<std::string>(), "bottom");
+  EXPECT_EQ(tracking["measurement"]["sigma_px"].as<double>(), 2.0);
 
   options.max_frames = 1;
   EXPECT_EQ(ImportWildtrackTrial(options).detections.at("CVLab1").frames.size(), 1u);

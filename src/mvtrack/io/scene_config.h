@@ -6,7 +6,9 @@
 // configs/people.yaml (people walking in a room: body-sized classes, walking speeds) is the
 // second built-in preset.
 //
-// Presets: a config with `preset: <name>` (a built-in: tsd, people) starts from that preset.
+// Presets: a config with `preset: <name>` (a built-in: configs/*.yaml) starts from that preset;
+// `preset: [a, b]` starts from a and applies b's stage sections over it. A preset may build on
+// another the same way, and need not name cameras (people names none: see examples/).
 // Scene keys it gives (name, fps, intrinsics + cameras, landmarks, classes, class_merges)
 // replace the preset's; in a stage section each key it gives replaces the preset's key, the
 // others keep the preset's value. So a rig config of one's own cameras with `preset: people`
@@ -87,8 +89,10 @@ struct SceneConfig {
   // Index in TrackedClasses(), or -1 for a class the config does not know.
   int TrackedClassIndex(const std::string& detected_or_tracked_class) const;
 
-  // Throws OptionError for duplicates, empty names, no cameras, merges naming unknown classes.
+  // Throws OptionError for duplicates, empty names, merges naming unknown classes.
   void Check() const;
+  // Throws OptionError when there are no cameras (a built-in preset may have none; a rig must).
+  void CheckCameras() const;
 };
 
 // An options struct that names its rig config section in `kSection`.
@@ -99,7 +103,9 @@ concept SectionOptions = requires {
 
 struct RigConfig {
   std::string source;  // file path or "<built-in tsd>", for error messages
-  std::string preset;  // the built-in preset this config starts from ("" for none)
+  // The built-in presets this config starts from, in order (empty: none): the first is its
+  // base, each further one's stage sections apply over it.
+  std::vector<std::string> presets;
   SceneConfig scene;
   // Stage sections as given in the file (possibly absent: defaults apply).
   std::map<std::string, YAML::Node> sections;

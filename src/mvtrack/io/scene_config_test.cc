@@ -153,7 +153,7 @@ TEST(BuiltinConfigs, PeoplePresetByNameAndAsPresetKey) {
       "preset: people\nname: lab\nfps: 4\ncameras: [{name: a}, {name: b}]\n"
       "tracking: {frames: 7}\n");
   const RigConfig rig = ReadRigConfig(in, "lab.yaml");
-  EXPECT_EQ(rig.preset, "people");
+  EXPECT_EQ(rig.presets, std::vector<std::string>{"people"});
   EXPECT_EQ(rig.scene.name, "lab");
   EXPECT_DOUBLE_EQ(rig.scene.fps, 4.0);
   ASSERT_EQ(rig.scene.cameras.size(), 2u);
@@ -173,7 +173,7 @@ TEST(BuiltinConfigs, PeoplePresetByNameAndAsPresetKey) {
   std::stringstream written;
   WriteRigConfig(written, rig);
   const RigConfig back = ReadRigConfig(written, "back.yaml");
-  EXPECT_EQ(back.preset, "people");
+  EXPECT_EQ(back.presets, std::vector<std::string>{"people"});
   EXPECT_EQ(back.sections.at("tracking")["frames"].as<int>(), 7);
   EXPECT_EQ(back.scene.cameras.size(), 2u);
 
@@ -182,7 +182,7 @@ TEST(BuiltinConfigs, PeoplePresetByNameAndAsPresetKey) {
     ReadRigConfig(bad, "bad.yaml");
     ADD_FAILURE() << "no error";
   } catch (const ParseError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.yaml:1: preset: unknown built-in preset 'robots' (known: tsd, people, paper)"),
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:1: preset: unknown built-in preset 'robots' (known: tsd, people, paper, annotated-boxes, ground-plane)"),
               std::string::npos)
         << e.what();
   }

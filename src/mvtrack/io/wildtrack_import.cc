@@ -162,7 +162,6 @@ ImportedTrial ImportWildtrackTrial(const WildtrackImportOptions& options) {
     }
   }
 
-  trial.rig.preset = "people";
   trial.rig.source = options.annotations_dir.string();
   trial.rig.scene.name = options.name;
   trial.rig.scene.fps = options.fps;
@@ -177,23 +176,10 @@ ImportedTrial ImportWildtrackTrial(const WildtrackImportOptions& options) {
   area.outline = {"ul", "ur", "lr", "ll"};
   trial.rig.scene.landmarks = {area};
   trial.rig.scene.classes = {{kPersonClass, false, kPersonSizeM}};
-  // The detections are the dataset's annotated boxes, not a detector's: no false boxes and
-  // the box of the person's 3D cylinder in every view. The people preset is made for a real
-  // detector (three cameras to start a track, association camera by camera); for annotations
-  // two agreeing cameras are proof enough (a person near the area's edge or hidden in the
-  // other views is seen by two), and exact boxes of seven views are grouped across cameras
-  // and matched in 3D (`association: multi_view`, README "Data from elsewhere").
-  trial.rig.sections["tracking"]["association"]["mode"] = "multi_view";
-  trial.rig.sections["tracking"]["initiation"]["multi_class_min_cameras"] = 2;
-  // The truth is where each person stands (a ground-grid position) and each box is that of a
-  // cylinder standing there: a box's bottom centre is the image of the ground point, its centre
-  // is not quite the image of any one point. Tracked on the floor (the height prior then holds
-  // tracks at z = 0).
-  trial.rig.sections["tracking"]["measurement"]["point"] = "bottom";
-  // A track on the floor has no height of its own to predict its boxes from: they are compared
-  // with the class's, whose log-ratio sigma then also spans adults' heights (about 10 %).
-  trial.rig.sections["tracking"]["measurement"]["box_from_floor"] = false;
-  trial.rig.sections["tracking"]["measurement"]["box_height_log_sigma"] = 0.2;
+  // What the importer knows of the data, as presets named for it: the detections are the
+  // dataset's annotated boxes, not a detector's (annotated-boxes), and the truth is where each
+  // person stands, each box that of a cylinder standing there (ground-plane).
+  trial.rig.presets = {"people", "annotated-boxes", "ground-plane"};
   FinishImportedTrial(&trial);
   return trial;
 }
