@@ -138,8 +138,8 @@ void ImmPixelUpdate(const PixelInnovation& linearised, const Eigen::Vector2d& pi
 std::optional<FloorBoxHeight> PredictFloorBoxHeight(const Camera& camera, const Eigen::Vector3d& point_in_world) {
   // The box's top and bottom straight above and below the point, as the measured box centre is
   // its projection: a bottom on the nearer foot (lower in the image of a camera above) makes
-  // the boxes taller by 5-10 % on CMC, but unless the centre's model moves with it the two
-  // disagree on the depth (CMC2: depth error 0.10 -> 0.13 m, MOTA 0.95 -> 0.90).
+  // a walker's box 5-10 % taller, but unless the centre's model moves with it the two disagree
+  // on the depth (docs/results.md).
   const Eigen::Vector3d top(point_in_world.x(), point_in_world.y(), 2.0 * point_in_world.z());
   const Eigen::Vector3d bottom(point_in_world.x(), point_in_world.y(), 0.0);
   Eigen::Matrix<double, 2, 3> j_top, j_bottom;

@@ -66,7 +66,8 @@ void ScorePairs(const std::vector<LinearisedTrack>& tracks, std::span<const Pixe
       out->cut(t, d) = pair.cut;
       out->min_log_det[t] = std::min(out->min_log_det[t], pair.log_det);
       out->any = true;
-      if (++candidates > 1 || ++out->candidates_per_detection[d] > 1) out->disjoint = false;
+      ++candidates;
+      if (++out->candidates_per_detection[d] > 1 || candidates > 1) out->disjoint = false;
     }
   }
 }

@@ -3,8 +3,8 @@
 //
 // The configured measurement model (sigma_px, box_sigma_fraction, confidence_exponent) is a
 // guess of how far a box centre lies from the projection of its object; detectors differ by
-// factors of several (our simulator's 0.35 px, an independent simulator's 1.6 - 3 px at the
-// same confidences, Faster R-CNN's tens of pixels on people). Too small a noise makes a resting
+// factors of several (a fraction of a pixel to a few pixels for tableware at the same
+// confidences, tens of pixels for a person detector's boxes). Too small a noise makes a resting
 // track reject its own object's boxes as motion (the IMM switches to moving, its gate opens and
 // it takes a neighbour's box). The estimator watches the innovations of established tracks and
 // scales the configured noise up until they are consistent with it: the median of
@@ -16,10 +16,10 @@
 // The configured noise is a floor (scales >= 1). Innovations see less than the noise that
 // matters: mostly resting objects, whose boxes are steadier than those of a moving one (a
 // detector lags and blurs, and its lower confidence there widens the configured noise), and a
-// walker's box wanders with the gait, slowly, so the track follows part of it (on CMC the
-// estimate is half the noise measured against the truth). Lowered to that, the noise cut moving
-// objects' tracks (the independent simulator's carried plates) and swapped people in a crowd
-// (CMC2 IDF1 0.57 -> 0.42). Deterministic: the samples are taken in frame order.
+// walker's box wanders with the gait, slowly, so the track follows part of it (the estimate can
+// be half the noise measured against the truth). Lowered to that, the noise would cut moving
+// objects' tracks and swap people in a crowd (docs/results.md). Deterministic: the samples are
+// taken in frame order.
 
 #include <cstdint>
 #include <vector>

@@ -16,10 +16,11 @@ struct PixelObservation {
   int class_index = 0;  // index into SceneConfig::TrackedClasses()
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
   double sigma_px = 1.0;  // standard deviation of each pixel coordinate
-  // The noise the association gates on (0: sigma_px). With tracking.confidence_widens_gate
-  // false, sigma_px before a low confidence widened it: a real detector's low confidence makes
-  // a box count less, not a box far from a track more likely to be its object (a widened gate
-  // let a crowd's merged and partial boxes 100-300 px away into a person's track on CMC2).
+  // The noise the association gates on (0: sigma_px). With
+  // tracking.measurement.confidence_widens_gate false, sigma_px before a low confidence widened
+  // it: a real detector's low confidence makes a box count less, not a box far from a track
+  // more likely to be its object (a widened gate lets a crowd's merged and partial boxes,
+  // hundreds of pixels away, into a person's track).
   double gate_sigma_px = 0.0;
   double box_height_px = 0.0;  // the detection's box height (0: unknown)
   // The box's top centre (measured_point centre only): what a box cut at the bottom by a

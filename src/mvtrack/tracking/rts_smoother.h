@@ -27,8 +27,8 @@ void RtsStepBack(const MotionModels& models, const FilterStep& step, const Filte
 
 // A position covariance as it is written: symmetric, no eigenvalue below zero. The backward
 // pass adds a difference of covariances, which can leave an eigenvalue a rounding error below
-// zero (WILDTRACK once got a variance of -6e-11 m², and the trajectory reader refused the
-// file); such eigenvalues become zero. A valid covariance comes back as it was, symmetrised.
+// zero (a variance of -6e-11 m² was seen, and the trajectory reader refused the file:
+// docs/reliability.md); such eigenvalues become zero. A valid covariance comes back as it was, symmetrised.
 Eigen::Matrix3d PositiveSemidefinite(const Eigen::Matrix3d& cov);
 
 // Calls emit(k, smoothed state of step k) for every step, last to first. `Steps` is any

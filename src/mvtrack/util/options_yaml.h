@@ -180,7 +180,8 @@ class FieldReader {
   void operator()(const char* name, T& field) {
     known_.emplace_back(name);
     const YAML::Node child = map_[name];
-    if (!child) return;
+    // An absent key, or one with no value (`hypotheses:`), keeps the defaults.
+    if (!child || child.IsNull()) return;
     // A key that was a value and is now a section (`hypotheses: 32` -> `hypotheses: {count: 32}`).
     if constexpr (HasVisitFields<T>) {
       if (!child.IsMap() && !child.IsNull())
