@@ -135,6 +135,73 @@ TEST(RigConfig, OutOfRangeValuesNameTheFileAndTheKeysLine) {
   }
 }
 
+// A preset holds what is true of a kind of scene, not a room: a rig built on it gets none of
+// the preset's cameras or landmarks (an 8 x 4 m example floor once leaked into every rig
+// written on the people preset).
+TEST(BuiltinConfigs, ThePeoplePresetNamesNoRoom) {
+  const RigConfig people = BuiltinConfig("people");
+  EXPECT_TRUE(people.scene.cameras.empty());
+  EXPECT_TRUE(people.scene.landmarks.empty());
+  EXPECT_EQ(people.scene.classes.size(), 1u);
+  // A rig on it must give cameras...
+  std::istringstream none("preset: people\nname: lab\n");
+  try {
+    ReadRigConfig(none, "lab.yaml");
+    FAIL() << "a rig without cameras was accepted";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("lab.yaml: the config has no cameras"), std::string::npos) << e.what();
+  }
+  // ... and what it is written as holds the cameras it gave and no landmark of the preset's.
+  std::istringstream lab("preset: people\ncameras: [{name: a}, {name: b}]\n");
+  std::stringstream written;
+  WriteRigConfig(written, ReadRigConfig(lab, "lab.yaml"));
+  const RigConfig back = ReadRigConfig(written, "back.yaml");
+  EXPECT_EQ(back.scene.cameras.size(), 2u);
+  EXPECT_TRUE(back.scene.landmarks.empty());
+  EXPECT_EQ(written.str().find("name: floor"), std::string::npos) << written.str();
+}
+
+// `preset: [a, b]`: a is the base, b's own stage sections apply over it; the list is written
+// back as given; the user's keys apply last.
+TEST(BuiltinConfigs, SeveralPresetsApplyInTurn) {
+  std::istringstream in(
+      "preset: [people, annotated-boxes, ground-plane]\ncameras: [{name: a}]\n"
+      "tracking: {measurement: {sigma_px: 3.0}}\n");
+  const RigConfig rig = ReadRigConfig(in, "rig.yaml");
+  EXPECT_EQ(rig.presets, (std::vector<std::string>{"people", "annotated-boxes", "ground-plane"}));
+  const YAML::Node tracking = rig.sections.at("tracking");
+  EXPECT_EQ(tracking["association"]["mode"].as<std::string>(), "multi_view");      // annotated-boxes
+  EXPECT_EQ(tracking["measurement"]["point"].as<std::string>(), "bottom");         // ground-plane
+  EXPECT_EQ(tracking["measurement"]["box_height_log_sigma"].as<double>(), 0.2);    // ground-plane over people's 0.1
+  EXPECT_EQ(tracking["measurement"]["sigma_px"].as<double>(), 3.0);                // the user's
+  EXPECT_EQ(tracking["motion"]["model"].as<std::string>(), "constant_velocity");   // people's
+  EXPECT_EQ(rig.scene.classes[0].name, "person");
+  std::stringstream written;
+  WriteRigConfig(written, rig);
+  EXPECT_NE(written.str().find("preset: [people, annotated-boxes, ground-plane]"), std::string::npos) << written.str();
+  EXPECT_EQ(ReadRigConfig(written, "back.yaml").sections.at("tracking")["measurement"]["point"].as<std::string>(),
+            "bottom");
+  // A preset building on another: paper on tsd, with the TSD rig's cameras.
+  const RigConfig paper = BuiltinConfig("paper");
+  EXPECT_EQ(paper.presets, std::vector<std::string>{"tsd"});
+  EXPECT_EQ(paper.scene.cameras.size(), 6u);
+  EXPECT_EQ(paper.sections.at("tracking")["motion"]["model"].as<std::string>(), "random_walk");
+  // An unknown name anywhere in the list is refused, naming it.
+  std::istringstream bad("preset: [people, robots]\ncameras: [{name: a}]\n");
+  try {
+    ReadRigConfig(bad, "bad.yaml");
+    FAIL() << "an unknown preset was accepted";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:1: preset: unknown built-in preset 'robots'"), std::string::npos)
+        << e.what();
+  }
+  // WithPresetApplied: the preset's own keys over the config's, the rest kept.
+  const RigConfig applied = WithPresetApplied(rig, "paper");
+  EXPECT_EQ(applied.sections.at("tracking")["association"]["mode"].as<std::string>(), "nearest_ray");
+  EXPECT_EQ(applied.sections.at("tracking")["measurement"]["sigma_px"].as<double>(), 3.0);
+  EXPECT_THROW(WithPresetApplied(rig, "robots"), OptionError);
+}
+
 TEST(BuiltinConfigs, PeoplePresetByNameAndAsPresetKey) {
   const RigConfig people = BuiltinConfig("people.yaml");
   EXPECT_EQ(people.scene.name, "people");
