@@ -14,12 +14,7 @@
 namespace mvtrack {
 namespace {
 
-Gaussian6 At(const Eigen::Vector3d& p, double sigma_m) {
-  Gaussian6 g;
-  g.mean.head<3>() = p;
-  g.cov = sigma_m * sigma_m * Matrix6d::Identity();
-  return g;
-}
+using test::At;
 
 TEST(AssociateGlobal, NeverAssignsOneDetectionTwice) {
   const Camera cam = test::RingCameras(4)[0];

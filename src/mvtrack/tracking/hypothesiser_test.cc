@@ -16,12 +16,7 @@
 namespace mvtrack {
 namespace {
 
-Gaussian6 At(const Eigen::Vector3d& p, double sigma_m) {
-  Gaussian6 g;
-  g.mean.head<3>() = p;
-  g.cov = sigma_m * sigma_m * Matrix6d::Identity();
-  return g;
-}
+using test::At;
 
 // A track at pixel (100, 200) whose H P Hᵀ is [[4, 1], [1, 2]] px².
 LinearisedTrack HandMadeTrack() {

@@ -12,6 +12,7 @@
 #include "mvtrack/camera/camera.h"
 #include "mvtrack/io/detections.h"
 #include "mvtrack/io/scene_config.h"
+#include "mvtrack/tracking/imm_filter.h"
 
 namespace mvtrack::test {
 
@@ -95,6 +96,14 @@ inline std::vector<Eigen::Vector3d> RestMoveRest(const Eigen::Vector3d& a, const
     p[f] = a + s * (b - a);
   }
   return p;
+}
+
+// A state at `p`, at rest, with an isotropic sigma on position and velocity.
+inline Gaussian6 At(const Eigen::Vector3d& p, double sigma_m) {
+  Gaussian6 g;
+  g.mean.head<3>() = p;
+  g.cov = sigma_m * sigma_m * Matrix6d::Identity();
+  return g;
 }
 
 }  // namespace mvtrack::test
