@@ -96,7 +96,7 @@ if(MVTRACK_BUILD_TESTS)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   add_test(NAME layers.check COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/check_layers.py)
   add_test(NAME layers.check_catches_bad_links COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/check_layers_test.py)
-  # The perturbation study behind the README's "mean of N runs with boxes dropped" figures.
+  # The perturbation study behind docs/results.md's "mean of N runs with boxes dropped" figures.
   add_test(NAME scripts.perturbed_runs COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/perturbed_runs_test.py
            $<TARGET_FILE:mvtrack>)
   add_subdirectory(tests/e2e)  # web apps in headless Chromium (node + playwright-core)

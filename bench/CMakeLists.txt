@@ -1,4 +1,4 @@
-# Benchmarks: one Google Benchmark program per module; figures in the README 'Performance'.
+# Benchmarks: one Google Benchmark program per module; figures in docs/results.md, 'Performance'.
 function(mvtrack_add_benchmark name)
   add_executable(${name} ${name}.cc)
   target_compile_options(${name} PRIVATE ${MVTRACK_WARNINGS})

@@ -3,7 +3,7 @@
 of its detections dropped at random, once per seed.
 
 On a crowd (CMC2) one identity switch cascades, and a single run moves by +-0.08 IDF1 with any
-small change; the README's "mean of 16 runs with 5 % of the boxes dropped" figures come from
+small change; docs/results.md's "mean of 16 runs with 5 % of the boxes dropped" figures come from
 this script. It copies TRIAL (a folder `mvtrack track` reads) once per run into a scratch
 folder, drops each detection with probability --drop (seed --seed + run), runs
 `mvtrack track COPY` and `mvtrack evaluate COPY --json ...` with the given config and

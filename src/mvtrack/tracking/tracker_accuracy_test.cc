@@ -96,7 +96,7 @@ class PaperPresetTrial : public ::testing::Test {
 
 void ExpectBars(const Scored& s, double min_mota) {
   const MetricSet& m = s.evaluation.overall;
-  // The measured numbers, for the README (the bars below are what must hold).
+  // The measured numbers, for docs/results.md (the bars below are what must hold).
   std::printf("  %d cameras: MOTA %.3f IDF1 %.3f RMS rest %.2f cm carried %.2f cm, final within 5 cm %.0f %%\n",
               s.result.report.num_cameras, m.clear.mota, m.identity.idf1, m.positions.rms_resting_cm,
               m.positions.rms_moving_cm, 100.0 * m.positions.final_within_share);
