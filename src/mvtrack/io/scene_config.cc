@@ -182,8 +182,8 @@ void SceneConfig::Check() const {
 
 namespace {
 
-// True when `message` starts with the option name `key` as a whole word ("tracking.gate" is
-// not a prefix of "tracking.gate_chi2 must be > 0").
+// True when `message` starts with the option name `key` as a whole word ("tracking.association.gate" is
+// not a prefix of "tracking.association.gate_chi2 must be > 0").
 bool StartsWithOptionName(const std::string& message, const std::string& key) {
   if (message.rfind(key, 0) != 0) return false;
   if (message.size() == key.size()) return true;

@@ -35,7 +35,7 @@ struct AssociationScratch {
 };
 
 // What an assignment costs and the best other one, for multi-hypothesis tracking
-// (tracking.hypotheses): the sums of the chosen pairs' costs (each d² + ln det S, plus the
+// (tracking.hypotheses.count > 1): the sums of the chosen pairs' costs (each d² + ln det S, plus the
 // box terms: twice a negative log-likelihood up to ln 2pi) and the numbers of pairs. The
 // second best is the next in the assignment's own ranking, where unassigned tracks count.
 struct AssociationChoice {

@@ -147,7 +147,7 @@ bool SameLiveTracks(const LiveSummary& kept, const std::vector<int>& ids, const 
 
 }  // namespace
 
-// tracking.hypotheses > 1: a beam search over the frames' association choices. Each frame,
+// tracking.hypotheses.count > 1: a beam search over the frames' association choices. Each frame,
 // every kept hypothesis (a whole tracker) is processed with each camera's best assignment
 // and, once per association whose second best is within hypothesis_margin, with that one
 // instead; the `hypotheses` children of least total cost are kept, a child whose live tracks

@@ -60,7 +60,7 @@ void ImmPixelUpdate(const PixelInnovation& linearised, const Eigen::Vector2d& pi
                     ImmState* state);
 
 // The log height of a box that spans from the floor to twice the tracked point's height (a
-// person standing: tracking.box_from_floor), predicted in `camera` for `point_in_world`, with
+// person standing: tracking.measurement.box_from_floor), predicted in `camera` for `point_in_world`, with
 // its gradient d ln(height)/d(point): the distance between the projections of the points
 // straight above (at twice its height) and below it (on the floor). Nullopt where the camera
 // cannot see either or the box is under a pixel high.

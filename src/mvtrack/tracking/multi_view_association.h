@@ -1,5 +1,5 @@
 #pragma once
-// Multi-view association (issue 14; `tracking.association: multi_view`, the people preset).
+// Multi-view association (issue 14; `tracking.association.mode: multi_view`, the people preset).
 // A frame's detections of one class are first grouped across cameras into 3D points: rays of
 // different cameras that meet (the initiation's rule, initiation.h, with any two cameras).
 // Predicted tracks and these points are then matched by one global assignment on the 3D

@@ -1,5 +1,5 @@
 #pragma once
-// The detections' pixel noise, estimated from the data (tracking.estimate_noise).
+// The detections' pixel noise, estimated from the data (tracking.measurement.estimate_noise).
 //
 // The configured measurement model (sigma_px, box_sigma_fraction, confidence_exponent) is a
 // guess of how far a box centre lies from the projection of its object; detectors differ by

@@ -24,7 +24,7 @@ struct PixelObservation {
   double gate_sigma_px = 0.0;
   double box_height_px = 0.0;  // the detection's box height (0: unknown)
   // The box's top centre (measured_point centre only): what a box cut at the bottom by a
-  // nearer object or the image edge still measures (tracking.cut_box_probability). Known
+  // nearer object or the image edge still measures (tracking.measurement.cut_box_probability). Known
   // only when the top lies inside the image: a box the image's top edge cuts has lost it.
   Eigen::Vector2d top_px = Eigen::Vector2d::Zero();
   bool top_known = false;

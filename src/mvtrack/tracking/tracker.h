@@ -60,7 +60,7 @@ struct TrackerReport {
   int tracks_ended_behind_camera = 0;   // measured behind a camera
   int tracks_too_short = 0;             // measured by two cameras for less than min_measured_s
   int tracklets_linked = 0;             // joined onto an earlier tracklet of their object (link_*)
-  // tracking.hypotheses > 1: the histories branched (a frame's association took a second best),
+  // tracking.hypotheses.count > 1: the histories branched (a frame's association took a second best),
   // the cost of the one chosen (twice its negative log-likelihood ratio against clutter) and
   // that of the history of each camera's best assignment, which hypotheses = 1 gives.
   int hypotheses = 1;  // histories kept (tracking.hypotheses.count)
@@ -69,7 +69,7 @@ struct TrackerReport {
   double hypothesis_cost = 0.0;
   double greedy_cost = 0.0;
   std::map<std::string, int> tracklets_per_class;
-  // tracking.estimate_noise: the scales found for the configured pixel noise.
+  // tracking.measurement.estimate_noise: the scales found for the configured pixel noise.
   PixelNoiseEstimator::Summary noise;
   bool noise_estimated = false;  // tracking.measurement.estimate_noise was on
   double seconds_total = 0.0;

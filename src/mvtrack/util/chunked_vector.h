@@ -7,7 +7,7 @@
 //
 // Copies share their chunks until one of them writes to a chunk (copy on write): a copy costs
 // one pointer per chunk, and the first write to a shared chunk copies that chunk alone. The
-// tracker's hypotheses (tracking.hypotheses) copy whole trackers every frame; their histories
+// tracker's hypotheses (tracking.hypotheses.count) copy whole trackers every frame; their histories
 // differ only in their last steps, so they use small chunks (SetChunkSize); the tracker alone
 // the default, whose large chunks are faster to fill. Not for sharing between threads.
 

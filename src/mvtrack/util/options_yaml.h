@@ -315,7 +315,7 @@ class FieldWriter {
 }  // namespace internal
 
 // Fills `options` from the YAML map `node` (missing keys keep their defaults). `file` names
-// the source in errors; `section` prefixes keys in errors ("tracking.min_confidence").
+// the source in errors; `section` prefixes keys in errors ("tracking.input.min_confidence").
 template <typename Options>
 void ReadOptions(const YAML::Node& node, const std::string& file, const std::string& section,
                  Options* options) {
