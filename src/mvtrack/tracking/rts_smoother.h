@@ -31,6 +31,16 @@ void RtsStepBack(const MotionModels& models, const FilterStep& step, const Filte
 // docs/reliability.md); such eigenvalues become zero. A valid covariance comes back as it was, symmetrised.
 Eigen::Matrix3d PositiveSemidefinite(const Eigen::Matrix3d& cov);
 
+// `tracking: smoothing:`.
+struct SmoothingOptions {
+  bool enabled = true;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v("enabled", enabled, "run the RTS smoother over finished tracks (an offline estimate from the whole track)");
+  }
+};
+
 // Calls emit(k, smoothed state of step k) for every step, last to first. `Steps` is any
 // random-access sequence of FilterStep (std::vector, ChunkedVector).
 template <typename Steps, typename Emit>
@@ -42,6 +52,17 @@ void RtsSmooth(const MotionModels& models, const Steps& steps, Emit&& emit) {
     RtsStepBack(models, steps[k], steps[k + 1], &smoothed);
     emit(k, smoothed);
   }
+}
+
+// A finished track's states as they are written: emit(k, state of step k) for every step,
+// smoothed (options.enabled) or as the filter left them.
+template <typename Steps, typename Emit>
+void EmitTrackStates(const SmoothingOptions& options, const MotionModels& models, const Steps& steps, Emit&& emit) {
+  if (options.enabled) {
+    RtsSmooth(models, steps, emit);
+    return;
+  }
+  for (size_t k = 0; k < steps.size(); ++k) emit(k, steps[k].filtered.Unpack());
 }
 
 }  // namespace mvtrack

@@ -79,6 +79,35 @@ TEST(RtsStepBack, KeepsTheFilteredStateWhenThePredictionIsNotPositiveDefinite) {
   EXPECT_EQ(smoothed.mean, filtered.mean);
 }
 
+// The smoothing component: smoothed states when enabled (the backward pass moves a step towards
+// its successor), the filter's own otherwise, for every step.
+TEST(EmitTrackStates, SmoothsWhenEnabledAndWritesTheFilteredStatesOtherwise) {
+  const MotionModels models = MakeMotionModels(MotionOptions(), 1.0 / 30.0);
+  std::vector<FilterStep> steps(2);
+  Gaussian6 first, second;
+  first.cov = 1e-4 * Matrix6d::Identity();
+  second.mean(0) = 0.01;
+  second.cov = 1e-6 * Matrix6d::Identity();
+  steps[0].filtered = PackedGaussian6::Pack(first);
+  steps[1].filtered = PackedGaussian6::Pack(second);
+  steps[1].model = kRestModel;
+  steps[1].start = steps[0].filtered;
+  std::vector<Gaussian6> off(2), on(2), reference(2);
+  SmoothingOptions options;
+  options.enabled = false;
+  EmitTrackStates(options, models, steps, [&](size_t k, const Gaussian6& g) { off[k] = g; });
+  EXPECT_EQ(off[0].mean, first.mean);
+  EXPECT_EQ(off[1].mean, second.mean);
+  options.enabled = true;
+  EmitTrackStates(options, models, steps, [&](size_t k, const Gaussian6& g) { on[k] = g; });
+  RtsSmooth(models, steps, [&](size_t k, const Gaussian6& g) { reference[k] = g; });
+  EXPECT_EQ(on[0].mean, reference[0].mean);
+  EXPECT_EQ(on[1].mean, second.mean);  // the last step is its own filtered state
+  // The uncertain first step is drawn almost all the way to the certain second one.
+  EXPECT_GT(on[0].mean(0), 0.009);
+  EXPECT_LT(on[0].mean(0), 0.0101);
+}
+
 TEST(PositiveSemidefinite, ZeroesEigenvaluesThatRoundingLeftBelowZero) {
   // A valid covariance comes back as it was.
   Eigen::Matrix3d valid;

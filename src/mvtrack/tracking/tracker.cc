@@ -162,11 +162,7 @@ TrackerResult Tracker::TakeResult() {
       p.covariance_m2 = PositiveSemidefinite(g.cov.topLeftCorner<3, 3>());
       p.num_cameras = t.steps[k].num_cameras;
     };
-    if (options_.smoothing.enabled) {
-      RtsSmooth(motion_, t.steps, emit);
-    } else {
-      for (size_t k = 0; k < t.steps.size(); ++k) emit(k, t.steps[k].filtered.Unpack());
-    }
+    EmitTrackStates(options_.smoothing, motion_, t.steps, emit);
     t.steps.clear();
     result.tracklets.push_back(std::move(out));
   }

@@ -30,21 +30,12 @@
 #include "mvtrack/tracking/initiator.h"
 #include "mvtrack/tracking/measurement_model.h"
 #include "mvtrack/tracking/motion_model.h"
+#include "mvtrack/tracking/rts_smoother.h"
 #include "mvtrack/tracking/tracklet_linking.h"
 #include "mvtrack/tracking/tracking_volume.h"
 #include "mvtrack/util/options_yaml.h"
 
 namespace mvtrack {
-
-// `tracking: smoothing:`.
-struct SmoothingOptions {
-  bool enabled = true;
-
-  template <typename V>
-  void VisitFields(V& v) {
-    v("enabled", enabled, "run the RTS smoother over finished tracks (an offline estimate from the whole track)");
-  }
-};
 
 struct TrackerOptions {
   static constexpr const char* kSection = "tracking";  // rig config section
