@@ -28,7 +28,7 @@ mvtrack_add_test(NAME tracking_test
        rts_smoother_test.cc tracker_test.cc tracklet_linking_test.cc detection_source_test.cc
        tracker_rules_test.cc tracking_volume_test.cc
        pixel_noise_estimator_test.cc beam_search_test.cc tracker_people_test.cc
-       hypothesiser_test.cc measurement_model_test.cc associator_test.cc deleter_test.cc
+       hypothesiser_test.cc measurement_model_test.cc measurement_boxes_test.cc measurement_depth_test.cc associator_test.cc deleter_test.cc
        duplicate_merger_test.cc tracker_options_test.cc
   LINK mvtrack_tracking)
 
