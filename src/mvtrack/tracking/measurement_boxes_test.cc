@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include "mvtrack/tracking/measurement_test_util.h"
-#include "mvtrack/tracking/motion_model.h"
 #include "mvtrack/tracking/synthetic_scene_test_util.h"
 #include "mvtrack/tracking/tracker_options.h"
 #include "mvtrack/util/error.h"
@@ -15,8 +14,6 @@
 namespace mvtrack {
 namespace {
 
-using test::MakeTrack;
-using test::MeasureOnce;
 using test::NumericJacobian;
 using test::PersonAndCup;
 using test::Position;

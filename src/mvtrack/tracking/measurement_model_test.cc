@@ -8,19 +8,14 @@
 #include <gtest/gtest.h>
 
 #include "mvtrack/tracking/measurement_test_util.h"
-#include "mvtrack/tracking/motion_model.h"
 #include "mvtrack/tracking/synthetic_scene_test_util.h"
 #include "mvtrack/tracking/tracker_options.h"
-#include "mvtrack/util/error.h"
 
 namespace mvtrack {
 namespace {
 
 using test::MakeTrack;
-using test::MeasureOnce;
-using test::NumericJacobian;
 using test::PersonAndCup;
-using test::Position;
 
 // ---------------------------------------------------------------------------------------------
 // Observe: the measured pixel and its noise.
