@@ -77,3 +77,26 @@ string(REGEX REPLACE "(table-top:\n  x: [^\n]*\n  \"y\": [^\n]*\n  z: )[^\n]*" "
 file(WRITE ${P}.cameraposes.yaml "${poses}")
 track(0)
 expect_match("camera 'table-top' at \\([-0-9.]+, [-0-9.]+, 0.50\\) m is inside/under the 'table' landmarks: check the poses")
+
+# A preset that names no cameras given as the rig (people: a preset holds no room): exit 1
+# saying to write a rig config on it, nothing written.
+file(REMOVE ${outputs})
+execute_process(COMMAND ${MVTRACK} track ${T} --config people.yaml RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                ERROR_VARIABLE err)
+set(LAST "${out}${err}")
+if(NOT rc EQUAL 1)
+  message(FATAL_ERROR "track --config people.yaml: exit ${rc}, expected 1\n${LAST}")
+endif()
+expect_match("no cameras: a preset names none; write a rig config with `preset: people` and your cameras")
+expect_no_outputs()
+
+# A rig config with a flat tracking key of an earlier release: exit 1 naming its new place.
+file(WRITE ${W}/old.yaml "preset: tsd\ntracking: {hypotheses: 8}\n")
+execute_process(COMMAND ${MVTRACK} track ${T} --config ${W}/old.yaml RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                ERROR_VARIABLE err)
+set(LAST "${out}${err}")
+if(NOT rc EQUAL 1)
+  message(FATAL_ERROR "track with an old key: exit ${rc}, expected 1\n${LAST}")
+endif()
+expect_match("old.yaml:2: 'tracking.hypotheses' has moved: it is now 'tracking.hypotheses.count'")
+expect_no_outputs()
