@@ -226,7 +226,7 @@ const char* BuiltinConfigYaml(const std::string& name) {
 
 std::string KnownPresets() {
   std::string known;
-  for (const BuiltinPreset& p : BuiltinPresets()) known += (known.empty() ? "" : ", ") + std::string(p.name);
+  for (const std::string& name : BuiltinConfigNames()) known += (known.empty() ? "" : ", ") + name;
   return known;
 }
 

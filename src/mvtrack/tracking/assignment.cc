@@ -195,9 +195,7 @@ void AssociateGlobal(const std::vector<LinearisedTrack>& tracks, std::span<const
   };
   if (!pairs.any) return;
   if (pairs.disjoint) {
-    for (int t = 0; t < nt; ++t)
-      for (int d = 0; d < nd && result[t] < 0; ++d)
-        if (std::isfinite(cost(t, d))) result[t] = d;
+    result = pairs.last_candidate;  // each track's only candidate
     report();
     return;
   }

@@ -35,13 +35,12 @@ void HypothesesOptions::Check() const {
 
 void AddDetectionCost(const HypothesesOptions& options, const std::vector<Camera>& cameras,
                       const std::vector<ClassConfig>& classes, const MeasurementModel& measurement,
-                      const std::vector<Track>& tracks, double* cost) {
+                      const std::vector<Track>& tracks, HistoryScratch* scratch, double* cost) {
   const double p_seen = options.detection_probability;
   const double p_hidden = options.occluded_detection_probability;
-  // Reused between calls: this runs for every child of every history, every frame.
-  thread_local std::vector<int> members;
-  thread_local std::vector<LinearisedTrack> linearised;
-  thread_local std::vector<double> depth_m;
+  std::vector<int>& members = scratch->members;
+  std::vector<LinearisedTrack>& linearised = scratch->linearised;
+  std::vector<double>& depth_m = scratch->depth_m;
   for (size_t c = 0; c < cameras.size(); ++c) {
     const Camera& cam = cameras[c];
     const uint64_t bit = CameraBit(static_cast<int>(c));
@@ -75,11 +74,12 @@ void AddDetectionCost(const HypothesesOptions& options, const std::vector<Camera
   }
 }
 
-void AddExclusionCost(const HypothesesOptions& options, const std::vector<Track>& tracks, double* cost) {
+void AddExclusionCost(const HypothesesOptions& options, const std::vector<Track>& tracks, HistoryScratch* scratch,
+                      double* cost) {
   const double d_min = options.exclusion_distance_m;
   if (!(d_min > 0.0) || !(options.exclusion_cost > 0.0)) return;
-  thread_local std::vector<Eigen::Vector2d> floor_positions;
-  thread_local std::vector<int> floor_classes;
+  std::vector<Eigen::Vector2d>& floor_positions = scratch->floor_positions;
+  std::vector<int>& floor_classes = scratch->floor_classes;
   floor_positions.clear();
   floor_classes.clear();
   for (const Track& t : tracks) {
@@ -99,10 +99,10 @@ void AddExclusionCost(const HypothesesOptions& options, const std::vector<Track>
 
 void HistoryScorer::AddFrameTerms(const std::vector<Camera>& cameras, const std::vector<ClassConfig>& classes,
                                   const MeasurementModel& measurement, const std::vector<Track>& tracks,
-                                  double* cost) const {
+                                  double* cost) {
   if (!active()) return;
-  AddDetectionCost(options_, cameras, classes, measurement, tracks, cost);
-  AddExclusionCost(options_, tracks, cost);
+  AddDetectionCost(options_, cameras, classes, measurement, tracks, &scratch_, cost);
+  AddExclusionCost(options_, tracks, &scratch_, cost);
 }
 
 namespace tracker_internal {

@@ -65,16 +65,26 @@ struct HypothesesOptions {
   void Check() const;
 };
 
+// Buffers the terms reuse between calls: they run for every child of every history, every frame.
+struct HistoryScratch {
+  std::vector<int> members;
+  std::vector<LinearisedTrack> linearised;
+  std::vector<double> depth_m;
+  std::vector<Eigen::Vector2d> floor_positions;
+  std::vector<int> floor_classes;
+};
+
 // The likelihood of which cameras detected each track: every live track in a camera's image
 // pays -2 ln P_D when that camera updated it and -2 ln (1 - P_D) when not, with P_D lower for
-// a track that may be hidden there (MayBeCutAtTheBottom).
-// Adds each term to *cost in turn (the order of the sum is the history's).
+// a track that may be hidden there (MayBeCutAtTheBottom). Adds each term to *cost in turn (the
+// order of the sum is the history's).
 void AddDetectionCost(const HypothesesOptions& options, const std::vector<Camera>& cameras,
                       const std::vector<ClassConfig>& classes, const MeasurementModel& measurement,
-                      const std::vector<Track>& tracks, double* cost);
+                      const std::vector<Track>& tracks, HistoryScratch* scratch, double* cost);
 // The soft hard-core prior on the live tracks' horizontal positions (exclusion_distance_m),
 // added to *cost pair by pair.
-void AddExclusionCost(const HypothesesOptions& options, const std::vector<Track>& tracks, double* cost);
+void AddExclusionCost(const HypothesesOptions& options, const std::vector<Track>& tracks, HistoryScratch* scratch,
+                      double* cost);
 
 // The terms above that a history adds in a frame, for the tracker's frame loop: none with
 // count = 1 (deciding at once compares no histories).
@@ -86,18 +96,20 @@ class HistoryScorer {
   bool active() const { return options_.count > 1; }
   // After the frame's association: which cameras detected each track, two in one place.
   void AddFrameTerms(const std::vector<Camera>& cameras, const std::vector<ClassConfig>& classes,
-                     const MeasurementModel& measurement, const std::vector<Track>& tracks, double* cost) const;
+                     const MeasurementModel& measurement, const std::vector<Track>& tracks, double* cost);
   // For each new track.
   void AddNewTrack(double* cost) const { *cost += options_.new_track_cost; }
   // Steps per chunk of a new track's history: with histories, small chunks, so that the copies
   // of a track share all but the chunk they write to (chunked_vector.h); 0: the default.
   size_t StepChunk() const { return active() ? kHistoryStepChunk : 0; }
 
+
  private:
   // A copy's first write copies this many steps at most (the default 1024 fills faster but
   // would copy a whole history per hypothesis).
   static constexpr size_t kHistoryStepChunk = 32;
   HypothesesOptions options_;
+  HistoryScratch scratch_;
 };
 
 namespace tracker_internal {

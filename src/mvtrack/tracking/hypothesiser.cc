@@ -54,6 +54,7 @@ void ScorePairs(const std::vector<LinearisedTrack>& tracks, std::span<const Pixe
   out->cut.setConstant(nt, nd, false);
   out->candidates_per_detection.assign(nd, 0);
   out->min_log_det.assign(nt, kInf);
+  out->last_candidate.assign(nt, -1);
   out->any = false;
   out->disjoint = true;
   for (int t = 0; t < nt; ++t) {
@@ -65,6 +66,7 @@ void ScorePairs(const std::vector<LinearisedTrack>& tracks, std::span<const Pixe
       out->cost(t, d) = pair.cost;
       out->cut(t, d) = pair.cut;
       out->min_log_det[t] = std::min(out->min_log_det[t], pair.log_det);
+      out->last_candidate[t] = d;
       out->any = true;
       ++candidates;
       if (++out->candidates_per_detection[d] > 1 || candidates > 1) out->disjoint = false;

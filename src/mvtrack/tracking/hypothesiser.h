@@ -22,6 +22,7 @@ struct PairCosts {
   Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> cut;  // the pair's cheaper reading: a cut box
   std::vector<double> min_log_det;                           // per track, over its candidates
   std::vector<int> candidates_per_detection;
+  std::vector<int> last_candidate;  // per track, its last candidate detection (-1: none)
   bool any = false;       // some pair is inside the gates
   // Every track and every detection has at most one candidate: the only assignment with the
   // most pairs is then each track its candidate, without solving.

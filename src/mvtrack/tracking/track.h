@@ -38,8 +38,6 @@ struct Track {
   ChunkedVector<FilterStep> steps;
 
   bool ended() const { return keep_until_frame >= 0; }
-  // Ends the track; its good part runs to `last_good_frame` (never before frame 0).
-  void End(int last_good_frame) { keep_until_frame = std::max(0, last_good_frame); }
 };
 
 // The bit of camera c in Track::cameras_this_frame (cameras beyond 64 have none: the
