@@ -195,7 +195,11 @@ class FieldReader {
   // else the nearest known key.
   void CheckNoUnknownKeys() const {
     for (const auto& kv : map_) {
-      const std::string key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar())
+        throw ParseError(file_, YamlLine(kv.first),
+                         fmt::format("{}: expected a key name, got a {}", section_.empty() ? "map" : section_,
+                                     kv.first.IsSequence() ? "list" : kv.first.IsMap() ? "map" : "null"));
+      const std::string key = kv.first.Scalar();
       if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
       for (const RenamedKey& r : renamed_)
         if (key == r.old_key) throw Moved(kv.first, r);

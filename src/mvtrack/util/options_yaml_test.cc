@@ -51,6 +51,21 @@ TEST(ReadOptions, UnknownKeyNamesKeyFileAndLine) {
   }
 }
 
+TEST(ReadOptions, AKeyThatIsNotANameIsAParseErrorAtItsLine) {
+  // Found by the rig_config fuzzer: a list or map as a key used to escape as a yaml-cpp exception.
+  Outer o;
+  for (const char* text : {"frames: 7\n? [a, b]\n: 1\n", "frames: 7\n? {a: 1}\n: 1\n"}) {
+    try {
+      ReadOptions(YAML::Load(text), "f.yaml", "tracking", &o);
+      FAIL() << text;
+    } catch (const ParseError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("f.yaml:2"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("expected a key name"), std::string::npos) << msg;
+    }
+  }
+}
+
 TEST(ReadOptions, WrongTypeNamesKey) {
   Outer o;
   try {
