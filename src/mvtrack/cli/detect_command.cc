@@ -18,8 +18,10 @@ struct DetectCommandOptions {
   std::string model_path;
   std::string names_path;
   std::string layout;  // empty: the config's detection.layout
+  std::string letterbox;  // empty: the config's detection.letterbox
   int imgsz = 0;  // 0: the config's detection.imgsz
   int threads = 0;
+  int camera_workers = 0;
   int stride = 1;
   std::string frames;
   std::vector<std::string> cameras;
@@ -75,7 +77,9 @@ void RunDetectCommand(const DetectCommandOptions& o) {
   options.names_path = o.names_path;
   options.imgsz = o.imgsz;
   options.layout = o.layout;
+  options.letterbox = o.letterbox;
   options.threads = o.threads;
+  options.camera_workers = o.camera_workers;
   options.frame_stride = o.stride;
   if (!o.frames.empty()) std::tie(options.first_frame, options.end_frame) = ParseFrameRange(o.frames);
   options.cameras = o.cameras;
@@ -100,7 +104,12 @@ void SetupDetectCommand(CLI::App& app) {
                   "Output layout when the shape fits two: v8, v8-dfl, v5, end2end (default: config "
                   "detection.layout, auto)");
   cmd->add_option("--imgsz", o->imgsz, "Letterbox size (default: config detection.imgsz, 1280)");
-  cmd->add_option("--threads", o->threads, "Inference threads (default: all cores)");
+  cmd->add_option("--letterbox", o->letterbox,
+                  "rect: pad a frame only to the stride, as ultralytics' predictor (1280x720 at 640 runs at "
+                  "640x384); square: to imgsz x imgsz (default: config detection.letterbox, rect)");
+  cmd->add_option("--threads", o->threads, "Inference threads of each camera worker (default: cores / workers)");
+  cmd->add_option("--camera-workers", o->camera_workers,
+                  "Cameras detected at once (default: one per core, each on one inference thread)");
   cmd->add_option("--stride", o->stride, "Detect every K-th frame")->check(CLI::PositiveNumber);
   cmd->add_option("--frames", o->frames, "Frame range A:B (B exclusive) for quick looks");
   cmd->add_option("--camera", o->cameras, "Only these cameras (repeatable)");

@@ -80,3 +80,27 @@ for ref in "${outputs[@]}"; do
 done
 if ls "$W"/killed/*.partial >/dev/null 2>&1; then fail "checkpoints left after the completed rerun"; fi
 echo "resumed run equals the uninterrupted run (${#outputs[@]} files)"
+
+# 3. One camera at a time (one worker, OpenCV's threads) writes the same files as a camera per core.
+mkdir -p "$W/serial"
+cp "$W"/ref/*.video.*.data.mp4 "$W/serial/"
+"$MVTRACK" --quiet "${DETECT[@]}" --camera-workers 1 "$W/serial" >"$W/serial.log" 2>&1 ||
+  { cat "$W/serial.log"; fail "detect --camera-workers 1 exited non-zero"; }
+for ref in "${outputs[@]}"; do
+  cmp "$ref" "$W/serial/$(basename "$ref")" || fail "$(basename "$ref") differs between one worker and one per core"
+done
+echo "one worker and one per core write the same files"
+
+# 4. The same trial with other detection settings is refused (never two models' boxes in one
+#    trial) until --force; nothing is changed.
+sum_before=$(cat "${outputs[@]}" | md5sum)
+if "$MVTRACK" --quiet "${DETECT[@]}" --letterbox square "$W/ref" >"$W/other.log" 2>&1; then
+  fail "detect with another letterbox over existing outputs exited 0"
+fi
+grep -q "detected with another model or detection settings" "$W/other.log" || { cat "$W/other.log"; fail "no reason given"; }
+grep -q -- "--force" "$W/other.log" || fail "the refusal does not say what to do"
+[[ $(cat "${outputs[@]}" | md5sum) == "$sum_before" ]] || fail "the refused run changed the outputs"
+"$MVTRACK" --quiet "${DETECT[@]}" --letterbox square --force "$W/ref" >"$W/forced.log" 2>&1 ||
+  { cat "$W/forced.log"; fail "detect --force exited non-zero"; }
+grep -q "letterbox=square" "${outputs[0]}" || fail "the forced run's output does not record its letterbox"
+echo "other settings refused over existing outputs, --force reruns"

@@ -77,6 +77,14 @@ std::vector<CheckpointFrame> ReadDetectionCheckpoint(const std::filesystem::path
   return records;
 }
 
+std::string ReadDetectionCheckpointSettings(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  const std::string magic = kMagic;
+  if (!in || !std::getline(in, line) || line.rfind(magic, 0) != 0) return "";
+  return line.substr(magic.size());
+}
+
 DetectionCheckpointWriter::DetectionCheckpointWriter(const std::filesystem::path& path,
                                                      const std::string& settings,
                                                      const std::vector<CheckpointFrame>& records)

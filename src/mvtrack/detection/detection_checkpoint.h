@@ -26,6 +26,9 @@ struct CheckpointFrame {
 std::vector<CheckpointFrame> ReadDetectionCheckpoint(const std::filesystem::path& path,
                                                      const std::string& settings);
 
+// The settings in `path`'s header; empty when there is no such file or no header.
+std::string ReadDetectionCheckpointSettings(const std::filesystem::path& path);
+
 class DetectionCheckpointWriter {
  public:
   // Rewrites `path` with the header and `records` (dropping any partial tail), then

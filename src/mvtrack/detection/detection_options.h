@@ -1,11 +1,22 @@
 #pragma once
 // Options of the detection stage (rig config section `detection:`).
 
+#include <span>
 #include <string>
 
 #include "mvtrack/util/error.h"
+#include "mvtrack/util/options_yaml.h"
 
 namespace mvtrack {
+
+// How a frame is fitted to the network input. kRect: scaled to fit imgsz (a static model: its
+// own size) and padded only to the next multiple of the stride, as ultralytics' predictor does
+// for a PyTorch model (a 1280x720 frame at 640 runs at 640x384: 40 % fewer pixels than square).
+// kSquare: padded to the whole imgsz x imgsz square, as ultralytics runs an ONNX export.
+enum class LetterboxMode { kRect, kSquare };
+inline constexpr EnumName<LetterboxMode> kLetterboxModeNames[] = {{LetterboxMode::kRect, "rect"},
+                                                                  {LetterboxMode::kSquare, "square"}};
+constexpr std::span<const EnumName<LetterboxMode>> EnumNames(LetterboxMode) { return kLetterboxModeNames; }
 
 struct DetectionOptions {
   static constexpr const char* kSection = "detection";  // rig config section
@@ -28,6 +39,10 @@ struct DetectionOptions {
   // or "v8" [1, 4+nc, N], "v8-dfl" [1, 64+nc, N], "v5" [1, N, 5+nc], "end2end" [1, K, 6]
   // for a graph whose shape fits two of them.
   std::string layout = "auto";
+  // Rect unless asked: the same boxes as ultralytics' predictor for a PyTorch model, at the
+  // cost of the pixels the frame covers. A graph that cannot run another size runs square
+  // (said once, at load).
+  LetterboxMode letterbox = LetterboxMode::kRect;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -40,6 +55,9 @@ struct DetectionOptions {
     v("checkpoint_interval_s", checkpoint_interval_s,
       "time between checkpoint flushes of a resumable run [s]");
     v("layout", layout, "output layout: auto, or v8, v8-dfl, v5, end2end for a shape that fits two");
+    v("letterbox", letterbox,
+      "rect: pad to the next multiple of the stride (ultralytics' predictor; 1280x720 at 640 runs 640x384), "
+      "square: pad to imgsz x imgsz");
   }
 
   void Check() const {

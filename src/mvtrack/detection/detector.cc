@@ -21,6 +21,7 @@ ModelDescription Describe(const std::string& bytes, const std::string& source, c
   const OnnxModelInfo info = ParseOnnxModelInfo(bytes, source);
   ModelDescription model;
   model.source = source;
+  model.fingerprint = ContentFingerprint(bytes);
   if (info.HasStaticInputSize()) {
     // The detector allocates frames of this size: refuse what no detector has.
     if (info.input_shape[2] > kMaxInputSide || info.input_shape[3] > kMaxInputSide)
@@ -59,6 +60,7 @@ Detector::Detector(std::unique_ptr<DetectorBackend> backend, ModelDescription mo
   options_.Check();
   const cv::Size probe_size = model_.static_input_size.empty() ? cv::Size(options_.imgsz, options_.imgsz)
                                                               : model_.static_input_size;
+  network_input_size_ = model_.static_input_size;
   const cv::Mat output = backend_->Infer(cv::Mat(probe_size, CV_8UC3, cv::Scalar::all(114)));
   const std::string hint = options_.layout == "auto" ? model_.head_hint : options_.layout;
   const int names = static_cast<int>(model_.class_names.size());
@@ -81,10 +83,72 @@ Detector::Detector(std::unique_ptr<DetectorBackend> backend, ModelDescription mo
   }
 }
 
+void Detector::PrepareFor(cv::Size frame_size) {
+  if (model_.static_input_size.empty() || options_.letterbox != LetterboxMode::kRect ||
+      frame_size == prepared_frame_size_ || frame_size.empty())
+    return;
+  const LetterboxTransform rect = ComputeLetterbox(frame_size, model_.static_input_size, /*minimal_padding=*/true);
+  const cv::Size input(rect.width_px, rect.height_px);
+  const std::string where = model_.source.empty() ? std::string("model") : model_.source;
+  std::string why;
+  if (input != network_input_size_) {
+    const bool resized = backend_->SetInputSize(input, &why);
+    bool ok = resized;
+    if (resized) {  // the output must be the same head on the grid of the new size
+      try {
+        const cv::Mat out = backend_->Infer(cv::Mat(input, CV_8UC3, cv::Scalar::all(114)));
+        const std::vector<int> dims = {out.size[0], out.size[1], out.size[2]};
+        ok = out.dims == 3 && DetectYoloLayout(dims, input, static_cast<int>(model_.class_names.size()),
+                                               options_.layout == "auto" ? model_.head_hint : options_.layout) ==
+                                  layout_;
+        if (!ok) why = fmt::format("its output [{}] is not the same head on a {}x{} grid", fmt::join(dims, ", "),
+                                   input.width, input.height);
+      } catch (const DataError& e) {
+        ok = false;
+        why = e.what();
+      }
+    }
+    if (!ok) {
+      if (resized) MVTRACK_CHECK(backend_->SetInputSize(cv::Size(), nullptr));  // the export as it was
+      network_input_size_ = model_.static_input_size;
+      prepared_frame_size_ = cv::Size();
+      if (!square_fallback_said_)
+        MVTRACK_LOG_WARN("{}: the graph cannot run at {}x{} ({}); {}x{} frames run square at {}x{}", where,
+                         input.width, input.height, why, frame_size.width, frame_size.height,
+                         model_.static_input_size.width, model_.static_input_size.height);
+      square_fallback_said_ = true;
+      return;
+    }
+    network_input_size_ = input;
+    MVTRACK_LOG_INFO("{}: {}x{} frames run at {}x{} (rect letterbox; the export's {}x{} padded only to the stride)",
+                     where, frame_size.width, frame_size.height, input.width, input.height,
+                     model_.static_input_size.width, model_.static_input_size.height);
+  }
+  prepared_frame_size_ = frame_size;
+}
+
+bool Detector::RectFor(cv::Size frame_size) const {
+  if (options_.letterbox != LetterboxMode::kRect) return false;
+  return model_.static_input_size.empty() || frame_size == prepared_frame_size_;
+}
+
 LetterboxTransform Detector::LetterboxFor(cv::Size frame_size) const {
-  if (!model_.static_input_size.empty())
-    return ComputeLetterbox(frame_size, model_.static_input_size, /*minimal_padding=*/false);
-  return ComputeLetterbox(frame_size, cv::Size(options_.imgsz, options_.imgsz), /*minimal_padding=*/true);
+  const cv::Size target = model_.static_input_size.empty() ? cv::Size(options_.imgsz, options_.imgsz)
+                                                           : model_.static_input_size;
+  return ComputeLetterbox(frame_size, target, /*minimal_padding=*/RectFor(frame_size));
+}
+
+std::string DetectionRecord(const ModelDescription& model, const DetectionOptions& options) {
+  return fmt::format("fingerprint={} letterbox={} conf={} iou={} max_det={} agnostic={}", model.fingerprint,
+                     EnumToString(options.letterbox), options.confidence_threshold, options.nms_iou_threshold,
+                     options.max_detections, options.class_agnostic_nms ? 1 : 0);
+}
+
+std::string Detector::Record() const { return DetectionRecord(model_, options_); }
+
+std::string Detector::InputDescription(cv::Size frame_size) const {
+  const LetterboxTransform t = LetterboxFor(frame_size);
+  return fmt::format("{} {}x{}", RectFor(frame_size) ? "rect" : "square", t.width_px, t.height_px);
 }
 
 std::vector<FrameDetection> Detector::DetectLetterboxed(const cv::Mat& letterboxed,
@@ -116,6 +180,7 @@ std::vector<FrameDetection> Detector::DetectLetterboxed(const cv::Mat& letterbox
 }
 
 std::vector<FrameDetection> Detector::Detect(const cv::Mat& frame_bgr) {
+  PrepareFor(frame_bgr.size());
   const LetterboxTransform t = LetterboxFor(frame_bgr.size());
   return DetectLetterboxed(ApplyLetterbox(frame_bgr, t), t);
 }

@@ -34,6 +34,7 @@ struct ModelDescription {
   // metadata `mvtrack_head`; empty when the output shape decides.
   std::string head_hint;
   std::string source;                    // the model file, for messages
+  std::string fingerprint;               // of the model file's bytes (ContentFingerprint)
 };
 
 // Reads the input shape, `names` and `mvtrack_head` from an ONNX file's metadata, and which
@@ -46,6 +47,10 @@ ModelDescription DescribeOnnxModel(const std::filesystem::path& onnx_path,
 // metadata: the ONNX metadata walk, layout detection and graph rewrite without OpenCV DNN.
 ModelDescription DescribeOnnxModelBytes(const std::string& bytes, const std::string& source_name);
 
+// What decides the boxes apart from the frames: "fingerprint=… letterbox=rect conf=0.2
+// iou=0.7 max_det=300 agnostic=0". Detections with another record are not to be mixed.
+std::string DetectionRecord(const ModelDescription& model, const DetectionOptions& options);
+
 class Detector {
  public:
   // Runs the model once on a grey image to settle the output layout and the class count
@@ -54,8 +59,15 @@ class Detector {
   // and nothing tells which).
   Detector(std::unique_ptr<DetectorBackend> backend, ModelDescription model, DetectionOptions options);
 
-  // The letterbox a frame of `frame_size` gets.
+  // Readies the network for frames of `frame_size`: with the rect letterbox a static model is
+  // rewritten to the rect input (640x384 for 1280x720 at 640) and probed once; a graph that
+  // cannot run that size stays square, said once in the log. Call before LetterboxFor from
+  // another thread; Detect calls it itself.
+  void PrepareFor(cv::Size frame_size);
+  // The letterbox a frame of `frame_size` gets (square for a static model not prepared for it).
   LetterboxTransform LetterboxFor(cv::Size frame_size) const;
+  // "rect 640x384" or "square 640x640": what a frame of `frame_size` runs at, for the records.
+  std::string InputDescription(cv::Size frame_size) const;
   // Detections on a frame already letterboxed with `transform` (for a decode thread that
   // letterboxes ahead of inference).
   std::vector<FrameDetection> DetectLetterboxed(const cv::Mat& letterboxed,
@@ -63,7 +75,11 @@ class Detector {
   // Detections on a BGR 8-bit frame.
   std::vector<FrameDetection> Detect(const cv::Mat& frame_bgr);
 
+  // DetectionRecord of this detector's model and options.
+  std::string Record() const;
+
   const std::vector<std::string>& class_names() const { return model_.class_names; }
+  const ModelDescription& model() const { return model_; }
   // The layout of the model's output.
   YoloLayout layout() const { return layout_; }
 
@@ -72,6 +88,12 @@ class Detector {
   ModelDescription model_;
   DetectionOptions options_;
   YoloLayout layout_ = YoloLayout::kV8;
+  // Whether a frame of `frame_size` gets the rect letterbox.
+  bool RectFor(cv::Size frame_size) const;
+
+  cv::Size prepared_frame_size_;  // the frame size the static network runs rect for
+  cv::Size network_input_size_;   // what the backend runs now (a static model's own size at first)
+  bool square_fallback_said_ = false;
 };
 
 }  // namespace mvtrack

@@ -10,11 +10,35 @@
 namespace mvtrack {
 namespace {
 
+cv::dnn::Net LoadNet(const std::string& bytes) {
+  cv::dnn::Net net = cv::dnn::readNetFromONNX(bytes.data(), bytes.size());
+  net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+  net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  return net;
+}
+
 class OpenCvDnnBackend : public DetectorBackend {
  public:
-  explicit OpenCvDnnBackend(cv::dnn::Net net) : net_(std::move(net)) {
-    net_.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
-    net_.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  OpenCvDnnBackend(std::string model_bytes, std::string source, cv::dnn::Net net)
+      : model_bytes_(std::move(model_bytes)), source_(std::move(source)), net_(std::move(net)) {}
+
+  bool SetInputSize(cv::Size input_size, std::string* why) override {
+    std::string bytes;
+    try {
+      const OnnxRewriteReport report =
+          RewriteOnnxForOpenCv(model_bytes_, source_, &bytes, input_size.width, input_size.height);
+      cv::dnn::Net net = LoadNet(bytes);
+      if (!input_size.empty()) {  // a graph with another size baked in fails here, not on a frame
+        net.setInput(cv::dnn::blobFromImage(cv::Mat(input_size, CV_8UC3, cv::Scalar::all(114)), 1.0 / 255.0));
+        net.forward();
+        MVTRACK_LOG_DEBUG("{}: {}", source_, report.Summary());
+      }
+      net_ = std::move(net);
+      return true;
+    } catch (const cv::Exception& e) {
+      if (why) *why = e.what();
+      return false;
+    }
   }
 
   cv::Mat Infer(const cv::Mat& letterboxed) override {
@@ -25,6 +49,8 @@ class OpenCvDnnBackend : public DetectorBackend {
   }
 
  private:
+  std::string model_bytes_;  // as read: each input size is rewritten from these
+  std::string source_;
   cv::dnn::Net net_;
   cv::Mat blob_;
 };
@@ -34,11 +60,13 @@ class OpenCvDnnBackend : public DetectorBackend {
 std::unique_ptr<DetectorBackend> CreateOpenCvDnnBackend(const std::filesystem::path& onnx_path) {
   if (!std::filesystem::is_regular_file(onnx_path))
     throw FileError(fmt::format("{}: model file not found", onnx_path.string()));
+  std::string model_bytes = ReadFileToString(onnx_path);
   std::string bytes;
-  const OnnxRewriteReport report = RewriteOnnxForOpenCv(ReadFileToString(onnx_path), onnx_path.string(), &bytes);
+  const OnnxRewriteReport report = RewriteOnnxForOpenCv(model_bytes, onnx_path.string(), &bytes);
   MVTRACK_LOG_INFO("{}: {}", onnx_path.string(), report.Summary());
   try {
-    return std::make_unique<OpenCvDnnBackend>(cv::dnn::readNetFromONNX(bytes.data(), bytes.size()));
+    cv::dnn::Net net = LoadNet(bytes);
+    return std::make_unique<OpenCvDnnBackend>(std::move(model_bytes), onnx_path.string(), std::move(net));
   } catch (const cv::Exception& e) {
     throw DataError(fmt::format(
         "{}: OpenCV {} cannot load this ONNX graph ({}). Unmodified ultralytics 8.3/8.4 exports "

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include <opencv2/core.hpp>
 
@@ -17,6 +18,10 @@ class DetectorBackend {
   // (float, 3 dimensions). The returned Mat may share memory with the backend until the
   // next call.
   virtual cv::Mat Infer(const cv::Mat& letterboxed) = 0;
+  // Makes a network with a static input run at `input_size` (width, height) from the next
+  // Infer on; the size the graph was exported with when `input_size` is empty. False (the
+  // network as it was) when it cannot, with the reason in `why`.
+  virtual bool SetInputSize(cv::Size input_size, std::string* why) = 0;
 };
 
 // OpenCV DNN on the CPU. Throws FileError when `onnx_path` is missing and DataError when

@@ -361,10 +361,75 @@ void FoldAttentionScales(GraphProto* graph, OnnxRewriteReport* report) {
   EraseNodes(erase, graph);
 }
 
+// The graph's image input: the first input that is not an initializer.
+onnx::ValueInfoProto* ImageInput(GraphProto* graph) {
+  std::set<std::string> initializers;
+  for (const auto& t : graph->initializer()) initializers.insert(t.name());
+  for (auto& in : *graph->mutable_input())
+    if (!initializers.count(in.name())) return &in;
+  return nullptr;
+}
+
+// The grid a Reshape target holds for an input of h0 x w0, moved to h x w: (.., H/s, W/s) or
+// (.., H/s * W/s) for a stride s that divides both sizes. False when it holds neither.
+bool ResizeReshapeTarget(int64_t h0, int64_t w0, int64_t h, int64_t w, std::vector<int64_t>* dims) {
+  const size_t n = dims->size();
+  for (const int64_t s : {8, 16, 32, 64}) {
+    if (h0 % s || w0 % s || h % s || w % s) continue;
+    if (n >= 4 && (*dims)[n - 2] == h0 / s && (*dims)[n - 1] == w0 / s) {
+      (*dims)[n - 2] = h / s;
+      (*dims)[n - 1] = w / s;
+      return true;
+    }
+    if (n >= 3 && (*dims)[n - 1] == (h0 / s) * (w0 / s)) {
+      (*dims)[n - 1] = (h / s) * (w / s);
+      return true;
+    }
+  }
+  return false;
+}
+
+void ResizeInput(int64_t width, int64_t height, GraphProto* graph, OnnxRewriteReport* report) {
+  onnx::ValueInfoProto* input = ImageInput(graph);
+  if (!input || !input->type().has_tensor_type()) return;
+  auto* shape = input->mutable_type()->mutable_tensor_type()->mutable_shape();
+  if (shape->dim_size() != 4 || !shape->dim(2).has_dim_value() || !shape->dim(3).has_dim_value()) return;
+  const int64_t h0 = shape->dim(2).dim_value(), w0 = shape->dim(3).dim_value();
+  if (h0 == height && w0 == width) return;
+  if (!PlausibleDimension(h0) || !PlausibleDimension(w0)) return;
+  shape->mutable_dim(2)->set_dim_value(height);
+  shape->mutable_dim(3)->set_dim_value(width);
+  report->input_width_from = static_cast<int>(w0);
+  report->input_height_from = static_cast<int>(h0);
+  report->input_width = static_cast<int>(width);
+  report->input_height = static_cast<int>(height);
+  const GraphIndex index(*graph);
+  std::vector<TensorProto> targets;
+  for (NodeProto& n : *graph->mutable_node()) {
+    if (n.op_type() != "Reshape" || n.input_size() != 2) continue;
+    const TensorProto* target = index.Constant(n.input(1));
+    if (!target || target->data_type() != TensorProto::INT64) continue;
+    std::vector<int64_t> dims = Int64Values(*target);
+    if (!ResizeReshapeTarget(h0, w0, height, width, &dims)) continue;
+    // A new constant of this node's own: another reader of the old one keeps it.
+    TensorProto t;
+    t.set_name(fmt::format("{}/mvtrack_resized_{}", n.input(1), report->reshapes_resized));
+    t.set_data_type(TensorProto::INT64);
+    t.add_dims(static_cast<int64_t>(dims.size()));
+    for (const int64_t d : dims) t.add_int64_data(d);
+    n.set_input(1, t.name());
+    targets.push_back(std::move(t));
+    ++report->reshapes_resized;
+  }
+  for (auto& t : targets) *graph->add_initializer() = std::move(t);
+  graph->clear_value_info();  // shapes recorded for the old size
+}
+
 }  // namespace
 
 bool OnnxRewriteReport::Changed() const {
-  return cut_before_decode || splits_rewritten > 0 || attention_scales_folded > 0 || identities_inlined > 0;
+  return cut_before_decode || splits_rewritten > 0 || attention_scales_folded > 0 || identities_inlined > 0 ||
+         input_width > 0;
 }
 
 std::string OnnxRewriteReport::HeadHint() const {
@@ -384,11 +449,14 @@ std::string OnnxRewriteReport::Summary() const {
   if (attention_scales_folded)
     parts.push_back(fmt::format("{} attention scale(s) folded into the qkv weights", attention_scales_folded));
   if (identities_inlined) parts.push_back(fmt::format("{} Identity(initializer) inlined", identities_inlined));
+  if (input_width > 0)
+    parts.push_back(fmt::format("input {}x{} -> {}x{} ({} reshape(s) follow it)", input_width_from, input_height_from,
+                                input_width, input_height, reshapes_resized));
   return "ONNX graph rewritten for OpenCV DNN: " + fmt::format("{}", fmt::join(parts, "; "));
 }
 
 OnnxRewriteReport RewriteOnnxForOpenCv(const std::string& bytes, const std::string& source_name,
-                                       std::string* rewritten) {
+                                       std::string* rewritten, int input_width, int input_height) {
   onnx::ModelProto model;
   if (!model.ParseFromString(bytes) || !model.has_graph())
     throw ParseError(source_name, 0, "not a valid ONNX model (no graph)");
@@ -399,6 +467,7 @@ OnnxRewriteReport RewriteOnnxForOpenCv(const std::string& bytes, const std::stri
     InlineConstantIdentities(graph, &report);
     RewriteConstantSplits(graph, &report);
     FoldAttentionScales(graph, &report);
+    if (input_width > 0 && input_height > 0) ResizeInput(input_width, input_height, graph, &report);
   } catch (const DataError& e) {
     throw ParseError(source_name, 0, e.what());
   }

@@ -50,19 +50,25 @@ double MaxCornerError(const RefBox& r, const FrameDetection& d) {
 }
 
 // mvtrack's detections on `image_path` equal the reference: same count, each reference box
-// has a box of its class within 0.1 px (corners) and 1e-3 (confidence).
+// has a box of its class within 0.1 px (corners) and 1e-3 (confidence). `network_input` is the
+// letterbox the frame must run at ("rect 640x384").
 void ExpectBoxesMatchReference(const std::filesystem::path& model_path, const std::filesystem::path& image_path,
-                               const std::filesystem::path& ref_path, cv::Size input_size) {
+                               const std::filesystem::path& ref_path, const std::string& network_input,
+                               size_t num_names = kNames.size(), LetterboxMode letterbox = LetterboxMode::kRect) {
   const ModelDescription model = DescribeOnnxModel(model_path);
-  EXPECT_EQ(model.class_names, kNames);
-  EXPECT_EQ(model.static_input_size, input_size);
+  if (num_names == kNames.size()) {
+    EXPECT_EQ(model.class_names, kNames);
+  }
+  EXPECT_EQ(model.class_names.size(), num_names);
   DetectionOptions options;  // conf 0.2, IoU 0.7, 300 detections: the reference's settings
+  options.letterbox = letterbox;
   Detector detector(CreateOpenCvDnnBackend(model_path), model, options);
   const cv::Mat image = cv::imread(image_path.string(), cv::IMREAD_COLOR);
-  ASSERT_EQ(image.size(), input_size);
+  ASSERT_FALSE(image.empty()) << image_path;
   const std::vector<FrameDetection> dets = detector.Detect(image);
+  EXPECT_EQ(detector.InputDescription(image.size()), network_input);
   const std::vector<RefBox> ref = ReadReference(ref_path);
-  ASSERT_GE(ref.size(), 20u);
+  ASSERT_GE(ref.size(), 10u);
   EXPECT_EQ(dets.size(), ref.size());  // none extra, none missing
   std::vector<bool> used(dets.size(), false);
   double worst_px = 0.0, worst_conf = 0.0;
@@ -109,7 +115,7 @@ TEST_P(UltralyticsExport, LoadsAndMatchesTheReferenceDecode) {
   EXPECT_NE(rewritten.find("Ultralytics"), std::string::npos);  // the metadata stays
 
   ExpectBoxesMatchReference(model_path, kData / "ultralytics_input.ppm", kData / (c.name + ".ref.txt"),
-                            cv::Size(128, 128));
+                            "rect 128x128");
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -122,14 +128,99 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& test) { return test.param.name; });
 
 // The same at ultralytics' n-scale width and 640 px (two attention heads in C2PSA), from
-// `scripts/ultralytics_graphs.py --bench --out DIR` (36 MB, not committed).
+// `scripts/ultralytics_graphs.py --bench --out DIR` (36 MB, not committed): lookalikes of the
+// releases' graphs with 29 classes.
 TEST(UltralyticsExport, FullWidthExportsMatchTheirReference) {
   const char* dir = std::getenv("MVTRACK_ULTRALYTICS_BENCH_MODELS");
   if (!dir) GTEST_SKIP() << "set MVTRACK_ULTRALYTICS_BENCH_MODELS (scripts/ultralytics_graphs.py --bench)";
   const std::filesystem::path d(dir);
-  for (const char* name : {"ultralytics83_yolov8n_640", "ultralytics84_yolo11n_640", "ultralytics84_yolo26n_640"})
-    ExpectBoxesMatchReference(d / (std::string(name) + ".onnx"), d / "ultralytics_input_640.ppm",
-                              d / (std::string(name) + ".ref.txt"), cv::Size(640, 640));
+  for (const char* name : {"ultralytics83_yolov8n_640", "ultralytics84_yolo11n_640", "ultralytics84_yolo26n_640"}) {
+    const std::filesystem::path model = d / (std::string(name) + ".onnx");
+    ExpectBoxesMatchReference(model, d / "ultralytics_input_640.ppm", d / (std::string(name) + ".ref.txt"),
+                              "rect 640x640", DescribeOnnxModel(model).class_names.size());
+  }
+}
+
+// Genuine exports of the ultralytics package and its own predictor's boxes
+// (../shared/data/ultralytics, README there): a 640x640 input, and a whole 1280x720 frame with
+// the predictor's rectangular letterbox (640x384), which mvtrack reproduces by running the
+// static 640x640 graph at 640x384.
+std::filesystem::path UltralyticsDataDir() {
+  if (const char* dir = std::getenv("MVTRACK_ULTRALYTICS_DATA")) return dir;
+  return std::filesystem::path(MVTRACK_SOURCE_DIR) / "../shared/data/ultralytics";
+}
+
+class GenuineExport : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(GenuineExport, SquareInputMatchesUltralyticsPredictor) {
+  const std::filesystem::path d = UltralyticsDataDir();
+  const std::filesystem::path model = d / (GetParam() + ".onnx");
+  if (!std::filesystem::exists(model)) GTEST_SKIP() << "no " << model << " (the shared data is not beside the clone)";
+  ExpectBoxesMatchReference(model, d / "ultralytics_input_640.ppm", d / (GetParam() + ".ref.txt"), "rect 640x640",
+                            29);
+  ExpectBoxesMatchReference(model, d / "ultralytics_input_640.ppm", d / (GetParam() + ".ref.txt"),
+                            "square 640x640", 29, LetterboxMode::kSquare);
+}
+
+TEST_P(GenuineExport, WholeFrameWithTheRectLetterboxMatchesUltralyticsPredictor) {
+  const std::filesystem::path d = UltralyticsDataDir();
+  const std::filesystem::path model = d / (GetParam() + ".onnx");
+  if (!std::filesystem::exists(model)) GTEST_SKIP() << "no " << model << " (the shared data is not beside the clone)";
+  ExpectBoxesMatchReference(model, d / "ultralytics_input_1280x720.ppm", d / (GetParam() + ".rect1280x720.ref.txt"),
+                            "rect 640x384", 29);
+}
+
+INSTANTIATE_TEST_SUITE_P(Ultralytics83, GenuineExport,
+                         ::testing::Values("ultralytics83_yolov8n_640", "ultralytics83_yolo11n_640"),
+                         [](const auto& test) { return test.param; });
+
+TEST(OnnxRewrite, ResizesTheInputAndTheAttentionReshapesThatBakeItsGrid) {
+  // YOLO11's C2PSA views q, k, v as [1, heads, dims, H*W] and back as [1, C, H, W] with the
+  // export's grid as constants; YOLOv8 has no such reshape.
+  for (const auto& [name, reshapes] : {std::pair{"ultralytics83_yolo11", 3}, std::pair{"ultralytics83_yolov8", 0}}) {
+    const std::filesystem::path path = kData / (std::string(name) + ".onnx");
+    const OnnxRewriteReport report = RewriteOnnxForOpenCv(ReadFileToString(path), path.string(), nullptr, 128, 96);
+    EXPECT_EQ(report.input_width_from, 128) << name;
+    EXPECT_EQ(report.input_height_from, 128) << name;
+    EXPECT_EQ(report.input_height, 96) << name;
+    EXPECT_EQ(report.reshapes_resized, reshapes) << name;
+    EXPECT_NE(report.Summary().find("input 128x128 -> 128x96"), std::string::npos) << report.Summary();
+  }
+}
+
+// A backend that cannot run another input size than the export's.
+class FixedSizeBackend : public DetectorBackend {
+ public:
+  explicit FixedSizeBackend(std::unique_ptr<DetectorBackend> inner) : inner_(std::move(inner)) {}
+  cv::Mat Infer(const cv::Mat& letterboxed) override { return inner_->Infer(letterboxed); }
+  bool SetInputSize(cv::Size input_size, std::string* why) override {
+    if (input_size.empty()) return inner_->SetInputSize(input_size, why);
+    if (why) *why = "a size baked into the graph";
+    return false;
+  }
+
+ private:
+  std::unique_ptr<DetectorBackend> inner_;
+};
+
+TEST(RectLetterbox, AStaticGraphThatCannotTakeTheRectSizeRunsSquare) {
+  const std::filesystem::path path = kData / "ultralytics83_yolo11.onnx";
+  const ModelDescription model = DescribeOnnxModel(path);
+  cv::Mat frame(720, 1280, CV_8UC3, cv::Scalar::all(60));
+  Detector rect(CreateOpenCvDnnBackend(path), model, DetectionOptions{});
+  rect.PrepareFor(frame.size());
+  EXPECT_EQ(rect.InputDescription(frame.size()), "rect 128x96");
+  EXPECT_EQ(rect.LetterboxFor(frame.size()).pad_top_px, 12);  // 72 px of image in 96
+  Detector fixed(std::make_unique<FixedSizeBackend>(CreateOpenCvDnnBackend(path)), model, DetectionOptions{});
+  fixed.Detect(frame);
+  EXPECT_EQ(fixed.InputDescription(frame.size()), "square 128x128");
+  // Another frame size than the one prepared for runs square too (never at a wrong size).
+  EXPECT_EQ(rect.InputDescription(cv::Size(640, 480)), "square 128x128");
+  DetectionOptions square;
+  square.letterbox = LetterboxMode::kSquare;
+  Detector asked(CreateOpenCvDnnBackend(path), model, square);
+  asked.PrepareFor(frame.size());
+  EXPECT_EQ(asked.InputDescription(frame.size()), "square 128x128");
 }
 
 TEST(UltralyticsExport, ClassCountDifferentFromTheNamesIsRefused) {

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <deque>
 #include <exception>
+#include <fstream>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -23,6 +24,8 @@
 
 namespace mvtrack {
 namespace {
+
+constexpr char kRecordPrefix[] = "# mvtrack detect model: ";
 
 struct DecodedFrame {
   int frame = 0;
@@ -237,6 +240,17 @@ std::string VideoDetectionResult::SkippedSummary() const {
   return s;
 }
 
+std::string RecordedDetectionSettings(const std::filesystem::path& detections_path) {
+  std::ifstream in(detections_path);
+  std::string line;
+  while (std::getline(in, line) && line.rfind("#", 0) == 0) {
+    if (line.rfind(kRecordPrefix, 0) != 0) continue;
+    const size_t at = line.find("fingerprint="), input = line.find(" input=");
+    if (at != std::string::npos) return line.substr(at, input == std::string::npos ? std::string::npos : input - at);
+  }
+  return "";
+}
+
 std::filesystem::path CheckpointPath(const std::filesystem::path& output_path) {
   return output_path.string() + ".partial";
 }
@@ -257,11 +271,24 @@ VideoDetectionResult DetectVideo(const std::filesystem::path& video_path,
     throw UnreadableVideoError(fmt::format("{}: cannot open the video (missing, cut before its index, or not a "
                                            "video FFmpeg reads)", video_path.string()));
   const int expected = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT));
+  const cv::Size frame_size(static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH)),
+                            static_cast<int>(capture.get(cv::CAP_PROP_FRAME_HEIGHT)));
+  detector.PrepareFor(frame_size);  // before the decode thread letterboxes for it
+  VideoDetectionResult result;
+  const LetterboxTransform input = detector.LetterboxFor(frame_size.empty() ? cv::Size(1, 1) : frame_size);
+  result.record = fmt::format("{} input={}x{}", detector.Record(), input.width_px, input.height_px);
 
   const std::filesystem::path checkpoint = CheckpointPath(output_path);
-  const std::string settings = SettingsKey(o, video_path);
+  const std::string settings = SettingsKey(o, video_path) + " " + result.record;
+  if (const std::string earlier = ReadDetectionCheckpointSettings(checkpoint); !o.restart && !earlier.empty()) {
+    const size_t at = earlier.find("fingerprint=");
+    if (at != std::string::npos && earlier.substr(at) != result.record)
+      throw InputError(fmt::format(
+          "{}: the detections so far were made with another model or detection settings ({}; this run: {}). "
+          "Run with the same model and detection settings to resume, or with --force to start this camera over",
+          checkpoint.string(), earlier.substr(at), result.record));
+  }
   std::vector<CheckpointFrame> records = ReadDetectionCheckpoint(checkpoint, settings);
-  VideoDetectionResult result;
   result.frames_resumed = static_cast<int>(records.size());
   const int resume_from = records.empty() ? 0 : records.back().frame + 1;
   if (!records.empty())
@@ -333,10 +360,13 @@ VideoDetectionResult DetectVideo(const std::filesystem::path& video_path,
   result.detections = BuildDetections(records, result.frames_in_video, names);
   for (const int f : result.damaged_frames) result.detections.frames[f].clear();
   WriteFileAtomically(output_path, [&](std::ostream& out) {
-    // A YAML comment: readers skip it, a person opening the file sees why frames are empty.
+    // YAML comments: readers skip them; a person (and a later run) sees the model and settings, and
+    // why frames are empty.
     if (!result.unreadable_frames.empty())
       out << "# mvtrack detect: " << result.SkippedSummary() << " in " << video_path.filename().string()
           << "; written as []\n";
+    out << kRecordPrefix << std::filesystem::path(detector.model().source).filename().string() << " "
+        << result.record << "\n";
     WriteTsdDetections(out, result.detections);
   });
   std::error_code ec;

@@ -31,6 +31,9 @@ struct VideoDetectionOptions {
   std::function<bool(int)> should_stop;
   // Frames decoded ahead of inference.
   int queue_frames = 4;
+  // Start over when the checkpoint was made with another model or detection settings
+  // (`--force`); else that is refused, so that one output never mixes two models' boxes.
+  bool restart = false;
   std::string progress_label = "detect";
 };
 
@@ -50,6 +53,9 @@ struct VideoDetectionResult {
   // detections are dropped.
   std::vector<int> damaged_frames;
   int ends_early_at_frame = -1;  // the video's pictures end here, before its stated length
+  // Detector::Record() and the network input ("... input=640x384"), written at the top of the
+  // output.
+  std::string record;
 
   // Both kinds, sorted: written as frames without detections ([]) and named in a comment at
   // the top of the output.
@@ -71,6 +77,10 @@ std::string FormatFrameRanges(const std::vector<int>& frames, size_t max_ranges 
 // The output name of each model class: SceneConfig::MergedClassName of its name.
 std::vector<std::string> MergedClassNames(const std::vector<std::string>& model_names,
                                           const SceneConfig& scene);
+
+// The detector record (DetectionRecord) a detections file names at its top, without the
+// input size; empty for a file mvtrack detect did not write (or an older release did).
+std::string RecordedDetectionSettings(const std::filesystem::path& detections_path);
 
 // The checkpoint path of an output.
 std::filesystem::path CheckpointPath(const std::filesystem::path& output_path);

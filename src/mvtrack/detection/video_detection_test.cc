@@ -157,6 +157,45 @@ TEST_F(VideoDetectionTest, CheckpointOfOtherSettingsIsNotReused) {
   EXPECT_EQ(r.frames_detected, kFrames / 2);
 }
 
+TEST_F(VideoDetectionTest, ACheckpointOfAnotherModelOrLetterboxIsRefusedUnlessRestarted) {
+  Detector detector = MakeDetector();
+  const auto out = dir_ / "out.yaml";
+  VideoDetectionOptions stop = Options();
+  stop.should_stop = [](int done) { return done == 4; };
+  DetectVideo(video_, out, detector, stop);
+  const std::string checkpoint = ReadFileToString(CheckpointPath(out));
+  EXPECT_NE(checkpoint.find("fingerprint=" + DescribeOnnxModel(kTinyModel).fingerprint), std::string::npos);
+  EXPECT_NE(checkpoint.find("letterbox=rect"), std::string::npos);
+  EXPECT_NE(checkpoint.find("input=160x96"), std::string::npos);
+
+  DetectionOptions square;
+  square.letterbox = LetterboxMode::kSquare;
+  square.checkpoint_interval_s = 0.0;
+  Detector other(CreateOpenCvDnnBackend(kTinyModel), DescribeOnnxModel(kTinyModel), square);
+  try {
+    DetectVideo(video_, out, other, Options());
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("letterbox=rect"), std::string::npos) << what;
+    EXPECT_NE(what.find("letterbox=square"), std::string::npos) << what;
+    EXPECT_NE(what.find("--force"), std::string::npos) << what;
+  }
+  EXPECT_EQ(ReadFileToString(CheckpointPath(out)), checkpoint);  // nothing lost
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  VideoDetectionOptions restart = Options();
+  restart.restart = true;
+  const VideoDetectionResult r = DetectVideo(video_, out, other, restart);
+  EXPECT_EQ(r.frames_resumed, 0);
+  EXPECT_EQ(r.frames_detected, kFrames);
+  // The output names the model and what the frames ran at; a later run reads it back.
+  EXPECT_NE(ReadFileToString(out).find("# mvtrack detect model: tiny_yolo_v8.onnx fingerprint="), std::string::npos);
+  EXPECT_NE(ReadFileToString(out).find("letterbox=square"), std::string::npos);  // a static 160x96 export: its own size
+  EXPECT_EQ(RecordedDetectionSettings(out), other.Record());
+  EXPECT_EQ(RecordedDetectionSettings(video_), "");
+}
+
 TEST_F(VideoDetectionTest, TruncatedVideoKeepsTheFramesBeforeAndReportsTheRest) {
   const auto avi = dir_ / "video.cam2.data.avi";
   WriteVideo(avi, "MJPG");

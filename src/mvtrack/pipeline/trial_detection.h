@@ -29,7 +29,9 @@ struct DetectTrialOptions {
   std::filesystem::path names_path;  // class names when the model's metadata has none
   int imgsz = 0;                     // > 0: overrides detection.imgsz
   std::string layout;                // non-empty: overrides detection.layout (v8, v8-dfl, v5, end2end)
-  int threads = 0;                   // > 0: inference threads (OpenCV); 0: all cores
+  std::string letterbox;             // non-empty: overrides detection.letterbox (rect, square)
+  int threads = 0;                   // > 0: inference threads (OpenCV) of each worker; 0: cores / workers
+  int camera_workers = 0;            // > 0: cameras detected at once; 0: one per core
   int frame_stride = 1;              // detect every K-th frame
   int first_frame = 0;
   int end_frame = -1;                // exclusive; -1: to the end
@@ -40,7 +42,7 @@ struct DetectTrialOptions {
   std::function<bool()> should_stop;
   // Told after each camera (to print progress as it goes).
   std::function<void(const CameraDetectionOutcome&)> on_camera;
-  // Throws OptionError for a negative thread count or a stride below 1.
+  // Throws OptionError for a negative thread or worker count or a stride below 1.
   void Check() const;
 };
 

@@ -6,6 +6,7 @@
 #include <functional>
 #include <iosfwd>
 #include <string>
+#include <string_view>
 
 namespace mvtrack {
 
@@ -42,5 +43,10 @@ std::ifstream OpenForReading(const std::filesystem::path& path);
 
 // Reads a whole file into a string or throws FileError.
 std::string ReadFileToString(const std::filesystem::path& path);
+
+// 16 hex digits (64-bit FNV-1a) that tell two files' contents apart: what a record names a
+// model by, so that output of one model is never resumed or mixed with another's. Not for
+// security (anyone can make two files with one fingerprint).
+std::string ContentFingerprint(std::string_view bytes);
 
 }  // namespace mvtrack
