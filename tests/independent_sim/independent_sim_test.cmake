@@ -1,20 +1,40 @@
-# Unpacks ${DATA_DIR}/independent-sim/${TRIAL}.tar.xz into ${WORK_DIR}, tracks it with the
-# built-in config, evaluates it against its gt.csv and asserts MOTA >= MIN_MOTA, IDF1 >=
+# Unpacks ${DATA_DIR}/independent-sim/${TRIAL}.tar.xz into ${WORK_DIR} (with KEEP_CAMERAS, a
+# list, only those cameras' detections are kept: a smaller rig), tracks it with the built-in
+# config (its output must match EXPECT_OUTPUT when given), evaluates it against its gt.csv and asserts MOTA >= MIN_MOTA, IDF1 >=
 # MIN_IDF1, and that every tracklet point lies in the tracking volume (none was ended there
 # without its good part: the tracker writes only points inside; checked here on z).
+cmake_policy(SET CMP0057 NEW)  # if(IN_LIST) in script mode
 set(pack ${DATA_DIR}/independent-sim/${TRIAL}.tar.xz)
 if(NOT EXISTS ${pack})
   message("SKIPPED: ${pack} is absent (configure with -DMVTRACK_EXTERNAL_DATA_DIR=<shared>/data)")
   return()
 endif()
 set(dir ${WORK_DIR}/${TRIAL})
-file(REMOVE_RECURSE ${dir})
-file(ARCHIVE_EXTRACT INPUT ${pack} DESTINATION ${WORK_DIR})
-execute_process(COMMAND ${MVTRACK} --quiet track ${dir} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(KEEP_CAMERAS)  # a smaller rig: the other cameras' detections are removed
+  set(dir ${WORK_DIR}/${NAME})
+  file(REMOVE_RECURSE ${dir})
+  file(ARCHIVE_EXTRACT INPUT ${pack} DESTINATION ${dir}.unpack)
+  file(RENAME ${dir}.unpack/${TRIAL} ${dir})
+  file(REMOVE_RECURSE ${dir}.unpack)
+  file(GLOB all_detections ${dir}/*.yolodetections.yaml)
+  foreach(f ${all_detections})
+    string(REGEX REPLACE ".*objecttracking\\.([^.]+)\\.yolodetections\\.yaml$" "\\1" camera ${f})
+    if(NOT camera IN_LIST KEEP_CAMERAS)
+      file(REMOVE ${f})
+    endif()
+  endforeach()
+else()
+  file(REMOVE_RECURSE ${dir})
+  file(ARCHIVE_EXTRACT INPUT ${pack} DESTINATION ${WORK_DIR})
+endif()
+execute_process(COMMAND ${MVTRACK} track ${dir} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "track failed (${rc}): ${out} ${err}")
 endif()
 message("${out}")
+if(EXPECT_OUTPUT AND NOT out MATCHES "${EXPECT_OUTPUT}")
+  message(FATAL_ERROR "track did not print '${EXPECT_OUTPUT}': ${out}")
+endif()
 execute_process(COMMAND ${MVTRACK} evaluate ${dir} --truth ${dir}/gt.csv --json ${dir}/eval.json
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
@@ -24,9 +44,9 @@ message("${out}")
 file(READ ${dir}/eval.json json)
 string(JSON mota GET "${json}" overall mota)
 string(JSON idf1 GET "${json}" overall idf1)
-message("${TRIAL}: MOTA ${mota} (floor ${MIN_MOTA}), IDF1 ${idf1} (floor ${MIN_IDF1}) at 0.15 m")
+message("${NAME}: MOTA ${mota} (floor ${MIN_MOTA}), IDF1 ${idf1} (floor ${MIN_IDF1}) at 0.15 m")
 if(mota LESS MIN_MOTA OR idf1 LESS MIN_IDF1)
-  message(FATAL_ERROR "${TRIAL}: MOTA ${mota} / IDF1 ${idf1} below the floors ${MIN_MOTA} / ${MIN_IDF1}")
+  message(FATAL_ERROR "${NAME}: MOTA ${mota} / IDF1 ${idf1} below the floors ${MIN_MOTA} / ${MIN_IDF1}")
 endif()
 # The derived volume of the TSD rig on these poses spans x -2.2..2.6 m, y -2.8..2.8 m (the
 # landmarks and cameras plus 0.5 m) and z -0.5..5.4 m (the floor minus 0.5 m to 0.5 m above

@@ -25,6 +25,7 @@ void RunTrackCommand(const TrackCommandOptions& options) {
                            r.num_frames, r.num_cameras, options.paper_mode ? " (paper mode)" : "",
                            r.detections.total, r.detections_used, r.detections.low_confidence, r.detections.invalid,
                            r.detections.unknown_class, r.detections.duplicate);
+  for (const std::string& line : r.adapted_to_rig) std::cout << "adapted to this rig: " << line << "\n";
   if (r.hypotheses > 1)
     std::cout << fmt::format("{} hypotheses kept, {} branches ({} dropped as the same as a likelier one): the chosen "
                              "history's cost {:.1f}, deciding each camera's assignment at once {:.1f} (twice the "

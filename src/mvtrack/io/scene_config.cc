@@ -193,6 +193,25 @@ bool StartsWithOptionName(const std::string& message, const std::string& key) {
 
 }  // namespace
 
+namespace {
+// The node at `dotted_key` under `map` (const access: a lookup never adds a key).
+YAML::Node FindKey(const YAML::Node& map, const std::string& dotted_key) {
+  if (!map || !map.IsMap()) return YAML::Node();
+  const size_t dot = dotted_key.find('.');
+  const YAML::Node child = map[dotted_key.substr(0, dot)];
+  if (dot == std::string::npos || !child) return child;
+  return FindKey(child, dotted_key.substr(dot + 1));
+}
+}  // namespace
+
+std::optional<std::string> RigConfig::WhereSet(const std::string& section, const std::string& dotted_key) const {
+  const auto it = own_sections.find(section);
+  if (it == own_sections.end()) return std::nullopt;
+  const YAML::Node node = FindKey(it->second, dotted_key);
+  if (!node || node.IsNull()) return std::nullopt;
+  return fmt::format("{}:{}", source, YamlLine(node));
+}
+
 void RigConfig::ThrowSectionOptionError(const std::string& name, const OptionError& e) const {
   const std::string message = e.what();
   int line = 0;
@@ -201,7 +220,7 @@ void RigConfig::ThrowSectionOptionError(const std::string& name, const OptionErr
     line = YamlLine(it->second);
     // Check() messages start with "<section>.<key>": point at that key when the file sets it.
     for (const auto& kv : it->second) {
-      if (StartsWithOptionName(message, name + "." + kv.first.as<std::string>())) {
+      if (StartsWithOptionName(message, name + "." + kv.first.Scalar())) {
         line = YamlLine(kv.first);
         break;
       }
@@ -322,6 +341,7 @@ RigConfig ReadRigConfigText(const std::string& text, const std::string& source_n
   for (const auto& s : RigConfig::SectionNames()) {
     if (!root[s] || root[s].IsNull()) continue;
     RequireMap(root[s], source_name, s);
+    if (!builtin) config.own_sections[s] = root[s];
     const auto preset_section = config.sections.find(s);
     if (preset_section != config.sections.end() && preset_section->second.IsMap())
       config.sections[s] = MergeSection(preset_section->second, root[s]);

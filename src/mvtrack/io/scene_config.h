@@ -109,6 +109,12 @@ struct RigConfig {
   SceneConfig scene;
   // Stage sections as given in the file (possibly absent: defaults apply).
   std::map<std::string, YAML::Node> sections;
+  // The stage sections the file itself wrote, before its presets (empty for a built-in one).
+  std::map<std::string, YAML::Node> own_sections;
+
+  // "file:line" of `dotted_key` ("initiation.multi_class_min_cameras") of section `section`
+  // when the file itself sets it (not a preset, not a default); nullopt otherwise.
+  std::optional<std::string> WhereSet(const std::string& section, const std::string& dotted_key) const;
 
   // Names of the stage sections a config may have.
   static const std::vector<std::string>& SectionNames();

@@ -53,6 +53,19 @@ TEST(BuiltinTsdConfig, MatchesSpec) {
   EXPECT_FALSE(s.FindLandmarkGroup("origin")->movable);
 }
 
+TEST(RigConfig, WhereSetNamesOnlyTheFilesOwnKeys) {
+  // The people preset sets tracking keys; only the file's own count as the user's.
+  std::istringstream in("preset: people\ncameras: [{name: a}, {name: b}]\ntracking:\n  initiation:\n"
+                        "    multi_class_min_cameras: 4\n");
+  const RigConfig config = ReadRigConfig(in, "rig.yaml");
+  EXPECT_EQ(config.WhereSet("tracking", "initiation.multi_class_min_cameras"), "rig.yaml:5");
+  EXPECT_EQ(config.WhereSet("tracking", "initiation.unique_class_min_cameras"), std::nullopt);
+  EXPECT_EQ(config.WhereSet("tracking", "hypotheses.count"), std::nullopt);  // the preset's
+  EXPECT_EQ(config.WhereSet("tracking", "initiation.multi_class_min_cameras.x"), std::nullopt);
+  EXPECT_EQ(config.WhereSet("detection", "imgsz"), std::nullopt);
+  EXPECT_EQ(BuiltinTsdConfig().WhereSet("tracking", "initiation.multi_class_min_cameras"), std::nullopt);
+}
+
 TEST(RigConfig, RoundTrip) {
   RigConfig config = BuiltinTsdConfig();
   config.sections["tracking"] = YAML::Load("{min_confidence: 0.4}");

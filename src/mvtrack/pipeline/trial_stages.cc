@@ -174,12 +174,18 @@ TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial,
 }
 
 TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial, const TrackingInputs& in,
-                               const TrackerOptions& options) {
+                               const TrackerOptions& configured) {
   const Timer timer;
   int num_frames = 0;
   for (const CameraDetections& d : in.detections) num_frames = std::max(num_frames, static_cast<int>(d.frames.size()));
+  TrackerOptions options = configured;
+  const std::vector<std::string> adapted =
+      AdaptToRig(static_cast<int>(in.cameras.size()),
+                 [&config](const std::string& key) { return config.WhereSet(TrackerOptions::kSection, key); }, &options);
+  for (const std::string& line : adapted) MVTRACK_LOG_INFO("track: adapted to this rig: {}", line);
   ProgressReporter progress("track", num_frames);
   TrackerResult result = TrackObjects(in.cameras, in.detections, config.scene, options, &progress);
+  result.report.adapted_to_rig = adapted;
   progress.Finish();
   // The CSV is written on a second thread meanwhile; both replace the old pair only when both
   // were written (a full disk keeps the old YAML and CSV together, and their summary).

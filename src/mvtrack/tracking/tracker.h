@@ -72,6 +72,8 @@ struct TrackerReport {
   // tracking.measurement.estimate_noise: the scales found for the configured pixel noise.
   PixelNoiseEstimator::Summary noise;
   bool noise_estimated = false;  // tracking.measurement.estimate_noise was on
+  // Defaults this rig cannot meet, and what they became (AdaptToRig), one line each.
+  std::vector<std::string> adapted_to_rig;
   double seconds_total = 0.0;
   double seconds_smoothing = 0.0;
 };

@@ -100,4 +100,26 @@ TrackerOptions WithPreset(const TrackerOptions& base, const std::string& preset)
   return WithPresetApplied(config, preset).Read<TrackerOptions>();
 }
 
+std::vector<std::string> AdaptToRig(int num_cameras,
+                                    const std::function<std::optional<std::string>(const std::string&)>& where_set,
+                                    TrackerOptions* options) {
+  MVTRACK_CHECK(options != nullptr);
+  std::vector<std::string> adapted;
+  auto fit = [&](const char* key, int* value, const char* what) {
+    if (*value <= num_cameras) return;
+    if (const std::optional<std::string> where = where_set ? where_set(key) : std::nullopt)
+      throw OptionError(fmt::format("{}: tracking.{}: {} cameras can never be met by this trial's {} cameras ({} "
+                                    "would never start a track); set it to {} or less, or leave it out (the default "
+                                    "follows the rig)",
+                                    *where, key, *value, num_cameras, what, num_cameras));
+    adapted.push_back(fmt::format("tracking.{} {} -> {}: a rig of {} cameras cannot give more views", key, *value,
+                                  num_cameras, num_cameras));
+    *value = num_cameras;
+  };
+  fit("initiation.unique_class_min_cameras", &options->initiation.unique_class_min_cameras, "an object of a unique class");
+  fit("initiation.multi_class_min_cameras", &options->initiation.multi_class_min_cameras,
+      "an object of a class with several instances");
+  return adapted;
+}
+
 }  // namespace mvtrack

@@ -19,8 +19,11 @@
 // are in seconds, so one config serves a 4 fps and a 60 fps rig alike. The flat keys of
 // earlier releases are refused with their new place (RenamedKeys).
 
+#include <functional>
+#include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "mvtrack/tracking/associator.h"
 #include "mvtrack/tracking/beam_search.h"
@@ -75,5 +78,15 @@ struct TrackerOptions {
 // `base` with the tracking section of the built-in preset `preset` applied over it (its own
 // keys only): WithPreset(options, "paper") is what `--paper-mode` tracks with.
 TrackerOptions WithPreset(const TrackerOptions& base, const std::string& preset);
+
+// Fits `options` to a rig that gives `num_cameras` cameras (with poses and detections): a rule
+// it can never meet is lowered to what it can (a class with several instances needs a third
+// view by default; a two-camera rig has none, so it starts from two, as a unique class does),
+// one line each for the log ("initiation.multi_class_min_cameras 3 -> 2: ..."). A key the
+// user's own file sets is not changed: `where_set` (dotted key under `tracking.` -> "file:line",
+// nullopt when the file does not set it) names it in the OptionError that says what to change.
+std::vector<std::string> AdaptToRig(int num_cameras,
+                                    const std::function<std::optional<std::string>(const std::string&)>& where_set,
+                                    TrackerOptions* options);
 
 }  // namespace mvtrack

@@ -4,7 +4,9 @@
 
 #include "mvtrack/tracking/tracker_options.h"
 
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -229,6 +231,42 @@ TEST(TrackerOptions, ThePaperPreset) {
   EXPECT_FALSE(from_defaults.smoothing.enabled);
   EXPECT_DOUBLE_EQ(from_defaults.measurement.sigma_px, TrackerOptions().measurement.sigma_px);
   EXPECT_THROW(WithPreset(TrackerOptions(), "no_such_preset"), OptionError);
+}
+
+TEST(AdaptToRig, ATwoCameraRigStartsEveryClassFromTwoViews) {
+  // A class with several instances waits for a third view by default; two cameras never give one.
+  TrackerOptions options;
+  ASSERT_EQ(options.initiation.multi_class_min_cameras, 3);
+  const std::vector<std::string> lines = AdaptToRig(2, nullptr, &options);
+  EXPECT_EQ(options.initiation.multi_class_min_cameras, 2);
+  EXPECT_EQ(options.initiation.unique_class_min_cameras, 2);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_NE(lines[0].find("tracking.initiation.multi_class_min_cameras 3 -> 2"), std::string::npos) << lines[0];
+  // A rig that can meet the defaults keeps them, and says nothing.
+  TrackerOptions six;
+  EXPECT_TRUE(AdaptToRig(6, nullptr, &six).empty());
+  EXPECT_EQ(six.initiation.multi_class_min_cameras, 3);
+  EXPECT_TRUE(AdaptToRig(3, nullptr, &six).empty());
+}
+
+TEST(AdaptToRig, AValueTheUserSetThatTheRigCannotMeetIsRefusedSayingWhatToChange) {
+  TrackerOptions options;
+  options.initiation.multi_class_min_cameras = 4;
+  const auto where = [](const std::string& key) -> std::optional<std::string> {
+    if (key == "initiation.multi_class_min_cameras") return "rig.yaml:12";
+    return std::nullopt;
+  };
+  try {
+    AdaptToRig(3, where, &options);
+    FAIL() << "expected an OptionError";
+  } catch (const OptionError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("rig.yaml:12"), std::string::npos) << what;
+    EXPECT_NE(what.find("tracking.initiation.multi_class_min_cameras"), std::string::npos) << what;
+    EXPECT_NE(what.find("set it to 3 or less"), std::string::npos) << what;
+  }
+  EXPECT_EQ(options.initiation.multi_class_min_cameras, 4);  // not changed behind the user's back
+  EXPECT_TRUE(AdaptToRig(4, where, &options).empty());       // a rig that can meet it
 }
 
 }  // namespace

@@ -144,5 +144,11 @@ TEST(OpenForReading, MissingFileNamesThePath) {
   }
 }
 
+TEST(ContentFingerprint, IsFnv1a64) {
+  EXPECT_EQ(ContentFingerprint(""), "cbf29ce484222325");
+  EXPECT_EQ(ContentFingerprint("a"), "af63dc4c8601ec8c");
+  EXPECT_NE(ContentFingerprint("model A"), ContentFingerprint("model B"));
+}
+
 }  // namespace
 }  // namespace mvtrack
