@@ -188,6 +188,18 @@ TEST(OnnxRewrite, ResizesTheInputAndTheAttentionReshapesThatBakeItsGrid) {
   }
 }
 
+TEST(RectLetterbox, EveryReleasesGraphRunsAtTheRectSize) {
+  // YOLO11's and YOLO26's attention reshapes follow the input; none falls back to square.
+  for (const char* name : {"ultralytics83_yolov8", "ultralytics83_yolo11", "ultralytics84_yolov8", "ultralytics84_yolo11",
+                           "ultralytics84_yolo26"}) {
+    const std::filesystem::path path = kData / (std::string(name) + ".onnx");
+    Detector detector(CreateOpenCvDnnBackend(path), DescribeOnnxModel(path), DetectionOptions{});
+    const cv::Mat frame(720, 1280, CV_8UC3, cv::Scalar(90, 120, 150));
+    detector.Detect(frame);
+    EXPECT_EQ(detector.InputDescription(frame.size()), "rect 128x96") << name;
+  }
+}
+
 // A backend that cannot run another input size than the export's.
 class FixedSizeBackend : public DetectorBackend {
  public:
