@@ -105,20 +105,25 @@ std::vector<std::string> AdaptToRig(int num_cameras,
                                     TrackerOptions* options) {
   MVTRACK_CHECK(options != nullptr);
   std::vector<std::string> adapted;
-  auto fit = [&](const char* key, int* value, const char* what) {
+  const TrackerOptions defaults;
+  auto fit = [&](const char* key, int* value, int default_value, const char* what) {
     if (*value <= num_cameras) return;
-    if (const std::optional<std::string> where = where_set ? where_set(key) : std::nullopt)
+    const std::optional<std::string> where = where_set ? where_set(key) : std::nullopt;
+    // A file that repeats the default (a `mvtrack config show` dump) asked for nothing else.
+    if (where && *value != default_value)
       throw OptionError(fmt::format("{}: tracking.{}: {} cameras can never be met by this trial's {} cameras ({} "
                                     "would never start a track); set it to {} or less, or leave it out (the default "
                                     "follows the rig)",
                                     *where, key, *value, num_cameras, what, num_cameras));
-    adapted.push_back(fmt::format("tracking.{} {} -> {}: a rig of {} cameras cannot give more views", key, *value,
-                                  num_cameras, num_cameras));
+    adapted.push_back(fmt::format("tracking.{} {} -> {}: a rig of {} cameras cannot give more views{}", key, *value,
+                                  num_cameras, num_cameras,
+                                  where ? fmt::format(" ({} sets the default)", *where) : std::string()));
     *value = num_cameras;
   };
-  fit("initiation.unique_class_min_cameras", &options->initiation.unique_class_min_cameras, "an object of a unique class");
+  fit("initiation.unique_class_min_cameras", &options->initiation.unique_class_min_cameras,
+      defaults.initiation.unique_class_min_cameras, "an object of a unique class");
   fit("initiation.multi_class_min_cameras", &options->initiation.multi_class_min_cameras,
-      "an object of a class with several instances");
+      defaults.initiation.multi_class_min_cameras, "an object of a class with several instances");
   return adapted;
 }
 

@@ -83,8 +83,10 @@ TrackerOptions WithPreset(const TrackerOptions& base, const std::string& preset)
 // it can never meet is lowered to what it can (a class with several instances needs a third
 // view by default; a two-camera rig has none, so it starts from two, as a unique class does),
 // one line each for the log ("initiation.multi_class_min_cameras 3 -> 2: ..."). A key the
-// user's own file sets is not changed: `where_set` (dotted key under `tracking.` -> "file:line",
-// nullopt when the file does not set it) names it in the OptionError that says what to change.
+// user's own file sets to another value than the default is not changed: `where_set` (dotted
+// key under `tracking.` -> "file:line", nullopt when the file does not set it) names it in the
+// OptionError that says what to change. (A file that repeats the default, as a `mvtrack config
+// show` dump does, is adapted like the default.)
 std::vector<std::string> AdaptToRig(int num_cameras,
                                     const std::function<std::optional<std::string>(const std::string&)>& where_set,
                                     TrackerOptions* options);

@@ -267,6 +267,12 @@ TEST(AdaptToRig, AValueTheUserSetThatTheRigCannotMeetIsRefusedSayingWhatToChange
   }
   EXPECT_EQ(options.initiation.multi_class_min_cameras, 4);  // not changed behind the user's back
   EXPECT_TRUE(AdaptToRig(4, where, &options).empty());       // a rig that can meet it
+  // A file that repeats the default (a `mvtrack config show` dump) is adapted, and says where.
+  TrackerOptions dumped;
+  const std::vector<std::string> lines = AdaptToRig(2, where, &dumped);
+  EXPECT_EQ(dumped.initiation.multi_class_min_cameras, 2);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_NE(lines[0].find("rig.yaml:12 sets the default"), std::string::npos) << lines[0];
 }
 
 }  // namespace
