@@ -62,7 +62,7 @@ Detector::Detector(std::unique_ptr<DetectorBackend> backend, ModelDescription mo
                                                               : model_.static_input_size;
   network_input_size_ = model_.static_input_size;
   const cv::Mat output = backend_->Infer(cv::Mat(probe_size, CV_8UC3, cv::Scalar::all(114)));
-  const std::string hint = options_.layout == "auto" ? model_.head_hint : options_.layout;
+  const std::string hint = LayoutHint();
   const int names = static_cast<int>(model_.class_names.size());
   const std::string where = model_.source.empty() ? std::string("model") : model_.source;
   try {
@@ -94,16 +94,15 @@ void Detector::PrepareFor(cv::Size frame_size) {
   if (input != network_input_size_) {
     const bool resized = backend_->SetInputSize(input, &why);
     bool ok = resized;
-    if (resized) {  // the output must be the same head on the grid of the new size
+    if (resized) {  // it must run, and give the same head on the grid of the new size
       try {
         const cv::Mat out = backend_->Infer(cv::Mat(input, CV_8UC3, cv::Scalar::all(114)));
         const std::vector<int> dims = {out.size[0], out.size[1], out.size[2]};
-        ok = out.dims == 3 && DetectYoloLayout(dims, input, static_cast<int>(model_.class_names.size()),
-                                               options_.layout == "auto" ? model_.head_hint : options_.layout) ==
-                                  layout_;
+        ok = out.dims == 3 &&
+             DetectYoloLayout(dims, input, static_cast<int>(model_.class_names.size()), LayoutHint()) == layout_;
         if (!ok) why = fmt::format("its output [{}] is not the same head on a {}x{} grid", fmt::join(dims, ", "),
                                    input.width, input.height);
-      } catch (const DataError& e) {
+      } catch (const std::exception& e) {  // a size baked in where the rewrite does not look (cv::Exception)
         ok = false;
         why = e.what();
       }

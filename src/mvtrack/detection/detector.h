@@ -90,6 +90,8 @@ class Detector {
   YoloLayout layout_ = YoloLayout::kV8;
   // Whether a frame of `frame_size` gets the rect letterbox.
   bool RectFor(cv::Size frame_size) const;
+  // What settles the output layout besides its shape: options.layout, else the model's hint.
+  std::string LayoutHint() const { return options_.layout == "auto" ? model_.head_hint : options_.layout; }
 
   cv::Size prepared_frame_size_;  // the frame size the static network runs rect for
   cv::Size network_input_size_;   // what the backend runs now (a static model's own size at first)

@@ -27,13 +27,8 @@ class OpenCvDnnBackend : public DetectorBackend {
     try {
       const OnnxRewriteReport report =
           RewriteOnnxForOpenCv(model_bytes_, source_, &bytes, input_size.width, input_size.height);
-      cv::dnn::Net net = LoadNet(bytes);
-      if (!input_size.empty()) {  // a graph with another size baked in fails here, not on a frame
-        net.setInput(cv::dnn::blobFromImage(cv::Mat(input_size, CV_8UC3, cv::Scalar::all(114)), 1.0 / 255.0));
-        net.forward();
-        MVTRACK_LOG_DEBUG("{}: {}", source_, report.Summary());
-      }
-      net_ = std::move(net);
+      net_ = LoadNet(bytes);
+      MVTRACK_LOG_DEBUG("{}: {}", source_, report.Summary());
       return true;
     } catch (const cv::Exception& e) {
       if (why) *why = e.what();

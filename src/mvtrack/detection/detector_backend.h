@@ -20,7 +20,9 @@ class DetectorBackend {
   virtual cv::Mat Infer(const cv::Mat& letterboxed) = 0;
   // Makes a network with a static input run at `input_size` (width, height) from the next
   // Infer on; the size the graph was exported with when `input_size` is empty. False (the
-  // network as it was) when it cannot, with the reason in `why`.
+  // network as it was) when the graph cannot be rewritten or loaded for it, with the reason in
+  // `why`; a graph with the size baked in elsewhere may load and then throw on Infer (the
+  // Detector probes once and goes back to the export's size).
   virtual bool SetInputSize(cv::Size input_size, std::string* why) = 0;
 };
 

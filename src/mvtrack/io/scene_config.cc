@@ -191,9 +191,6 @@ bool StartsWithOptionName(const std::string& message, const std::string& key) {
   return !std::isalnum(next) && next != '_';
 }
 
-}  // namespace
-
-namespace {
 // The node at `dotted_key` under `map` (const access: a lookup never adds a key).
 YAML::Node FindKey(const YAML::Node& map, const std::string& dotted_key) {
   if (!map || !map.IsMap()) return YAML::Node();
@@ -202,6 +199,7 @@ YAML::Node FindKey(const YAML::Node& map, const std::string& dotted_key) {
   if (dot == std::string::npos || !child) return child;
   return FindKey(child, dotted_key.substr(dot + 1));
 }
+
 }  // namespace
 
 std::optional<std::string> RigConfig::WhereSet(const std::string& section, const std::string& dotted_key) const {

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <opencv2/core.hpp>
@@ -61,11 +62,10 @@ DetectTrialReport DetectCameras(const RigConfig& config, const TrialFiles& trial
   if (o.imgsz > 0) options.imgsz = o.imgsz;
   if (!o.layout.empty()) options.layout = o.layout;
   if (!o.letterbox.empty()) {
-    bool known = false;
-    for (const EnumName<LetterboxMode>& n : EnumNames(LetterboxMode{}))
-      if (o.letterbox == n.name) options.letterbox = n.value, known = true;
-    if (!known)
+    const std::optional<LetterboxMode> letterbox = EnumFromString<LetterboxMode>(o.letterbox);
+    if (!letterbox)
       throw OptionError(fmt::format("--letterbox: expected {}, got '{}'", EnumNameList<LetterboxMode>(), o.letterbox));
+    options.letterbox = *letterbox;
   }
   options.Check();
   const ModelDescription model = DescribeOnnxModel(o.model_path, o.names_path);

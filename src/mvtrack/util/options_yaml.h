@@ -32,8 +32,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -66,6 +68,14 @@ const char* EnumToString(E value) {
   for (const EnumName<E>& n : EnumNames(value))
     if (n.value == value) return n.name;
   return "?";
+}
+
+// The value named `name`, or nullopt for a name the enum does not have.
+template <NamedEnum E>
+std::optional<E> EnumFromString(std::string_view name) {
+  for (const EnumName<E>& n : EnumNames(E{}))
+    if (name == n.name) return n.value;
+  return std::nullopt;
 }
 
 // "a, b or c": the allowed names, for messages and option descriptions.
@@ -233,8 +243,7 @@ template <NamedEnum E>
 E ConvertEnum(const YAML::Node& node, const std::string& file, const std::string& key) {
   if (!node.IsScalar())
     throw ParseError(file, YamlLine(node), fmt::format("{}: expected one of {}", key, EnumNameList<E>()));
-  for (const EnumName<E>& n : EnumNames(E{}))
-    if (node.Scalar() == n.name) return n.value;
+  if (const std::optional<E> value = EnumFromString<E>(node.Scalar())) return *value;
   throw ParseError(file, YamlLine(node),
                    fmt::format("{}: expected {}, got '{}'", key, EnumNameList<E>(), node.Scalar()));
 }
