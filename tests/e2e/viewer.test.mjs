@@ -1,11 +1,14 @@
 // End-to-end: look at a simulated, calibrated and tracked trial in headless Chromium.
 //   node viewer.test.mjs --mvtrack <binary> --source <repo root> --work <scratch dir>
 //                        [--screenshot <png>] [--trial <existing tracked trial> --frame <n> --select <track>]
-// Simulates a short trial with rendered videos, calibrates it from the simulated clicks and
-// tracks it (the real commands), loads the viewer, scrubs to a frame with the timeline and
+//                        [--config <rig config or preset>]
+// Simulates a short trial with rendered videos and a head-worn camera (preset tsd-pov),
+// calibrates it from the simulated clicks, calibrates the head camera's mount and tracks it
+// (the real commands), loads the viewer, scrubs to a frame with the timeline and
 // the arrow keys, and checks what the page drew: every object the truth puts in a camera's
 // image has a track drawn within a few pixels of it, the canvas shows the track's class colour
-// there, the pictures are the video's, and selecting a track shows its time range and cameras.
+// there, the pictures are the video's, the head camera is drawn where its poses put it, and
+// selecting a track shows its time range and cameras.
 
 import assert from 'node:assert/strict';
 import { mkdirSync, rmSync } from 'node:fs';
@@ -19,19 +22,23 @@ const MAX_TRACK_TO_TRUTH_PX = 30;
 const MIN_MATCHED_FRACTION = 0.9;
 const MAX_COLOUR_DISTANCE = 60;  // sum of |ΔR|+|ΔG|+|ΔB| at a drawn track's centre dot
 
-const { mvtrack, source, work, screenshot, trial: givenTrial, frame: givenFrame, select } = args();
+const { mvtrack, source, work, screenshot, trial: givenTrial, frame: givenFrame, select, config: givenConfig } = args();
 assert.ok(mvtrack && source && work, 'usage: --mvtrack <binary> --source <repo> --work <dir>');
 let trial = givenTrial;
+const config = givenConfig ?? (givenTrial ? undefined : 'tsd-pov');
+const withConfig = (argv) => (config ? [...argv, '--config', config] : argv);
 if (!trial) {
   rmSync(work, { recursive: true, force: true });
   mkdirSync(work, { recursive: true });
   trial = join(work, 'trial');
-  runMvtrack(mvtrack, ['simulate', trial, '--duration', '12', '--objects', '10', '--seed', '5', '--render-videos']);
-  runMvtrack(mvtrack, ['calibrate', trial]);
-  runMvtrack(mvtrack, ['track', trial]);
+  runMvtrack(mvtrack, withConfig(['simulate', trial, '--duration', '12', '--objects', '10', '--seed', '5',
+                                  '--render-videos']));
+  runMvtrack(mvtrack, withConfig(['calibrate', trial]));
+  runMvtrack(mvtrack, withConfig(['calibrate-mount', trial]));
+  runMvtrack(mvtrack, withConfig(['track', trial]));
 }
 
-const server = await startApp(mvtrack, ['view', trial]);
+const server = await startApp(mvtrack, withConfig(['view', trial]));
 const browser = await launchBrowser();
 try {
   const summary = await server.getJson('/api/trial');
@@ -75,6 +82,24 @@ try {
               `${MAX_TRACK_TO_TRUTH_PX} px`);
   assert.ok(truthPoints >= 20, `truth points in the images: ${truthPoints}`);
   assert.ok(matched >= MIN_MATCHED_FRACTION * truthPoints, `matched ${matched} of ${truthPoints}`);
+
+  // A head camera is drawn at each frame's pose: it walks with the person over the trial, the
+  // frames carry its pose, and the loop above already compared the truth and the tracks in its
+  // picture at that frame's pose.
+  const moving = summary.cameras.map((c, i) => [c, i]).filter(([c]) => c.moving);
+  if (!givenTrial) assert.equal(moving.length, 1, 'the head camera is shown as moving');
+  if (moving.length) {
+    const [camera, index] = moving[0];
+    const xs = camera.path.map((p) => p[1]);
+    const ys = camera.path.map((p) => p[2]);
+    const extent = Math.hypot(Math.max(...xs) - Math.min(...xs), Math.max(...ys) - Math.min(...ys));
+    console.log(`${camera.name}: its path spans ${extent.toFixed(2)} m`);
+    assert.ok(extent > 0.3, `${camera.name}'s path spans ${extent} m`);
+    const [frame] = await server.getJson(`/api/frames?from=${target}&to=${target}`);
+    const pose = frame.mov.find((m) => m.c === index);
+    assert.ok(pose && pose.corners.length === 4, `${camera.name} is posed at frame ${target}`);
+    assert.ok(drawn.cameras[camera.name].truth.length > 0, `${camera.name} shows the objects it looks at`);
+  }
 
   // The canvases really show the tracks: the centre dot's pixel has the track's class colour.
   const colours = await page.evaluate(() => {

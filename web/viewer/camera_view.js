@@ -19,7 +19,7 @@ export class CameraView {
     this.scale = this.canvas.width / camera.width;
     const label = document.createElement('span');
     label.className = 'label';
-    label.textContent = camera.name + (camera.video ? '' : ' (no video)');
+    label.textContent = camera.name + (camera.moving ? ' (moving)' : '') + (camera.video ? '' : ' (no video)');
     this.element.append(this.canvas, label);
     parent.append(this.element);
     this.ctx = this.canvas.getContext('2d');
@@ -65,7 +65,14 @@ export class CameraView {
     if (this.image) ctx.drawImage(this.image, 0, 0, this.canvas.width, this.canvas.height);
     ctx.scale(scale, scale);
     const px = 1 / scale;  // one screen pixel in image pixels
-    if (options.landmarks) this.drawLandmarks(px);
+    // A moving camera's outlines and pose come with each frame; without a pose nothing projects.
+    const pose = this.camera.moving ? frameData?.mov?.find((m) => m.c === this.index) : null;
+    if (options.landmarks) this.drawLandmarks(this.camera.moving ? pose?.landmarks ?? [] : this.camera.landmarks, px);
+    if (this.camera.moving && frameData && !pose) {
+      ctx.fillStyle = '#ffb347';
+      ctx.font = `${14 * px}px system-ui, sans-serif`;
+      ctx.fillText('no pose at this frame (motion-capture dropout)', 12 * px, 24 * px);
+    }
     this.drawn = { tracks: [], truth: [] };
     if (frameData) {
       if (options.detections) this.drawDetections(frameData.det[this.index] ?? [], px);
@@ -75,11 +82,11 @@ export class CameraView {
     ctx.restore();
   }
 
-  drawLandmarks(px) {
+  drawLandmarks(pieces, px) {
     const { ctx } = this;
     ctx.strokeStyle = 'rgba(255, 255, 255, 0.5)';
     ctx.lineWidth = 1.5 * px;
-    for (const piece of this.camera.landmarks) {
+    for (const piece of pieces) {
       ctx.beginPath();
       piece.forEach(([u, v], i) => (i ? ctx.lineTo(u, v) : ctx.moveTo(u, v)));
       ctx.stroke();

@@ -1,8 +1,11 @@
-// Top-down map (x right, y up): landmark outlines, cameras, every track's path (the selected
-// one bold), the truth's paths when shown, and the current positions.
+// Top-down map (x right, y up): landmark outlines, cameras with their field of view, every
+// track's path (the selected one bold), the truth's paths when shown, and the current
+// positions. A moving camera (a head camera) is drawn at its pose of the frame, with its path.
 
 const MARGIN_PX = 18;
 const GRID_M = 0.5;
+const CAMERA_COLOUR = '#4aa3ff';
+const MOVING_COLOUR = '#5ce1b5';
 
 export class MapView {
   constructor(canvas, summary, app) {
@@ -11,6 +14,11 @@ export class MapView {
     this.summary = summary;
     this.app = app;
     this.fit();
+    // The field of view is drawn out to the landmarks' centre (else 1.5 m): a camera looking
+    // down to their mean height, one looking across to their centre's depth.
+    const points = summary.landmarks.flatMap((g) => g.points);
+    const mean = (k) => points.reduce((a, p) => a + p[k], 0) / points.length;
+    this.centroid = points.length ? [mean(0), mean(1), mean(2)] : null;
     this.current = [];  // [{id, x, y}] of the frame drawn, screen pixels
     canvas.addEventListener('click', (e) => this.click(e));
   }
@@ -40,7 +48,7 @@ export class MapView {
     ctx.fillRect(0, 0, this.canvas.width, this.canvas.height);
     this.drawGrid();
     for (const g of this.summary.landmarks) this.polyline(g.outline, true, '#6a6e7a', '#2b2d33');
-    for (const c of this.summary.cameras) this.drawCamera(c);
+    for (const c of this.summary.cameras) if (!c.moving) this.drawCamera(c, c.centre, c.corners);
     const selected = this.app.selected;
     if (options.truth)
       for (const t of this.summary.truth) this.path(t.path, 'rgba(255, 255, 255, 0.35)', 1, [3, 3]);
@@ -50,6 +58,13 @@ export class MapView {
       if (t.id !== selected) this.path(t.path, this.app.classColour(t.class) + (selected === null ? '80' : '30'), 1.2);
     const chosen = this.app.track(selected);
     if (chosen) this.path(chosen.path, this.app.classColour(chosen.class), 3);
+    // Moving cameras over the paths: where the head went (dotted) and where it is now.
+    this.summary.cameras.forEach((c, i) => {
+      if (!c.moving) return;
+      this.path(c.path, MOVING_COLOUR + '70', 1, [2, 3]);
+      const pose = frameData?.mov?.find((m) => m.c === i);
+      if (pose) this.drawCamera(c, pose.centre, pose.corners);
+    });
     this.current = [];
     if (!frameData) return;
     if (options.truth)
@@ -136,18 +151,37 @@ export class MapView {
     ctx.setLineDash([]);
   }
 
-  drawCamera(camera) {
+  // A camera at `centre` with its field of view: the rays through its image corners
+  // (`corners`, unit depth) out to the depth of the landmarks' centre, seen from above.
+  drawCamera(camera, centre, corners) {
     const { ctx } = this;
-    const [u, v] = this.toScreen(camera.centre[0], camera.centre[1]);
-    const [fx, fy] = camera.forward;
-    const n = Math.hypot(fx, fy) || 1;
-    const [dx, dy] = [fx / n, -fy / n];
+    const [u, v] = this.toScreen(centre[0], centre[1]);
+    const forward = corners.reduce((a, d) => [a[0] + d[0] / 4, a[1] + d[1] / 4, a[2] + d[2] / 4], [0, 0, 0]);
+    let depth = 1.5;
+    if (this.centroid) {
+      const along = (this.centroid[0] - centre[0]) * forward[0] + (this.centroid[1] - centre[1]) * forward[1];
+      const norm2 = forward[0] ** 2 + forward[1] ** 2;
+      const below = centre[2] - this.centroid[2];
+      if (forward[2] < -0.5 && below > 0) depth = below / -forward[2];
+      else if (norm2 > 1e-6) depth = along / norm2;
+      depth = Math.min(Math.max(depth, 0.3), 6);
+    }
+    const ends = corners.map((d) => this.toScreen(centre[0] + d[0] * depth, centre[1] + d[1] * depth));
     ctx.beginPath();
-    ctx.moveTo(u + dx * 12, v + dy * 12);
-    ctx.lineTo(u - dy * 6, v + dx * 6);
-    ctx.lineTo(u + dy * 6, v - dx * 6);
+    ctx.moveTo(...ends[0]);
+    for (const e of ends.slice(1)) ctx.lineTo(...e);
     ctx.closePath();
-    ctx.fillStyle = '#4aa3ff';
+    const colour = camera.moving ? MOVING_COLOUR : CAMERA_COLOUR;
+    ctx.fillStyle = colour + (camera.moving ? '30' : '0c');
+    ctx.fill();
+    ctx.beginPath();
+    for (const e of ends) (ctx.moveTo(u, v), ctx.lineTo(...e));
+    ctx.strokeStyle = colour + (camera.moving ? 'cc' : '40');
+    ctx.lineWidth = 1;
+    ctx.stroke();
+    ctx.beginPath();
+    ctx.arc(u, v, camera.moving ? 5 : 4, 0, 2 * Math.PI);
+    ctx.fillStyle = colour;
     ctx.fill();
     ctx.fillStyle = '#9a9ca3';
     ctx.font = '11px system-ui, sans-serif';

@@ -179,40 +179,57 @@ ClassColourBgr SyntheticClassColours(const SceneConfig& scene) {
   return [scene](const std::string& class_name) { return SyntheticClassColourBgr(scene.TrackedClassIndex(class_name)); };
 }
 
+namespace {
+
+// The static part of a camera's picture: backdrop, floor grid, counter and table.
+ImageBgr8 DrawBackground(const Camera& camera, const SimulatedScene& scene, const VideoRenderOptions& options) {
+  ImageBgr8 f;
+  RenderedVideoSize(camera, options, &f.width, &f.height);
+  f.bgr.resize(static_cast<size_t>(f.width) * f.height * 3);
+  cv::Mat img = ToMat(f);
+  for (int y = 0; y < f.height; ++y) {
+    const double t = static_cast<double>(y) / std::max(1, f.height - 1);
+    img.row(y).setTo(kBackdropTop * (1.0 - t) + kBackdropBottom * t);
+  }
+  // The image is drawn at the camera's full size times the video's own scale per axis.
+  const double scale = static_cast<double>(f.width) / camera.intrinsics().width_px;
+  DrawFloorGrid(img, camera, scene, options.floor_grid_m, scale);
+  const Surface* surfaces[2] = {&scene.start_surface, &scene.end_surface};
+  // The farther surface first, so the nearer one covers it.
+  if (camera.Depth(Eigen::Vector3d(surfaces[0]->Centre().x(), surfaces[0]->Centre().y(), surfaces[0]->z_m)) <
+      camera.Depth(Eigen::Vector3d(surfaces[1]->Centre().x(), surfaces[1]->Centre().y(), surfaces[1]->z_m)))
+    std::swap(surfaces[0], surfaces[1]);
+  for (const Surface* s : surfaces)
+    DrawSurface(img, camera, *s, options.surface_thickness_m, scale, s == &scene.end_surface ? kTableTop : kCounterTop);
+  return f;
+}
+
+// The moving camera's true path when `camera` is one (the head camera), else null.
+const PovTruth* MovingTruth(const SimulatedTrial& trial, const std::string& camera) {
+  for (const PovTruth& p : trial.pov)
+    if (p.camera == camera) return &p;
+  return nullptr;
+}
+
+}  // namespace
+
 SimulatedVideoRenderer::SimulatedVideoRenderer(const SimulatedTrial& trial, const ClassColourBgr& class_colour,
                                                const VideoRenderOptions& options)
     : trial_(trial), options_(options) {
   options_.Check();
   for (const SimulatedObject& o : trial.scene.objects) object_bgr_.push_back(class_colour(o.class_name));
-  for (const Camera& camera : trial.cameras) {
-    ImageBgr8 f;
-    RenderedVideoSize(camera, options_, &f.width, &f.height);
-    f.bgr.resize(static_cast<size_t>(f.width) * f.height * 3);
-    cv::Mat img = ToMat(f);
-    for (int y = 0; y < f.height; ++y) {
-      const double t = static_cast<double>(y) / std::max(1, f.height - 1);
-      img.row(y).setTo(kBackdropTop * (1.0 - t) + kBackdropBottom * t);
-    }
-    // The image is drawn at the camera's full size times the video's own scale per axis.
-    const double scale = static_cast<double>(f.width) / camera.intrinsics().width_px;
-    DrawFloorGrid(img, camera, trial.scene, options_.floor_grid_m, scale);
-    const Surface* surfaces[2] = {&trial.scene.start_surface, &trial.scene.end_surface};
-    // The farther surface first, so the nearer one covers it.
-    if (camera.Depth(Eigen::Vector3d(surfaces[0]->Centre().x(), surfaces[0]->Centre().y(), surfaces[0]->z_m)) <
-        camera.Depth(Eigen::Vector3d(surfaces[1]->Centre().x(), surfaces[1]->Centre().y(), surfaces[1]->z_m)))
-      std::swap(surfaces[0], surfaces[1]);
-    for (const Surface* s : surfaces)
-      DrawSurface(img, camera, *s, options_.surface_thickness_m, scale,
-                  s == &trial.scene.end_surface ? kTableTop : kCounterTop);
-    backgrounds_.push_back(std::move(f));
-  }
+  // A moving camera's background is drawn per frame (Render); its slot here is the first frame's.
+  for (const Camera& camera : trial.cameras) backgrounds_.push_back(DrawBackground(camera, trial.scene, options_));
 }
 
 ImageBgr8 SimulatedVideoRenderer::Render(int camera_index, int frame) const {
   MVTRACK_CHECK(camera_index >= 0 && camera_index < num_cameras());
   MVTRACK_CHECK(frame >= 0 && frame < trial_.motion.num_frames);
-  const Camera& camera = trial_.cameras[static_cast<size_t>(camera_index)];
-  ImageBgr8 out = backgrounds_[static_cast<size_t>(camera_index)];
+  // A head camera moves with the head at every frame and does not see the body it sits on.
+  const PovTruth* moving = MovingTruth(trial_, trial_.cameras[static_cast<size_t>(camera_index)].name());
+  Camera camera = trial_.cameras[static_cast<size_t>(camera_index)];
+  if (moving) camera.SetPose(moving->world_from_cam.at(static_cast<size_t>(frame)));
+  ImageBgr8 out = moving ? DrawBackground(camera, trial_.scene, options_) : backgrounds_[static_cast<size_t>(camera_index)];
   cv::Mat img = ToMat(out);
   const double scale = static_cast<double>(out.width) / camera.intrinsics().width_px;
 
@@ -222,7 +239,7 @@ ImageBgr8 SimulatedVideoRenderer::Render(int camera_index, int frame) const {
   for (int i = 0; i < num_objects; ++i) order.emplace_back(camera.Depth(trial_.motion.ObjectPosition(frame, i)), i);
   const Eigen::Vector2d person_xy = trial_.motion.person_xy[static_cast<size_t>(frame)];
   const double person_height = trial_.options.person_height_m;
-  order.emplace_back(camera.Depth(Eigen::Vector3d(person_xy.x(), person_xy.y(), 0.5 * person_height)), -1);
+  if (!moving) order.emplace_back(camera.Depth(Eigen::Vector3d(person_xy.x(), person_xy.y(), 0.5 * person_height)), -1);
   std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
 
   for (const auto& [depth, index] : order) {

@@ -36,7 +36,8 @@ using ClassColourBgr = std::function<std::array<std::uint8_t, 3>(const std::stri
 ClassColourBgr SyntheticClassColours(const SceneConfig& scene);
 
 // Renders frames of one simulated trial; the static part of each camera's picture (floor,
-// table, counter) is drawn once at construction. The trial must outlive the renderer.
+// table, counter) is drawn once at construction. A moving camera (trial.pov) is drawn from its
+// true pose at every frame, without the person it is worn by. The trial must outlive the renderer.
 class SimulatedVideoRenderer {
  public:
   // Throws OptionError for bad options.

@@ -84,6 +84,39 @@ TEST(VideoRendererTest, ObjectIsDrawnInItsColourAtItsProjectionUnlessThePersonCo
   EXPECT_GT(ColourDistance(f, x, y, plate_bgr), 60);
 }
 
+TEST(VideoRendererTest, AHeadCameraIsDrawnFromItsPoseAtEachFrameAndDoesNotSeeItsWearer) {
+  const RigConfig config = BuiltinTsdConfig();
+  VideoRenderOptions options;
+  options.person_opacity = 1.0;
+  const auto plate_bgr = SyntheticClassColourBgr(config.scene.TrackedClassIndex("plate"));
+  // The person stands between the camera and the plate (it hides the plate from a stationary
+  // camera there, above); the camera on its head moves 0.3 m to the right from frame 0 to 1.
+  SimulatedTrial t = OnePlateTrial(true);
+  t.num_frames = t.motion.num_frames = 2;
+  t.motion.object_positions.push_back(t.motion.object_positions[0]);
+  t.motion.person_xy.push_back(t.motion.person_xy[0]);
+  t.cameras[0] = Camera("pov", Intrinsics::Tsd(), t.cameras[0].world_from_cam());
+  PovTruth pov;
+  pov.camera = "pov";
+  pov.world_from_cam = {t.cameras[0].world_from_cam(), t.cameras[0].world_from_cam()};
+  pov.world_from_cam[1].translation.x() += 0.3;
+  t.pov = {pov};
+  const SimulatedVideoRenderer renderer(t, SyntheticClassColours(config.scene), options);
+  double previous_x = 0.0;
+  for (int frame = 0; frame < 2; ++frame) {
+    Camera camera = t.cameras[0];
+    camera.SetPose(pov.world_from_cam[static_cast<size_t>(frame)]);
+    const Eigen::Vector2d centre = *camera.ProjectWorld(t.motion.object_positions[0]);
+    const int x = static_cast<int>(centre.x() * 0.5), y = static_cast<int>(centre.y() * 0.5);
+    const ImageBgr8 f = renderer.Render(0, frame);
+    EXPECT_LE(ColourDistance(f, x, y, plate_bgr), 3) << frame;
+    if (frame == 1) {
+      EXPECT_LT(x, previous_x - 30);  // 0.3 m at 2.8 m ≈ 80 px of the full image
+    }
+    previous_x = x;
+  }
+}
+
 TEST(VideoRendererTest, ClassColoursDiffer) {
   for (int a = 0; a < 10; ++a)
     for (int b = a + 1; b < 10; ++b) {

@@ -33,7 +33,8 @@ constexpr double kOutlineSamplesPerMetre = 20.0;
 
 // Each group's outline in the camera's image as a polyline (closed; broken where a point does
 // not project), [[u, v], …] per piece.
-Json ProjectedOutlines(const Camera& camera, const std::vector<LandmarkGroup>& groups) {
+Json ProjectedOutlines(const Camera& camera, const std::vector<LandmarkGroup>& groups,
+                       double samples_per_metre = kOutlineSamplesPerMetre) {
   Json out = Json::array();
   for (const LandmarkGroup& g : groups) {
     std::vector<Eigen::Vector3d> corners;
@@ -44,7 +45,7 @@ Json ProjectedOutlines(const Camera& camera, const std::vector<LandmarkGroup>& g
     for (size_t i = 0; i <= corners.size(); ++i) {
       const Eigen::Vector3d& a = corners[i % corners.size()];
       const Eigen::Vector3d& b = corners[(i + 1) % corners.size()];
-      const int n = i == corners.size() ? 1 : std::max(1, static_cast<int>((b - a).norm() * kOutlineSamplesPerMetre));
+      const int n = i == corners.size() ? 1 : std::max(1, static_cast<int>((b - a).norm() * samples_per_metre));
       for (int k = 0; k < n; ++k) {
         const auto px = camera.ProjectWorld(a + (b - a) * (static_cast<double>(k) / n));
         if (!px) {
@@ -56,6 +57,23 @@ Json ProjectedOutlines(const Camera& camera, const std::vector<LandmarkGroup>& g
       }
     }
     if (piece.size() >= 2) out.push_back(std::move(piece));
+  }
+  return out;
+}
+
+// Outline samples per metre in a moving camera's per-frame outlines (the picture moves with
+// the head, so every frame has its own; coarser than the stationary cameras' to keep frames small).
+constexpr double kMovingOutlineSamplesPerMetre = 5.0;
+
+// The rays through the image corners in the world frame at unit depth, from the pinhole part
+// of the intrinsics (a sketch of the field of view for the map; distortion left out).
+Json Corners(const Camera& camera) {
+  const Intrinsics& k = camera.intrinsics();
+  const double w = k.width_px, h = k.height_px;
+  Json out = Json::array();
+  for (const auto& [u, v] : {std::pair{0.0, 0.0}, std::pair{w, 0.0}, std::pair{w, h}, std::pair{0.0, h}}) {
+    const Eigen::Vector3d d = camera.world_from_cam().rotation * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
+    out.push_back({std::round(d.x() * 1e4) / 1e4, std::round(d.y() * 1e4) / 1e4, std::round(d.z() * 1e4) / 1e4});
   }
   return out;
 }
@@ -80,6 +98,8 @@ ViewerData::ViewerData(const SceneConfig& scene, ViewerInputs inputs, const View
     : inputs_(std::move(inputs)), options_(options) {
   options_.Check();
   MVTRACK_CHECK(inputs_.detections.size() == inputs_.cameras.size());
+  MVTRACK_CHECK(inputs_.camera_paths.empty() || inputs_.camera_paths.size() == inputs_.cameras.size());
+  inputs_.camera_path_sources.resize(inputs_.camera_paths.size());
   // Classes: every name that occurs, in the config's tracked order, unknown ones after by name.
   std::set<std::string> names;
   for (const auto& d : inputs_.detections) names.insert(d.class_names.begin(), d.class_names.end());
@@ -108,14 +128,24 @@ int ViewerData::ClassIndex(const std::string& name) const {
   return it->second;
 }
 
+bool ViewerData::IsMoving(size_t camera) const {
+  return camera < inputs_.camera_paths.size() && !inputs_.camera_paths[camera].empty();
+}
+
 void ViewerData::BuildFrames(const SceneConfig& scene) {
-  const auto& cameras = inputs_.cameras;
+  // A moving camera takes its pose of each frame below; a frame without one projects nothing.
+  std::vector<Camera> cameras = inputs_.cameras;
   const size_t num_cameras = cameras.size();
+  std::vector<size_t> moving;
+  for (size_t c = 0; c < num_cameras; ++c)
+    if (IsMoving(c)) moving.push_back(c);
+  std::vector<bool> posed(num_cameras, true);
   int num_frames = inputs_.num_video_frames;
   for (const auto& d : inputs_.detections) num_frames = std::max(num_frames, static_cast<int>(d.frames.size()));
   for (const auto& t : inputs_.tracklets)
     if (!t.points.empty()) num_frames = std::max(num_frames, t.points.back().frame + 1);
   for (const auto& r : inputs_.truth) num_frames = std::max(num_frames, r.frame + 1);
+  for (const size_t c : moving) num_frames = std::max(num_frames, static_cast<int>(inputs_.camera_paths[c].size()));
 
   std::vector<std::vector<PointRef>> track_points(static_cast<size_t>(num_frames));
   for (size_t t = 0; t < inputs_.tracklets.size(); ++t)
@@ -148,6 +178,11 @@ void ViewerData::BuildFrames(const SceneConfig& scene) {
 
   frames_.assign(static_cast<size_t>(num_frames), std::string());
   for (int f = 0; f < num_frames; ++f) {
+    for (const size_t c : moving) {
+      const auto& path = inputs_.camera_paths[c];
+      posed[c] = static_cast<size_t>(f) < path.size() && path[static_cast<size_t>(f)].has_value();
+      if (posed[c]) cameras[c].SetPose(*path[static_cast<size_t>(f)]);
+    }
     std::string& s = frames_[static_cast<size_t>(f)];
     auto out = std::back_inserter(s);
     fmt::format_to(out, "{{\"f\":{},\"det\":[", f);
@@ -176,7 +211,8 @@ void ViewerData::BuildFrames(const SceneConfig& scene) {
       first_track = false;
       for (size_t c = 0; c < num_cameras; ++c) {
         if (c) s += ",";
-        const auto e = ProjectWithUncertainty(cameras[c], x, p.covariance_m2, options_.ellipse_sigma);
+        const auto e = posed[c] ? ProjectWithUncertainty(cameras[c], x, p.covariance_m2, options_.ellipse_sigma)
+                                : std::nullopt;
         if (!e || !NearImage(cameras[c], e->centre_px, options_.image_margin)) {
           s += "null";
           continue;
@@ -203,7 +239,7 @@ void ViewerData::BuildFrames(const SceneConfig& scene) {
       first_truth = false;
       for (size_t c = 0; c < num_cameras; ++c) {
         if (c) s += ",";
-        const auto px = cameras[c].ProjectWorld(x);
+        const auto px = posed[c] ? cameras[c].ProjectWorld(x) : std::nullopt;
         if (!px || !NearImage(cameras[c], *px, options_.image_margin)) {
           s += "null";
           continue;
@@ -211,6 +247,20 @@ void ViewerData::BuildFrames(const SceneConfig& scene) {
         fmt::format_to(out, "[{:.1f},{:.1f}]", px->x(), px->y());
       }
       s += "]]";
+    }
+    s += "],\"mov\":[";
+    bool first_moving = true;
+    for (const size_t c : moving) {
+      if (!posed[c]) continue;
+      const Eigen::Vector3d centre = cameras[c].centre_in_world();
+      const Json pose = {{"c", c},
+                         {"centre", {centre.x(), centre.y(), centre.z()}},
+                         {"corners", Corners(cameras[c])},
+                         {"landmarks", ProjectedOutlines(cameras[c], inputs_.landmarks_in_world,
+                                                         kMovingOutlineSamplesPerMetre)}};
+      s += first_moving ? "" : ",";
+      s += pose.dump();
+      first_moving = false;
     }
     s += "]}";
   }
@@ -230,19 +280,34 @@ void ViewerData::BuildSummary() {
   summary_["has_truth"] = !inputs_.truth.empty();
   summary_["classes"] = Json::array();
   Json cameras = Json::array();
-  for (const Camera& c : inputs_.cameras) {
-    const Eigen::Vector3d centre = c.centre_in_world();
-    const Eigen::Vector3d forward = c.world_from_cam().rotation * Eigen::Vector3d::UnitZ();
-    cameras.push_back({{"name", c.name()},
-                       {"width", c.intrinsics().width_px},
-                       {"height", c.intrinsics().height_px},
-                       {"centre", {centre.x(), centre.y(), centre.z()}},
-                       {"forward", {forward.x(), forward.y(), forward.z()}},
-                       {"landmarks", ProjectedOutlines(c, inputs_.landmarks_in_world)}});
-  }
-  summary_["cameras"] = std::move(cameras);
   const int step = options_.map_path_step_frames;
   auto rounded = [](double v) { return std::round(v * 1000.0) / 1000.0; };
+  for (size_t i = 0; i < inputs_.cameras.size(); ++i) {
+    const Camera& c = inputs_.cameras[i];
+    const Eigen::Vector3d centre = c.centre_in_world();
+    const Eigen::Vector3d forward = c.world_from_cam().rotation * Eigen::Vector3d::UnitZ();
+    Json camera = {{"name", c.name()},
+                   {"width", c.intrinsics().width_px},
+                   {"height", c.intrinsics().height_px},
+                   {"centre", {centre.x(), centre.y(), centre.z()}},
+                   {"forward", {forward.x(), forward.y(), forward.z()}},
+                   {"corners", Corners(c)},
+                   {"moving", IsMoving(i)}};
+    if (IsMoving(i)) {
+      // Its outlines come with each frame ("mov"); the map draws its top-down path.
+      camera["landmarks"] = Json::array();
+      camera["poses_source"] = inputs_.camera_path_sources[i];
+      Json path = Json::array();
+      const auto& poses = inputs_.camera_paths[i];
+      for (size_t f = 0; f < poses.size(); f += static_cast<size_t>(step))
+        if (poses[f]) path.push_back({f, rounded(poses[f]->translation.x()), rounded(poses[f]->translation.y())});
+      camera["path"] = std::move(path);
+    } else {
+      camera["landmarks"] = ProjectedOutlines(c, inputs_.landmarks_in_world);
+    }
+    cameras.push_back(std::move(camera));
+  }
+  summary_["cameras"] = std::move(cameras);
   Json tracks = Json::array();
   for (size_t i = 0; i < tracks_.size(); ++i) {
     const ViewerTrackSummary& s = tracks_[i];
@@ -291,7 +356,8 @@ void ViewerData::BuildSummary() {
     for (const std::string& name : g.outline)
       if (const LandmarkPoint* p = g.Find(name)) outline.push_back({p->position_in_world.x(), p->position_in_world.y()});
     Json points = Json::array();
-    for (const LandmarkPoint& p : g.points) points.push_back({p.position_in_world.x(), p.position_in_world.y()});
+    for (const LandmarkPoint& p : g.points)
+      points.push_back({p.position_in_world.x(), p.position_in_world.y(), p.position_in_world.z()});
     landmarks.push_back({{"name", g.name}, {"outline", std::move(outline)}, {"points", std::move(points)}});
   }
   summary_["landmarks"] = std::move(landmarks);

@@ -10,11 +10,16 @@
 //   {"f": 12,
 //    "det": [[[class, x, y, w, h, conf], …] per camera],               // class: summary index
 //    "trk": [[id, x, y, z, num_cameras, [[u, v, a, b, angle] | null per camera]], …],
-//    "gt":  [[object_id, x, y, z, [[u, v] | null per camera]], …]}
+//    "gt":  [[object_id, x, y, z, [[u, v] | null per camera]], …],
+//    "mov": [{"c": camera index, "centre": [x, y, z], "corners": [[dx, dy, dz] × 4],
+//             "landmarks": [[[u, v], …] per outline piece]}, …]}   // moving cameras posed this frame
+// A camera's "corners" (summary and "mov") are the rays through its image corners (top left,
+// top right, bottom right, bottom left) in the world frame, scaled to unit depth.
 // Pixels are in the camera's full image (intrinsics' size), metres in the world frame; a, b are
 // the ellipse's semi-axes (px), angle its major axis from +x towards +y (rad).
 
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -67,6 +72,11 @@ struct ViewerInputs {
   std::vector<Camera> cameras;
   std::string poses_source;                // file name or "config initial_pose"
   std::vector<CameraDetections> detections;  // aligned with cameras (empty: none)
+  // A moving camera's pose at every frame (nullopt: none that frame), aligned with cameras;
+  // empty for a stationary camera (or no entry at all when no camera moves). A moving camera's
+  // Camera holds its first posed frame's pose.
+  std::vector<std::vector<std::optional<Rigid3d>>> camera_paths;
+  std::vector<std::string> camera_path_sources;  // file names, aligned with camera_paths
   std::vector<Tracklet> tracklets;
   std::string trajectories_source;         // file name, or "" when the trial has none
   std::vector<GroundTruthRow> truth;       // empty when the trial has none
@@ -77,7 +87,9 @@ struct ViewerInputs {
 };
 
 // Reads the trial: cameras from `*.cameraposes.yaml`, else the simulated truth
-// `*.cameraposes.groundtruth.yaml`, else the config's initial poses (a warning); detections of
+// `*.cameraposes.groundtruth.yaml`, else the config's initial poses (a warning); each moving
+// camera's per-frame poses from `P.<camera>.poses.csv` (mvtrack track), else the simulated
+// truth `P.<camera>.poses.groundtruth.csv` (a warning), else it is left out (a warning); detections of
 // every camera that has them; trajectories from the CSV (ids, camera counts), else the YAML;
 // `groundtruth.csv` when present. Throws FileError/ParseError for unreadable files and
 // DataError when no camera has a pose.
@@ -114,6 +126,7 @@ class ViewerData {
   void BuildFrames(const SceneConfig& scene);
   void BuildSummary();
   int ClassIndex(const std::string& name) const;
+  bool IsMoving(size_t camera) const;  // has a per-frame path
 
   ViewerInputs inputs_;
   ViewerOptions options_;

@@ -80,7 +80,7 @@ ViewerInputs SmallInputs() {
     p.covariance_m2 = Eigen::Matrix3d::Identity() * 1e-4;
     p.num_cameras = 1;
     t.points.push_back(p);
-    in.truth.push_back({f, 1, "cup-coffee", Eigen::Vector3d(0.2, -0.1, 2.0), 1});
+    in.truth.push_back({f, 1, "cup-coffee", Eigen::Vector3d(0.2, -0.1, 2.0), 1, {}});
   }
   in.tracklets = {t};
   return in;
@@ -121,6 +121,44 @@ TEST(ViewerDataTest, FrameRangesCarryDetectionsTracksAndTruth) {
   EXPECT_TRUE(summary["has_truth"].get<bool>());
   ASSERT_EQ(summary["classes"].size(), 1u);
   EXPECT_EQ(summary["classes"][0]["colour"].get<std::string>().size(), 7u);
+}
+
+TEST(ViewerDataTest, AMovingCameraProjectsWithItsPoseOfEachFrame) {
+  ViewerInputs in = SmallInputs();
+  // A head camera: at the origin on frames 0-3, 0.2 m to the right on frame 4, no pose on 5.
+  in.cameras.push_back(PinholeAtOrigin("pov"));
+  in.detections.emplace_back();
+  in.camera_paths.resize(3);
+  in.camera_path_sources = {"", "", "s001t01.mocap.objecttracking.pov.poses.csv"};
+  auto& path = in.camera_paths[2];
+  path.assign(10, Rigid3d());
+  path[4] = Rigid3d(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.2, 0.0, 0.0));
+  path[5] = std::nullopt;
+  const ViewerData data(BuiltinTsdConfig().scene, std::move(in), ViewerOptions{});
+  const Json frames = Json::parse(data.FramesJson(3, 5));
+  // The track at (0.2, -0.1, 2): 715 px from the origin, 640 px (on the axis) from x = 0.2 m.
+  EXPECT_NEAR(frames[0]["trk"][0][5][2][0].get<double>(), 715.0, 0.05);
+  EXPECT_NEAR(frames[1]["trk"][0][5][2][0].get<double>(), 640.0, 0.05);
+  EXPECT_NEAR(frames[1]["gt"][0][4][2][0].get<double>(), 640.0, 0.05);
+  EXPECT_TRUE(frames[2]["trk"][0][5][2].is_null());  // no pose: not projected
+  EXPECT_TRUE(frames[2]["gt"][0][4][2].is_null());
+  EXPECT_NEAR(frames[2]["trk"][0][5][0][0].get<double>(), 715.0, 0.05);  // the stationary camera still is
+  // The frame's pose: centre and the corner rays at unit depth ((0 - 640) / 750 = -0.8533).
+  ASSERT_EQ(frames[1]["mov"].size(), 1u);
+  const Json& pose = frames[1]["mov"][0];
+  EXPECT_EQ(pose["c"], 2);
+  EXPECT_NEAR(pose["centre"][0].get<double>(), 0.2, 1e-9);
+  EXPECT_NEAR(pose["corners"][0][0].get<double>(), -0.8533, 1e-4);
+  EXPECT_NEAR(pose["corners"][2][1].get<double>(), 0.48, 1e-4);  // (720 - 360) / 750
+  EXPECT_NEAR(pose["corners"][0][2].get<double>(), 1.0, 1e-9);
+  EXPECT_TRUE(frames[2]["mov"].empty());
+  EXPECT_TRUE(frames[0]["mov"][0].contains("landmarks"));
+  const Json& camera = data.summary()["cameras"][2];
+  EXPECT_TRUE(camera["moving"].get<bool>());
+  EXPECT_FALSE(data.summary()["cameras"][0]["moving"].get<bool>());
+  EXPECT_EQ(camera["poses_source"], "s001t01.mocap.objecttracking.pov.poses.csv");
+  ASSERT_EQ(camera["path"].size(), 4u);  // frames 0, 3, 6, 9 (every 3rd), [frame, x, y]
+  EXPECT_EQ(camera["path"][1][0], 3);
 }
 
 std::filesystem::path TempDir(const std::string& name) {
