@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The head-worn camera's experiment of docs/results.md ("The head-worn camera"): a simulated
 # 3-minute tsd-pov trial; the mount calibrated from table-side + front and the PoV, then
-# tracking with table-side + front alone and with the PoV, each scored against the truth.
+# tracking with table-side + front alone and with the PoV, each scored against the truth; and
+# the mount from the simulated PoV clicks alone.
 # Usage: scripts/pov_experiment.sh SEED [SECONDS=180] [PRESET=paper]   (writes build/pov/<preset><seed>)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,6 +20,11 @@ for v in two twopov; do
     [ $keep = 1 ] || rm "$f"
   done
 done
+# (a) from the simulated clicks in a few PoV frames alone.
+$M calibrate-mount "$R/full" --config tsd-pov --clicks-only > "$R/mount_clicks.log" 2>&1 || { cat "$R/mount_clicks.log"; exit 1; }
+grep -E "clicked|against" "$R/mount_clicks.log" | sed 's/^/clicks only: /'
+# (b) without any clicked PoV frame: the clicks are removed (the poses are the true ones).
+rm -f "$R/twopov"/*.imageannotations.yaml "$R/full"/*.pov.mount.yaml
 $M calibrate-mount "$R/twopov" --config tsd-pov > "$R/mount.log" 2>&1 || { cat "$R/mount.log"; exit 1; }
 grep -E "matched|against" "$R/mount.log"
 $M track "$R/twopov" --config tsd-pov > "$R/twopov.track.log" 2>&1

@@ -4,7 +4,7 @@
 
 import { fetchJson, loadImage } from '../common/api.js';
 import { ImageView } from './view.js';
-import { SHORTCUTS, drawOverlay, renderCameraList, renderPointList, renderShortcuts, renderSolveSummary } from './panels.js';
+import { SHORTCUTS, cameraLabel, drawOverlay, renderCameraList, renderPointList, renderShortcuts, renderSolveSummary } from './panels.js';
 
 const DRAG_PICK_RADIUS_CSS = 10;  // a press this close to a marker drags it
 const CLICK_SLOP_CSS = 3;         // moves below this are a click, not a drag
@@ -56,7 +56,7 @@ function render() {
   const skip = document.getElementById('skip');
   skip.textContent = camera.skipped ? 'Unskip camera' : 'Skip camera';
   document.getElementById('camera-title').textContent =
-    `${camera.name}${camera.skipped ? ' (skipped)' : ''} · ${camera.width}×${camera.height}`;
+    `${cameraLabel(camera)}${camera.skipped ? ' (skipped)' : ''} · ${camera.width}×${camera.height}`;
   document.getElementById('image-source').textContent = camera.image_source || '';
   const transfer = document.getElementById('transfer');
   transfer.textContent = camera.transfer ? `--from: ${camera.transfer.detail}` : '';

@@ -103,6 +103,11 @@ function element(tag, attrs = {}, ...children) {
   return el;
 }
 
+// A stationary camera by its name; a moving camera's picture by its camera and video frame.
+export function cameraLabel(camera) {
+  return camera.frame >= 0 ? `${camera.camera} · frame ${camera.frame}` : camera.name;
+}
+
 export function renderCameraList(container, cameras, currentIndex, solve, onSelect) {
   container.replaceChildren(...cameras.map((camera, i) => {
     const done = camera.points.filter((p) => p.state !== 'todo').length;
@@ -115,7 +120,7 @@ export function renderCameraList(container, cameras, currentIndex, solve, onSele
     if (result) extra.push(result.solved ? element('span', { class: result.rms_px < 2 ? 'good' : 'warn' }, ` · ${result.rms_px.toFixed(2)} px`)
                                          : element('span', { class: 'bad' }, ' · not solved'));
     return element('li', { class: i === currentIndex ? 'current' : '', 'data-camera': camera.name, onclick: () => onSelect(i) },
-                   element('span', { class: 'index' }, `${i + 1}`), ` ${camera.name} `, status, ...extra);
+                   element('span', { class: 'index' }, `${i + 1}`), ` ${cameraLabel(camera)} `, status, ...extra);
   }));
 }
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -15,6 +16,8 @@
 #include <fmt/format.h>
 
 #include "mvtrack/calibration/mount_calibration_internal.h"
+#include "mvtrack/calibration/observations.h"
+#include "mvtrack/calibration/pnp_initialization.h"
 #include "mvtrack/util/error.h"
 #include "mvtrack/util/logging.h"
 #include "mvtrack/util/timer.h"
@@ -56,6 +59,7 @@ void MountCalibrationOptions::Check() const {
                        inlier_gate_sigmas);
   MVTRACK_CHECK_OPTION(positive(robust_loss_sigmas), "calibration.mount.robust_loss_sigmas must be > 0, got {}",
                        robust_loss_sigmas);
+  MVTRACK_CHECK_OPTION(positive(click_sigma_px), "calibration.mount.click_sigma_px must be > 0, got {}", click_sigma_px);
   MVTRACK_CHECK_OPTION(min_inliers >= 7, "calibration.mount.min_inliers must be >= 7 (7 unknowns), got {}",
                        min_inliers);
 }
@@ -88,7 +92,7 @@ std::vector<FrameData> BuildFrames(const MountProblem& problem, const MountCalib
     frame.t_trial_s = index / problem.fps;
     if (problem.world_from_head->At(frame.t_trial_s + problem.nominal_time_offset_s)) ++frames_with_pose_and_landmarks;
   }
-  if (frames_with_pose_and_landmarks == 0)
+  if (frames_with_pose_and_landmarks == 0 && problem.clicks.empty())
     throw DataError(fmt::format(
         "mount calibration: no video frame has both a head pose (mocap samples {:.2f} .. {:.2f} s at nominal clock "
         "offset {:.3f} s) and landmarks ({} landmarks given)",
@@ -115,6 +119,116 @@ std::vector<FrameData> BuildFrames(const MountProblem& problem, const MountCalib
   return frames;
 }
 
+// The clicked frames: one FrameData per frame, clicks as observations paired with their own
+// world point (candidates {i}; no covariance: the landmark survey is the config's), and one
+// covariance cluster per frame (its clicks share that frame's head-pose error).
+std::vector<FrameData> BuildClickFrames(const MountProblem& problem) {
+  std::map<int, FrameData> by_frame;
+  for (const MountClick& click : problem.clicks) {
+    if (!click.point_in_world.allFinite() || !click.pixel.allFinite())
+      throw DataError(fmt::format("mount calibration: click {} in frame {} is not finite", click.name, click.frame));
+    FrameData& frame = by_frame[click.frame];
+    frame.frame = click.frame;
+    frame.t_trial_s = click.frame / problem.fps;
+    const int i = static_cast<int>(frame.pixel.size());
+    frame.pixel.push_back(click.pixel);
+    frame.observation_class.push_back(-1);
+    frame.candidates.push_back({i});
+    frame.landmark_in_world.push_back(click.point_in_world);
+    frame.landmark_covariance_m2.push_back(Eigen::Matrix3d::Zero());
+    frame.landmark_class.push_back(-1);
+    frame.landmark_object.push_back(-1 - click.frame);
+  }
+  std::vector<FrameData> frames;
+  for (auto& [index, frame] : by_frame) frames.push_back(std::move(frame));
+  return frames;
+}
+
+// Every click of `frames` (indices from `first_index` on) whose frame has a head pose within
+// two video frames of the state's offset, whitened by click_sigma_px.
+std::vector<Association> ClickAssociations(const std::vector<FrameData>& frames, size_t first_index,
+                                           const MountState& state, const MountProblem& problem,
+                                           const MountCalibrationOptions& options) {
+  std::vector<Association> out;
+  const double margin_s = 2.0 / problem.fps;
+  for (size_t f = 0; f < frames.size(); ++f) {
+    const double t_mocap_s = frames[f].t_trial_s + state.time_offset_s;
+    if (!problem.world_from_head->At(t_mocap_s) || !problem.world_from_head->At(t_mocap_s - margin_s) ||
+        !problem.world_from_head->At(t_mocap_s + margin_s))
+      continue;
+    for (size_t i = 0; i < frames[f].pixel.size(); ++i) {
+      Association a;
+      a.frame_index = static_cast<int>(first_index + f);
+      a.observation = static_cast<int>(i);
+      a.landmark = static_cast<int>(i);
+      a.sqrt_information = Eigen::Matrix2d::Identity() / options.click_sigma_px;
+      out.push_back(a);
+    }
+  }
+  return out;
+}
+
+// The start from the clicks (mount_calibration.h): PnP of the frame with the most clicks, then
+// the offset of the one-frame grid whose mount (from that frame's head pose) reprojects all
+// clicks best. nullopt when no frame has 4 clicks that PnP can solve.
+std::optional<MountState> StartFromClicks(const std::vector<FrameData>& click_frames, const MountProblem& problem,
+                                          const MountCalibrationOptions& options, std::vector<std::string>* notes) {
+  std::vector<size_t> order(click_frames.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return click_frames[a].pixel.size() > click_frames[b].pixel.size(); });
+  CalibrationOptions pnp_options;
+  for (const size_t index : order) {
+    const FrameData& frame = click_frames[index];
+    if (frame.pixel.size() < 4) break;
+    std::vector<LandmarkObservation> points;
+    for (size_t i = 0; i < frame.pixel.size(); ++i) {
+      LandmarkObservation o;
+      o.group = "click";
+      o.point = std::to_string(i);
+      o.nominal_point_in_world = frame.landmark_in_world[i];
+      o.pixel = frame.pixel[i];
+      points.push_back(o);
+    }
+    if (!DegeneracyReason(points, pnp_options).empty()) continue;
+    const std::vector<PoseCandidate> candidates = PnpCandidates(problem.intrinsics, points, pnp_options);
+    if (candidates.empty()) continue;
+    const Rigid3d& world_from_cam = candidates.front().world_from_cam;
+    const Projector projector(problem.intrinsics);
+    const int steps = static_cast<int>(std::floor(options.time_offset_search_s * problem.fps));
+    double best_cost = std::numeric_limits<double>::infinity();
+    std::optional<MountState> best;
+    for (int k = -steps; k <= steps; ++k) {
+      // One clicked frame cannot tell offsets apart: keep the nominal.
+      if (click_frames.size() == 1 && k != 0) continue;
+      const double offset_s = problem.nominal_time_offset_s + k / problem.fps;
+      const std::optional<Rigid3d> world_from_head = problem.world_from_head->At(frame.t_trial_s + offset_s);
+      if (!world_from_head) continue;
+      MountState state;
+      state.knot_t_s = {0.0};
+      const Rigid3d head_from_cam = world_from_head->Inverse() * world_from_cam;
+      state.reference = {head_from_cam.rotation};
+      state.delta_rad = {Eigen::Vector3d::Zero()};
+      state.translation_m = {head_from_cam.translation};
+      state.time_offset_s = offset_s;
+      // Truncated at 50 px: a frame whose head pose the offset puts far off costs the same
+      // whichever way it is off, and so does a click whose frame has no head pose there.
+      constexpr double kCap = 2500.0;
+      double cost = kCap * static_cast<double>(problem.clicks.size());
+      for (const Association& a : ClickAssociations(click_frames, 0, state, problem, options)) {
+        const std::optional<Eigen::Vector2d> r = PixelResidual(click_frames[a.frame_index], a, state, problem, projector);
+        cost += (r ? std::min(r->squaredNorm(), kCap) : kCap) - kCap;
+      }
+      if (cost < best_cost || (cost == best_cost && k == 0)) best_cost = cost, best = state;
+    }
+    if (!best) continue;
+    notes->push_back(fmt::format("start from the clicks: PnP of frame {} ({} clicks, {}), offset {:.4f} s", frame.frame,
+                                 frame.pixel.size(), candidates.front().method, best->time_offset_s));
+    return best;
+  }
+  return std::nullopt;
+}
+
 // At most `max_count` of `frames`, evenly spread.
 std::vector<FrameData> Subsample(const std::vector<FrameData>& frames, int max_count) {
   if (static_cast<int>(frames.size()) <= max_count) return frames;
@@ -135,31 +249,65 @@ MountCalibration CalibrateMount(const MountProblem& problem, const MountCalibrat
   if (!(std::isfinite(problem.fps) && problem.fps > 0.0))
     throw DataError(fmt::format("mount calibration: fps must be > 0, got {}", problem.fps));
   MountCalibration result;
-  const std::vector<FrameData> frames = BuildFrames(problem, options, &result.num_observations);
-  if (frames.empty())
-    throw DataError("mount calibration: no PoV detection has a landmark of its class in its frame");
+  std::vector<FrameData> frames;
+  if (options.use_detections) frames = BuildFrames(problem, options, &result.num_observations);
+  const std::vector<FrameData> click_frames = BuildClickFrames(problem);
+  if (frames.empty() && click_frames.empty())
+    throw DataError(options.use_detections
+                        ? "mount calibration: no PoV detection has a landmark of its class in its frame, and no PoV "
+                          "frame has clicked landmarks"
+                        : "mount calibration: calibration.mount.use_detections is false and no PoV frame has clicked "
+                          "landmarks (mvtrack annotate)");
   const std::vector<FrameData> search_frames = Subsample(frames, options.search_frames);
   const std::vector<FrameData> refine_frames = Subsample(frames, options.max_refine_frames);
+  // Solves see the detections' frames, then the clicked frames (associations index this).
+  std::vector<FrameData> solve_frames = refine_frames;
+  solve_frames.insert(solve_frames.end(), click_frames.begin(), click_frames.end());
 
-  // Steps 1, 2: rotation and offset by grid search.
-  const mount_internal::SearchResult search =
-      mount_internal::SearchMount(search_frames, refine_frames, problem, options, &result.notes);
-
-  // Step 3: the constant mount and the offset, re-associated under a shrinking gate.
+  // Start: steps 1, 2 (grid search) with detections, whose one-frame offset grid over the
+  // whole window also tells an offset outside it; from the clicks alone otherwise.
   const Projector projector(problem.intrinsics);
   MountState state;
-  state.knot_t_s = {0.0};
-  state.reference = {search.head_from_cam_rotation};
-  state.delta_rad = {Eigen::Vector3d::Zero()};
-  state.translation_m = {problem.nominal_head_from_cam.translation};
-  state.time_offset_s = search.time_offset_s;
+  double first_gate_px = 0.0;
+  std::optional<MountState> start;
+  if (frames.empty()) start = StartFromClicks(click_frames, problem, options, &result.notes);
+  if (start) {
+    state = *start;
+    first_gate_px = 40.0;  // no detections to gate: only the clicks, which need no association
+  } else if (!frames.empty()) {
+    const mount_internal::SearchResult search =
+        mount_internal::SearchMount(search_frames, refine_frames, problem, options, &result.notes);
+    state.knot_t_s = {0.0};
+    state.reference = {search.head_from_cam_rotation};
+    state.delta_rad = {Eigen::Vector3d::Zero()};
+    state.translation_m = {problem.nominal_head_from_cam.translation};
+    state.time_offset_s = search.time_offset_s;
+    first_gate_px = 2.0 * search.truncation_px;
+  } else {
+    throw DataError(fmt::format(
+        "mount calibration: no clicked PoV frame has 4 landmark points that determine the camera's pose ({} frames "
+        "clicked, at most {} points in one), and no detections to search from",
+        click_frames.size(),
+        std::max_element(click_frames.begin(), click_frames.end(), [](const FrameData& a, const FrameData& b) {
+          return a.pixel.size() < b.pixel.size();
+        })->pixel.size()));
+  }
+  if (frames.empty()) state.offset_prior_sigma_s = options.time_offset_search_s;
+  const auto associate_all = [&](const MountState& s, const Gate& gate) {
+    std::vector<Association> a = Associate(refine_frames, s, problem, options, projector, gate);
+    const std::vector<Association> clicks = ClickAssociations(click_frames, refine_frames.size(), s, problem, options);
+    a.insert(a.end(), clicks.begin(), clicks.end());
+    return a;
+  };
+  const int required = click_frames.empty() ? options.min_inliers : 7;  // 7 unknowns of a constant mount
 
-  const double trial_s =
-      (problem.num_frames > 0 ? problem.num_frames : frames.back().frame + 1) / problem.fps;
+  // Step 3: the constant mount and the offset, re-associated under a shrinking gate.
+  const int last_frame = std::max(frames.empty() ? 0 : frames.back().frame,
+                                  click_frames.empty() ? 0 : click_frames.back().frame);
+  const double trial_s = (problem.num_frames > 0 ? problem.num_frames : last_frame + 1) / problem.fps;
   const int num_knots = options.drift_knot_spacing_s > 0.0
                             ? 1 + static_cast<int>(std::lround(trial_s / options.drift_knot_spacing_s))
                             : 1;
-  const double first_gate_px = 2.0 * search.truncation_px;
   std::vector<Gate> gates = {{false, first_gate_px}, {false, 0.5 * first_gate_px},
                              {true, options.inlier_gate_sigmas}, {true, options.inlier_gate_sigmas}};
   const size_t constant_rounds = gates.size();
@@ -168,13 +316,13 @@ MountCalibration CalibrateMount(const MountProblem& problem, const MountCalibrat
   // Every detection pays its squared Mahalanobis distance to its landmark, at most the gate's:
   // comparable between states, whatever each associates.
   size_t num_refine_observations = 0;
-  for (const FrameData& f : refine_frames) num_refine_observations += f.pixel.size();
+  for (const FrameData& f : solve_frames) num_refine_observations += f.pixel.size();
   const auto truncated_cost = [&](const MountState& s, const Gate& gate) {
     const double cap = gate.value * gate.value;
     double cost = 0.0;
     size_t counted = 0;
-    for (const Association& a : Associate(refine_frames, s, problem, options, projector, gate)) {
-      const std::optional<Eigen::Vector2d> r = PixelResidual(refine_frames[a.frame_index], a, s, problem, projector);
+    for (const Association& a : associate_all(s, gate)) {
+      const std::optional<Eigen::Vector2d> r = PixelResidual(solve_frames[a.frame_index], a, s, problem, projector);
       if (!r) continue;
       cost += std::min(cap, (a.sqrt_information * *r).squaredNorm());
       ++counted;
@@ -197,9 +345,9 @@ MountCalibration CalibrateMount(const MountProblem& problem, const MountCalibrat
         MountState candidate = state;
         candidate.time_offset_s = start_s + dk / problem.fps;
         if (std::abs(candidate.time_offset_s - problem.nominal_time_offset_s) > options.time_offset_search_s) continue;
-        const std::vector<Association> a = Associate(refine_frames, candidate, problem, options, projector, gates[round]);
-        if (static_cast<int>(a.size()) < options.min_inliers) continue;
-        Solve(refine_frames, a, problem, options, 15, &candidate, nullptr);
+        const std::vector<Association> a = associate_all(candidate, gates[round]);
+        if (static_cast<int>(a.size()) < required) continue;
+        Solve(solve_frames, a, problem, options, 15, &candidate, nullptr);
         candidate.Recentre();
         const double cost = truncated_cost(candidate, gates[round]);
         if (cost < best_cost) best = candidate, best_cost = cost;
@@ -218,16 +366,17 @@ MountCalibration CalibrateMount(const MountProblem& problem, const MountCalibrat
       state.delta_rad.assign(num_knots, Eigen::Vector3d::Zero());
       state.translation_m.assign(num_knots, translation);
     }
-    associations = Associate(refine_frames, state, problem, options, projector, gates[round]);
-    if (static_cast<int>(associations.size()) < options.min_inliers)
+    associations = associate_all(state, gates[round]);
+    if (static_cast<int>(associations.size()) < required)
       throw DataError(fmt::format(
-          "mount calibration: too few inliers: {} PoV detections associated with a landmark (gate {:.1f} {}), need "
-          "calibration.mount.min_inliers = {}: check the nominal mount, the intrinsics, the landmarks' classes",
-          associations.size(), gates[round].value, gates[round].mahalanobis ? "sigma" : "px", options.min_inliers));
+          "mount calibration: too few inliers: {} PoV detections and clicks associated with a landmark (gate {:.1f} "
+          "{}), need {}{}: check the nominal mount, the intrinsics, the landmarks' classes",
+          associations.size(), gates[round].value, gates[round].mahalanobis ? "sigma" : "px", required,
+          click_frames.empty() ? " (calibration.mount.min_inliers)" : ""));
     const bool last = round + 1 == gates.size();
     // Early rounds only need to bring the estimate within the next gate.
     const int max_iterations = gates[round].mahalanobis ? 30 : 10;
-    Solve(refine_frames, associations, problem, options, max_iterations, &state, last ? &covariance : nullptr);
+    Solve(solve_frames, associations, problem, options, max_iterations, &state, last ? &covariance : nullptr);
     result.notes.push_back(fmt::format("refine round {} ({} knots, gate {:.1f} {}): {} associations, offset {:.4f} s",
                                        round + 1, state.size(), gates[round].value,
                                        gates[round].mahalanobis ? "sigma" : "px", associations.size(),
@@ -238,12 +387,18 @@ MountCalibration CalibrateMount(const MountProblem& problem, const MountCalibrat
   if (std::abs(state.time_offset_s - problem.nominal_time_offset_s) > options.time_offset_search_s - 0.5 / problem.fps)
     mount_internal::ThrowOffsetAtEdge(state.time_offset_s, problem, options);
 
-  std::set<int> frames_used;
-  double sum2 = 0.0;
-  int count = 0;
+  std::set<int> frames_used, clicked_frames_used;
+  double sum2 = 0.0, click_sum2 = 0.0;
+  int count = 0, clicks = 0;
   for (const Association& a : associations) {
-    const std::optional<Eigen::Vector2d> r = PixelResidual(refine_frames[a.frame_index], a, state, problem, projector);
+    const std::optional<Eigen::Vector2d> r = PixelResidual(solve_frames[a.frame_index], a, state, problem, projector);
     if (!r) continue;
+    if (static_cast<size_t>(a.frame_index) >= refine_frames.size()) {
+      click_sum2 += r->squaredNorm();
+      ++clicks;
+      clicked_frames_used.insert(a.frame_index);
+      continue;
+    }
     sum2 += r->squaredNorm();
     ++count;
     frames_used.insert(a.frame_index);
@@ -251,6 +406,21 @@ MountCalibration CalibrateMount(const MountProblem& problem, const MountCalibrat
   result.num_inliers = count;
   result.num_frames_used = static_cast<int>(frames_used.size());
   result.rms_px = count > 0 ? std::sqrt(sum2 / count) : 0.0;
+  result.num_clicks = clicks;
+  result.num_clicked_frames = static_cast<int>(clicked_frames_used.size());
+  result.click_rms_px = clicks > 0 ? std::sqrt(click_sum2 / clicks) : 0.0;
+  // Clicks that do not fit: the mount and offset explain the clicked frames no better than
+  // a wrong clock offset or a mis-clicked point would (without detections nothing else tells).
+  if (clicks > 0 && result.click_rms_px > 5.0 * options.click_sigma_px)
+    throw DataError(fmt::format(
+        "mount calibration: the clicked PoV landmarks do not fit one mount: RMS {:.1f} px over {} clicks in {} frames "
+        "(expected about calibration.mount.click_sigma_px = {:.1f} px): check the clicked points and the mocap clock "
+        "offset (the true one may lie outside nominal {:.3f} +- {:.3f} s, calibration.mount.time_offset_search_s)",
+        result.click_rms_px, clicks, clicked_frames_used.size(), options.click_sigma_px, problem.nominal_time_offset_s,
+        options.time_offset_search_s));
+  if (!click_frames.empty() && result.num_clicked_frames < static_cast<int>(click_frames.size()))
+    result.notes.push_back(fmt::format("{} of {} clicked frames used (the others lack a head pose at the offset)",
+                                       result.num_clicked_frames, click_frames.size()));
   result.time_offset_s = state.time_offset_s;
   // Interpolating between noisy mocap samples pulls the offset towards placing the video frames
   // midway between samples (the interpolated pose is least noisy there), by up to half a sample
@@ -285,8 +455,9 @@ MountCalibration CalibrateMount(const MountProblem& problem, const MountCalibrat
                                      100.0 * (result.knots.front().body_from_cam.translation - nominal.translation).norm(),
                                      result.knots.front().body_from_cam.rotation.angularDistance(nominal.rotation) / kDegToRad));
   result.seconds = timer.ElapsedSeconds();
-  MVTRACK_LOG_INFO("mount calibration: offset {:.4f} s, {} inliers, rms {:.2f} px, {:.1f} s", result.time_offset_s,
-                   result.num_inliers, result.rms_px, result.seconds);
+  MVTRACK_LOG_INFO("mount calibration: offset {:.4f} s, {} inliers, rms {:.2f} px, {} clicks in {} frames, rms {:.2f} "
+                   "px, {:.1f} s", result.time_offset_s, result.num_inliers, result.rms_px, result.num_clicks,
+                   result.num_clicked_frames, result.click_rms_px, result.seconds);
   return result;
 }
 

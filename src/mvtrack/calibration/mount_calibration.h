@@ -1,9 +1,20 @@
 #pragma once
 // Hand-eye ("mount") calibration of a moving point-of-view (PoV) camera worn on a person's
-// head, without clicked frames: the camera's pose on the head's motion-capture rigid body,
-// the mocap clock offset and a slow drift of the mount over the trial, from the objects that
-// the stationary cameras tracked while they rest (3D landmarks) and the PoV detector's boxes
-// of their class.
+// head: the camera's pose on the head's motion-capture rigid body, the mocap clock offset and
+// a slow drift of the mount over the trial, from (b) the objects that the stationary cameras
+// tracked while they rest (3D landmarks) and the PoV detector's boxes of their class, and/or
+// (a) the rig's landmark points clicked in a few PoV video frames.
+//
+// Clicks: each is a known world point with its pixel in one frame (no association), whitened
+// by click_sigma_px, under the same Cauchy loss, in every solve below. With detections the
+// start is the grid search's (its one-frame offset grid over the whole window is what tells
+// an offset outside the window). Without detections (use_detections false, or none with
+// landmarks) the clicks alone are solved: PnP of the frame with the most clicks gives
+// world_from_cam there, the mount follows from the head pose at each offset of the one-frame
+// grid, the offset whose mount reprojects all clicks best starts the solve, and a prior of
+// sigma time_offset_search_s holds the offset (one clicked frame cannot tell the offset from
+// the mount: the covariance then says so); clicks whose RMS stays above 5 click sigmas are a
+// DataError (a wrong clock window or a mis-clicked point).
 //
 // Model:
 //   t_trial = frame / fps,  t_mocap = t_trial + time_offset_s
@@ -88,8 +99,12 @@ struct MountCalibrationOptions {
   double inlier_gate_sigmas = 4.0;
   // Scale of the Cauchy loss on the whitened residuals: false associations that pass the gate.
   double robust_loss_sigmas = 3.0;
-  // Fewer inliers than this: the mount is not determined (DataError).
+  // Fewer inliers than this: the mount is not determined (DataError). Clicks count as inliers.
   int min_inliers = 50;
+  // A person clicks a landmark corner within about a pixel or two of where it is.
+  double click_sigma_px = 2.0;
+  // false: only the clicked PoV frames (a), even where detections and landmarks are given.
+  bool use_detections = true;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -107,7 +122,9 @@ struct MountCalibrationOptions {
     v("max_refine_frames", max_refine_frames, "frames (evenly spread) used by the refinement [frames]");
     v("inlier_gate_sigmas", inlier_gate_sigmas, "final association gate, Mahalanobis distance [sigma]");
     v("robust_loss_sigmas", robust_loss_sigmas, "Cauchy loss scale on whitened residuals [sigma]");
-    v("min_inliers", min_inliers, "refuse with fewer associated detections [detections]");
+    v("min_inliers", min_inliers, "refuse with fewer associated detections and clicks [detections]");
+    v("click_sigma_px", click_sigma_px, "pixel noise of a landmark clicked in a PoV frame [px]");
+    v("use_detections", use_detections, "use the PoV detections of resting objects; false: the clicked frames only");
   }
   // Throws OptionError for bad values.
   void Check() const;
@@ -130,6 +147,14 @@ struct MountLandmark {
   Eigen::Matrix3d covariance_m2 = Eigen::Matrix3d::Identity() * 1e-6;
 };
 
+// A landmark point of the rig clicked in PoV video frame `frame` (imageannotations.yaml).
+struct MountClick {
+  int frame = 0;
+  Eigen::Vector3d point_in_world = Eigen::Vector3d::Zero();
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  std::string name;  // "table.ul", for messages
+};
+
 struct MountProblem {
   Intrinsics intrinsics;
   double fps = 30.0;
@@ -139,6 +164,7 @@ struct MountProblem {
   int num_frames = 0;
   std::vector<MountObservation> observations;    // PoV detections, any order
   std::vector<MountLandmark> landmarks;          // objects at rest per frame (from the stationary cameras)
+  std::vector<MountClick> clicks;                // landmark points clicked in PoV frames
 };
 
 // The calibrated mount (io/moving_camera.h: knots of body_from_cam with their 1-sigma per axis,
@@ -149,12 +175,18 @@ struct MountCalibration : CameraMount {
   // (over the refinement's frames); frames with at least one inlier.
   int num_observations = 0, num_inliers = 0, num_frames_used = 0;
   double rms_px = 0.0;  // inliers: sqrt(mean |observed - projected|^2)
+  // Clicks used (in frames with a head pose) and their RMS reprojection error.
+  int num_clicks = 0, num_clicked_frames = 0;
+  double click_rms_px = 0.0;
   double seconds = 0.0;
   std::vector<std::string> notes;  // what the search did (coarse rotation found, offset grid best, ...)
 };
 
 // Throws DataError (util/error.h) with a clear message when: no frame has both a head pose and
-// landmarks; too few inliers; the best time offset lies at the edge of the search window.
+// landmarks (or clicks); too few inliers; the best time offset lies at the edge of the search
+// window; no detections are used and no clicked frame has 4 clicks to start from, or the
+// clicks do not fit (RMS above 5 click sigmas). A clicked
+// frame without a head pose is left out (a note says how many).
 // Also DataError for a problem without a pose series or with fps <= 0; OptionError for bad options.
 MountCalibration CalibrateMount(const MountProblem& problem, const MountCalibrationOptions& options);
 

@@ -76,6 +76,8 @@ struct MountState {
   std::vector<Eigen::Vector3d> delta_rad;
   std::vector<Eigen::Vector3d> translation_m;
   double time_offset_s = 0.0;
+  // > 0: a prior N(nominal, sigma^2) on the offset (clicked frames only, see mount_calibration.h).
+  double offset_prior_sigma_s = 0.0;
 
   size_t size() const { return knot_t_s.size(); }
   Eigen::Quaterniond Rotation(size_t k) const {

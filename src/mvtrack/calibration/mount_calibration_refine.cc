@@ -222,6 +222,9 @@ void Solve(const std::vector<FrameData>& frames, const std::vector<Association>&
     ceres_problem.AddResidualBlock(
         MountTranslationPriorCost::Create(problem.nominal_head_from_cam.translation, options.max_translation_error_m),
         nullptr, state->translation_m[k].data());
+  if (state->offset_prior_sigma_s > 0.0)
+    ceres_problem.AddResidualBlock(
+        MountOffsetPriorCost::Create(problem.nominal_time_offset_s, state->offset_prior_sigma_s), nullptr, offset);
   for (size_t k = 0; k + 1 < state->size(); ++k) {
     const double dt_min = (state->knot_t_s[k + 1] - state->knot_t_s[k]) / 60.0;
     ceres_problem.AddResidualBlock(

@@ -224,4 +224,24 @@ struct MountTranslationPriorCost {
   double sigma_m;
 };
 
+// Prior of the clock offset around the nominal: residual = (offset - nominal) / sigma_s. Used
+// when only clicked frames constrain the mount: one clicked frame cannot tell the offset from
+// the mount, and without the prior that direction would be free.
+struct MountOffsetPriorCost {
+  MountOffsetPriorCost(double nominal_s, double prior_sigma_s) : nominal(nominal_s), sigma_s(prior_sigma_s) {}
+
+  template <typename T>
+  bool operator()(const T* offset_s, T* residual) const {
+    residual[0] = (offset_s[0] - T(nominal)) / T(sigma_s);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(double nominal_s, double sigma_s) {
+    return new ceres::AutoDiffCostFunction<MountOffsetPriorCost, 1, 1>(new MountOffsetPriorCost(nominal_s, sigma_s));
+  }
+
+  double nominal;
+  double sigma_s;
+};
+
 }  // namespace mvtrack

@@ -40,6 +40,15 @@ std::vector<CameraObservations> CollectObservations(const SceneConfig& scene,
     out.camera_index = index;
     out.camera = cam.camera;
     for (const PointAnnotation& p : cam.points) {
+      // A moving camera's clicks name their video frame; the mount calibration uses them.
+      if (p.frame >= 0) {
+        if (!config->moving)
+          ThrowDataError(annotations.source, p.line,
+                         fmt::format("annotations of camera '{}' name video frame {}, but the rig config does not make "
+                                     "it moving (cameras[].moving); a stationary camera's clicks have no frame",
+                                     cam.camera, p.frame));
+        continue;
+      }
       const LandmarkGroup* group = scene.FindLandmarkGroup(p.group);
       if (group == nullptr)
         ThrowDataError(annotations.source, p.line,

@@ -1,6 +1,7 @@
-// `mvtrack calibrate-mount <trial-dir> [--config rig.yaml] [--camera pov]`: the mount of each
-// moving camera (cameras[].moving) on its motion-captured body, the mocap clock offset and the
-// mount's drift over the trial, from the trial alone (pipeline/mount_stage.h). Writes
+// `mvtrack calibrate-mount <trial-dir> [--config rig.yaml] [--camera pov] [--clicks-only]`: the
+// mount of each moving camera (cameras[].moving) on its motion-captured body, the mocap clock
+// offset and the mount's drift over the trial, from the trial alone (pipeline/mount_stage.h):
+// the detections of resting objects and any landmarks clicked in its frames. Writes
 // `*.<camera>.mount.yaml` (which `mvtrack track` then uses) and `*.<camera>.mount.png`.
 
 #include <iostream>
@@ -18,11 +19,12 @@ namespace {
 struct CalibrateMountCommandOptions {
   std::string trial_dir;
   std::string camera;
+  bool clicks_only = false;
 };
 
 void RunCalibrateMountCommand(const CalibrateMountCommandOptions& cli) {
   const RigConfig config = LoadConfigOption();
-  for (const MountStageReport& r : CalibrateMountTrialFolder(config, cli.trial_dir, cli.camera)) {
+  for (const MountStageReport& r : CalibrateMountTrialFolder(config, cli.trial_dir, cli.camera, cli.clicks_only)) {
     const MountCalibration& c = r.calibration;
     const CameraMount& m = r.mount;
     const Rigid3d start = m.BodyFromCamAt(0.0);
@@ -30,6 +32,9 @@ void RunCalibrateMountCommand(const CalibrateMountCommandOptions& cli) {
     std::cout << fmt::format("camera '{}' on body '{}': {} of {} detections matched {} resting landmark-frames, "
                              "RMS {:.2f} px, {:.1f} s\n",
                              r.camera, m.body, c.num_inliers, r.num_observations, r.num_landmarks, c.rms_px, c.seconds);
+    if (r.num_clicks > 0)
+      std::cout << fmt::format("  {} of {} clicked landmark points in {} frames used, RMS {:.2f} px\n", c.num_clicks,
+                               r.num_clicks, c.num_clicked_frames, c.click_rms_px);
     std::cout << fmt::format("  time offset (mocap - trial) {:.4f} s ± {:.4f}\n", m.time_offset_s, m.time_offset_sigma_s);
     std::cout << fmt::format("  centre in body at t=0 [{:.4f}, {:.4f}, {:.4f}] m ± {:.2f} cm, rotation vector "
                              "[{:.2f}, {:.2f}, {:.2f}] deg ± {:.2f}\n",
@@ -65,6 +70,8 @@ void SetupCalibrateMountCommand(CLI::App& app) {
       ->required();
   AddConfigOption(cmd);
   cmd->add_option("--camera", options->camera, "Only this moving camera (default: every one)");
+  cmd->add_flag("--clicks-only", options->clicks_only,
+                "From the landmarks clicked in its video frames alone (mvtrack annotate), not the detections");
   cmd->callback([options] { RunCalibrateMountCommand(*options); });
 }
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The moving (head-worn, PoV) camera end to end (issue #29), on a simulated 90-second trial of
 # the tsd-pov preset: `calibrate-mount` from a nominal mount 5 cm / 10 deg off (the simulator's
-# defaults) with a drifting true mount, no clicks; its errors against the simulated truth;
+# defaults) with a drifting true mount, (a) from the simulated clicks in a few PoV frames alone
+# and (b) without clicks; their errors against the simulated truth;
 # tracking with table-side + front + pov against table-side + front alone (`evaluate
 # --camera-gain`); and bad input (a body the take lacks, a gap longer than allowed, an offset
 # outside the search window): one clear message, exit 1, the calibrated mount file unchanged.
@@ -18,6 +19,17 @@ cp "$P.cameraposes.groundtruth.yaml" "$P.cameraposes.yaml"
 # Two stationary cameras and the PoV.
 for cam in table-top back counter-top ceiling; do rm "$P.$cam.yolodetections.yaml"; done
 
+# (a) From the simulated clicks in a few PoV frames alone.
+"$MVTRACK" --quiet calibrate-mount "$T" --config tsd-pov --clicks-only >"$W/clicks.log" 2>&1 ||
+  { cat "$W/clicks.log"; fail "calibrate-mount --clicks-only failed"; }
+cat "$W/clicks.log"
+grep -q "clicked landmark points in [3-9] frames used" "$W/clicks.log" || fail "--clicks-only used no clicked frames"
+truth=$(grep "against the simulated truth" "$W/clicks.log") || fail "no comparison with the simulated truth"
+centre=$(echo "$truth" | num "centre RMS"); rotation=$(echo "$truth" | num "rotation RMS"); offset=$(echo "$truth" | num "offset")
+awk -v c="$centre" -v r="$rotation" -v o="$offset" 'BEGIN { exit !(c < 1.0 && r < 0.5 && o > -33.3 && o < 33.3) }' ||
+  fail "mount from clicks off: centre RMS $centre cm, rotation RMS $rotation deg, offset $offset ms"
+# (b) Without any clicked PoV frame (the poses above are the true ones: the clicks are not needed).
+rm "$P.imageannotations.yaml" "$P.pov.mount.yaml"
 "$MVTRACK" --quiet calibrate-mount "$T" --config tsd-pov >"$W/mount.log" 2>&1 || { cat "$W/mount.log"; fail "calibrate-mount failed"; }
 cat "$W/mount.log"
 truth=$(grep "against the simulated truth" "$W/mount.log") || fail "no comparison with the simulated truth"

@@ -95,7 +95,7 @@ void SetupPipelineCommands(CLI::App& app) {
     cmd->add_option("trial-dir", o->trial_dir, "Trial folder (sSSStTT.* files)")->required();
     AddConfigOption(cmd);
     cmd->add_flag("--force", o->run.force, "Rerun every stage");
-    cmd->add_option("--from", o->run.from_stage, "Rerun this stage and the ones after it (detect, calibrate, track, plot, evaluate)");
+    cmd->add_option("--from", o->run.from_stage, "Rerun this stage and the ones after it (detect, calibrate, calibrate-mount, track, plot, evaluate)");
     cmd->add_option("--model", o->run.model_path, "YOLO ONNX model for the detect stage");
     cmd->add_option("--names", o->run.names_path, "Class names for the model");
     cmd->add_flag("--no-images", o->no_images, "No calibration pictures");

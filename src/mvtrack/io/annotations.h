@@ -1,6 +1,9 @@
 #pragma once
 // Clicked image positions of landmarks, per camera: the TSD `*.imageannotations.yaml`
 // (conventions.md §7): camera → group (table, counter, origin) → point (ul, ur, lr, ll) → [u, v] or null.
+// A moving camera (cameras[].moving) is clicked in single video frames: camera → frame number
+// → group → point → [u, v] (every key under such a camera is a whole number; mvtrack's own
+// extension, the TSD has no moving camera).
 
 #include <filesystem>
 #include <iosfwd>
@@ -17,6 +20,7 @@ struct PointAnnotation {
   std::string point;   // point within the group, e.g. "ul"
   std::optional<Eigen::Vector2d> pixel;  // nullopt: not visible / not annotated
   int line = 0;        // 1-based line in the source file, 0 when not from a file
+  int frame = -1;      // video frame of a moving camera's click; -1: a stationary camera's (any frame)
 };
 
 struct CameraAnnotations {
@@ -33,7 +37,7 @@ struct ImageAnnotations {
 };
 
 // Throws ParseError for wrong nesting, non-numeric or non-finite pixels, a pixel that is not
-// a pair, or an empty file. Range checks against the image are the caller's (calibration).
+// a pair, a camera mixing frame numbers and groups, a duplicate point, or an empty file. Range checks against the image are the caller's (calibration).
 ImageAnnotations ReadImageAnnotations(std::istream& in, const std::string& source_name);
 ImageAnnotations ReadImageAnnotations(const std::filesystem::path& path);
 void WriteImageAnnotations(std::ostream& out, const ImageAnnotations& annotations);

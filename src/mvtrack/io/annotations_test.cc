@@ -81,6 +81,32 @@ struct BrokenInput {
   const char* fragment;  // part of the message
 };
 
+TEST(ImageAnnotations, AMovingCamerasClicksArePerFrameAndRoundTrip) {
+  // The same point in two frames is two clicks; a stationary camera's points have frame -1.
+  std::istringstream in(
+      "front:\n  table:\n    ul: [10, 20]\n"
+      "pov:\n  1200:\n    table:\n      ul: [100.5, 200]\n      ur: null\n  45:\n    table:\n      ul: [300, 400]\n");
+  const ImageAnnotations a = ReadImageAnnotations(in, "pov.yaml");
+  ASSERT_EQ(a.cameras.size(), 2u);
+  EXPECT_EQ(a.cameras[0].points[0].frame, -1);
+  const CameraAnnotations& pov = a.cameras[1];
+  ASSERT_EQ(pov.points.size(), 3u);
+  EXPECT_EQ(pov.points[0].frame, 1200);
+  EXPECT_EQ(pov.points[0].line, 7);
+  EXPECT_EQ(*pov.points[0].pixel, Eigen::Vector2d(100.5, 200));
+  EXPECT_FALSE(pov.points[1].pixel.has_value());
+  EXPECT_EQ(pov.points[2].frame, 45);
+  EXPECT_EQ(pov.points[2].point, "ul");
+  std::stringstream ss;
+  WriteImageAnnotations(ss, a);
+  const ImageAnnotations back = ReadImageAnnotations(ss, "roundtrip.yaml");
+  ASSERT_EQ(back.cameras[1].points.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(back.cameras[1].points[i].frame, pov.points[i].frame);
+    EXPECT_EQ(back.cameras[1].points[i].pixel, pov.points[i].pixel);
+  }
+}
+
 TEST(ImageAnnotations, BrokenInputsNameFileAndLine) {
   const std::vector<BrokenInput> cases = {
       {"empty file", "", 0, "empty file"},
@@ -92,6 +118,10 @@ TEST(ImageAnnotations, BrokenInputsNameFileAndLine) {
       {"pixel not a pair", "cam:\n  table:\n    ul: [1, 2, 3]\n", 3, "pair"},
       {"duplicate camera", "cam:\n  table:\n    ul: [1, 2]\ncam:\n  table:\n    ul: [1, 2]\n", 4, "twice"},
       {"top level is a list", "- cam\n", 1, "top level"},
+      {"frames and groups mixed", "pov:\n  120:\n    table:\n      ul: [1, 2]\n  table:\n    ul: [1, 2]\n", 1, "mixes"},
+      {"frame is a pixel", "pov:\n  120: [1, 2]\n", 2, "frame 120"},
+      {"duplicate point in a frame", "pov:\n  120:\n    table:\n      ul: [1, 2]\n      ul: [3, 4]\n", 5,
+       "listed twice"},
   };
   for (const auto& c : cases) {
     std::istringstream in(c.yaml);

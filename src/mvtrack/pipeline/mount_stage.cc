@@ -79,9 +79,34 @@ MountTruthComparison CompareMount(const CameraMount& estimate, const CameraMount
   return c;
 }
 
+std::vector<MountClick> ClickedLandmarks(const SceneConfig& scene, const ImageAnnotations& annotations,
+                                         const std::string& camera, const CameraPoses& poses) {
+  std::vector<MountClick> clicks;
+  const CameraAnnotations* clicked = annotations.Find(camera);
+  if (clicked == nullptr) return clicks;
+  for (const PointAnnotation& p : clicked->points) {
+    if (p.frame < 0 || !p.pixel) continue;
+    const LandmarkGroup* group = scene.FindLandmarkGroup(p.group);
+    const LandmarkPoint* point = group ? group->Find(p.point) : nullptr;
+    if (point == nullptr)
+      ThrowDataError(annotations.source, p.line,
+                     fmt::format("annotations of camera '{}', frame {}: no landmark point '{}.{}' in the rig config",
+                                 camera, p.frame, p.group, p.point));
+    MountClick click;
+    click.frame = p.frame;
+    click.point_in_world = point->position_in_world;
+    if (const GroupOffset* o = poses.FindOffset(p.group)) click.point_in_world += Eigen::Vector3d(o->dx_m, o->dy_m, 0.0);
+    click.pixel = *p.pixel;
+    click.name = p.group + "." + p.point;
+    clicks.push_back(click);
+  }
+  return clicks;
+}
+
 std::vector<MountStageReport> CalibrateMountTrialFolder(const RigConfig& config, const TrialFiles& trial,
-                                                        const std::string& camera) {
-  const CalibrationOptions calibration = config.Read<CalibrationOptions>();
+                                                        const std::string& camera, bool clicks_only) {
+  CalibrationOptions calibration = config.Read<CalibrationOptions>();
+  if (clicks_only) calibration.mount.use_detections = false;
   const TrackerOptions configured = config.Read<TrackerOptions>();
   bool any = false;
   for (const CameraConfig& c : config.scene.cameras)
@@ -90,6 +115,8 @@ std::vector<MountStageReport> CalibrateMountTrialFolder(const RigConfig& config,
     throw OptionError(camera.empty() ? fmt::format("{}: the rig config has no moving camera (cameras[].moving)", config.source)
                                      : fmt::format("{}: no moving camera '{}' in the rig config", config.source, camera));
   const TrackingInputs in = ReadTrackingInputs(config, trial);
+  const ImageAnnotations annotations = trial.annotations ? ReadImageAnnotations(*trial.annotations) : ImageAnnotations{};
+  const CameraPoses poses = trial.camera_poses ? ReadCameraPoses(*trial.camera_poses) : CameraPoses{};
   // The landmarks: the stationary cameras' tracks of resting objects.
   Timer tracking_timer;
   std::vector<Camera> stationary;
@@ -100,18 +127,22 @@ std::vector<MountStageReport> CalibrateMountTrialFolder(const RigConfig& config,
     stationary.push_back(in.cameras[c]);
     stationary_detections.push_back(in.detections[c]);
   }
-  if (stationary.size() < 2)
-    throw DataError(fmt::format("{}: {} stationary camera(s) with a pose and detections; the mount's landmarks need 2",
-                                trial.dir.string(), stationary.size()));
-  TrackerOptions options = configured;
-  AdaptToTrialRig(config, static_cast<int>(stationary.size()), 0, &options);
-  const TrackerResult stationary_tracks = TrackObjects(stationary, stationary_detections, config.scene, options);
   std::vector<uint64_t> unsettled;
-  const std::vector<MountLandmark> landmarks =
-      RestingLandmarks(stationary_tracks.tracklets, config.scene, {}, &unsettled);
+  std::vector<MountLandmark> landmarks;
+  if (calibration.mount.use_detections) {
+    if (stationary.size() < 2)
+      throw DataError(fmt::format("{}: {} stationary camera(s) with a pose and detections; the mount's landmarks need 2 "
+                                  "(or calibrate from clicked PoV frames alone: --clicks-only)",
+                                  trial.dir.string(), stationary.size()));
+    TrackerOptions options = configured;
+    AdaptToTrialRig(config, static_cast<int>(stationary.size()), 0, &options);
+    const TrackerResult stationary_tracks = TrackObjects(stationary, stationary_detections, config.scene, options);
+    landmarks = RestingLandmarks(stationary_tracks.tracklets, config.scene, {}, &unsettled);
+    MVTRACK_LOG_INFO("calibrate-mount: {} tracklets of the {} stationary cameras, {} resting landmark-frames ({:.1f} s)",
+                     stationary_tracks.tracklets.size(), stationary.size(), landmarks.size(),
+                     tracking_timer.ElapsedSeconds());
+  }
   const double seconds_tracking = tracking_timer.ElapsedSeconds();
-  MVTRACK_LOG_INFO("calibrate-mount: {} tracklets of the {} stationary cameras, {} resting landmark-frames ({:.1f} s)",
-                   stationary_tracks.tracklets.size(), stationary.size(), landmarks.size(), seconds_tracking);
 
   std::vector<MountStageReport> reports;
   for (const CameraPath& path : in.moving) {
@@ -139,7 +170,10 @@ std::vector<MountStageReport> CalibrateMountTrialFolder(const RigConfig& config,
         problem.observations.push_back({static_cast<int>(f), k, Eigen::Vector2d(d.x_centre_px, d.y_centre_px), d.confidence});
       }
     problem.landmarks = landmarks;
+    problem.clicks = ClickedLandmarks(config.scene, annotations, name, poses);
+    if (!calibration.mount.use_detections) problem.observations.clear();
     MountStageReport report;
+    report.num_clicks = static_cast<int>(problem.clicks.size());
     report.camera = name;
     report.num_landmarks = static_cast<int>(landmarks.size());
     report.num_observations = static_cast<int>(problem.observations.size());
@@ -155,6 +189,9 @@ std::vector<MountStageReport> CalibrateMountTrialFolder(const RigConfig& config,
                       {"inliers", std::to_string(r.num_inliers)},
                       {"frames_used", std::to_string(r.num_frames_used)},
                       {"rms_px", fmt::format("{:.3f}", r.rms_px)},
+                      {"clicks", std::to_string(r.num_clicks)},
+                      {"clicked_frames", std::to_string(r.num_clicked_frames)},
+                      {"click_rms_px", fmt::format("{:.3f}", r.click_rms_px)},
                       {"landmark_frames", std::to_string(landmarks.size())},
                       {"seconds", fmt::format("{:.2f}", r.seconds)}});
     const double duration_s = std::max(0.0, (problem.num_frames - 1) / config.scene.fps);
@@ -173,8 +210,8 @@ std::vector<MountStageReport> CalibrateMountTrialFolder(const RigConfig& config,
 }
 
 std::vector<MountStageReport> CalibrateMountTrialFolder(const RigConfig& config, const fs::path& dir,
-                                                        const std::string& camera) {
-  return CalibrateMountTrialFolder(config, DiscoverTrial(dir), camera);
+                                                        const std::string& camera, bool clicks_only) {
+  return CalibrateMountTrialFolder(config, DiscoverTrial(dir), camera, clicks_only);
 }
 
 }  // namespace mvtrack

@@ -11,6 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "mvtrack/io/annotations.h"
+#include "mvtrack/io/camera_poses.h"
+
 #include "mvtrack/calibration/mount_calibration.h"
 #include "mvtrack/io/moving_camera.h"
 #include "mvtrack/io/scene_config.h"
@@ -60,18 +63,27 @@ struct MountStageReport {
   MountCalibration calibration;
   int num_landmarks = 0;      // landmark-frames
   int num_observations = 0;   // detections of the moving camera offered
+  int num_clicks = 0;         // landmark points clicked in its frames
   std::filesystem::path written;
   std::filesystem::path plot;
   std::optional<MountTruthComparison> truth;  // when the folder has a simulated truth
   double seconds_tracking = 0.0;
 };
 
+// The landmark points clicked in `camera`'s video frames (imageannotations.yaml, a moving
+// camera's per-frame clicks), at the config's positions moved by the solved group offsets of
+// `poses`. Throws DataError naming the file and line for an unknown group or point.
+std::vector<MountClick> ClickedLandmarks(const SceneConfig& scene, const ImageAnnotations& annotations,
+                                         const std::string& camera, const CameraPoses& poses);
+
 // Every moving camera of the config with detections in the trial (or only `camera` when not
-// empty). Throws FileError / DataError with what is missing (no moving camera, no mocap file,
-// no body, too few landmarks); nothing is written for a camera whose calibration fails.
+// empty), from the detections of resting objects and the clicked PoV frames when the trial has
+// any (`clicks_only`: from the clicked frames alone). Throws FileError / DataError with what is
+// missing (no moving camera, no mocap file, no body, too few landmarks); nothing is written for
+// a camera whose calibration fails.
 std::vector<MountStageReport> CalibrateMountTrialFolder(const RigConfig& config, const TrialFiles& trial,
-                                                        const std::string& camera = "");
+                                                        const std::string& camera = "", bool clicks_only = false);
 std::vector<MountStageReport> CalibrateMountTrialFolder(const RigConfig& config, const std::filesystem::path& dir,
-                                                        const std::string& camera = "");
+                                                        const std::string& camera = "", bool clicks_only = false);
 
 }  // namespace mvtrack

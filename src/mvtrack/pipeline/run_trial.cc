@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "mvtrack/pipeline/moving_cameras.h"
+#include "mvtrack/pipeline/mount_stage.h"
 #include "mvtrack/pipeline/stage_stamp.h"
 #include "mvtrack/pipeline/trial_stages.h"
 #include "mvtrack/pipeline/trial_detection.h"
@@ -23,7 +24,7 @@ void RunTrialOptions::Check() const {
   if (!from_stage.empty()) {
     const auto& names = PipelineStageNames();
     MVTRACK_CHECK_OPTION(std::find(names.begin(), names.end(), from_stage) != names.end(),
-                         "--from: unknown stage '{}' (stages: detect, calibrate, track, plot, evaluate)", from_stage);
+                         "--from: unknown stage '{}' (stages: detect, calibrate, calibrate-mount, track, plot, evaluate)", from_stage);
   }
 }
 
@@ -38,7 +39,8 @@ const char* StageStatusName(StageStatus status) {
 }
 
 const std::vector<std::string>& PipelineStageNames() {
-  static const std::vector<std::string> kNames = {"detect", "calibrate", "track", "plot", "evaluate"};
+  static const std::vector<std::string> kNames = {"detect", "calibrate", "calibrate-mount", "track", "plot",
+                                                  "evaluate"};
   return kNames;
 }
 
@@ -51,7 +53,7 @@ const StageOutcome* RunTrialReport::Find(const std::string& stage) const {
 std::string RunTrialReport::ToText() const {
   std::string out = fmt::format("{} ({})\n", prefix, dir.string());
   for (const auto& s : stages) {
-    out += fmt::format("  {:<10} {:<11} {:>7.2f} s  {}\n", s.stage, StageStatusName(s.status), s.seconds, s.note);
+    out += fmt::format("  {:<15} {:<11} {:>7.2f} s  {}\n", s.stage, StageStatusName(s.status), s.seconds, s.note);
   }
   return out;
 }
@@ -122,6 +124,33 @@ std::vector<StageSpec> BuildStages(const RigConfig& config, const RunTrialOption
        [&config, &options](const TrialFiles& t) {
          CalibrateTrialFolder(config, t, config.Read<CalibrationOptions>(), options.calibration_images);
        }});
+  // Each moving camera's mount on its mocap body, from the stationary cameras' resting objects
+  // (and any clicked PoV frames); the track stage takes the mount files as inputs.
+  stages.push_back(
+      {"calibrate-mount",
+       [&config](const TrialFiles& t) -> std::string {
+         if (std::none_of(config.scene.cameras.begin(), config.scene.cameras.end(),
+                          [](const CameraConfig& c) { return c.moving.has_value(); }))
+           return "no moving camera";
+         if (!t.camera_poses) return "no camera poses";
+         return t.detections.empty() ? "no detections" : "";
+       },
+       [&config](const TrialFiles& t) {
+         std::vector<fs::path> in = DetectionPaths(t);
+         in.push_back(t.CameraPosesPath());
+         in.push_back(t.AnnotationsPath());
+         for (const CameraConfig& c : config.scene.cameras)
+           if (c.moving) in.push_back(MocapFileFor(t, *c.moving));
+         return in;
+       },
+       [&config](const TrialFiles& t) {
+         std::vector<fs::path> out;
+         for (const CameraConfig& c : config.scene.cameras)
+           if (c.moving) out.push_back(t.MountPath(c.name));
+         return out;
+       },
+       scene + OptionsText<CalibrationOptions>(config) + OptionsText<TrackerOptions>(config),
+       [&config](const TrialFiles& t) { CalibrateMountTrialFolder(config, t); }});
   stages.push_back(
       {"track",
        [](const TrialFiles& t) -> std::string {

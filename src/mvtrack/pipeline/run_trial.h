@@ -2,6 +2,7 @@
 // `mvtrack run <trial-dir>`: every stage that applies to a trial folder, in order
 //   detect    (videos present and a model given)
 //   calibrate (image annotations present)
+//   calibrate-mount (a moving camera in the config, camera poses and detections present)
 //   track     (camera poses and detections present)
 //   plot      (trajectories present)
 //   evaluate  (ground truth present)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "mvtrack/camera/camera.h"
 #include "mvtrack/camera/pose_series.h"
 #include "mvtrack/simulation/random.h"
 #include "mvtrack/simulation/simulation_options.h"
@@ -58,6 +59,59 @@ void PovSimulationOptions::Check() const {
     MVTRACK_CHECK_OPTION(x >= 0.0 && std::isfinite(x), "simulation.pov: amplitudes, errors and noise must be >= 0");
   MVTRACK_CHECK_OPTION(dropout_share >= 0.0 && dropout_share < 1.0, "simulation.pov.dropout_share must be in [0, 1)");
   MVTRACK_CHECK_OPTION(mean_dropout_s > 0.0, "simulation.pov.mean_dropout_s must be > 0");
+  MVTRACK_CHECK_OPTION(clicked_frames >= 0, "simulation.pov.clicked_frames must be >= 0");
+}
+
+CameraAnnotations SimulatePovClicks(const CameraConfig& camera, const PovTruth& truth, const SimulatedScene& scene,
+                                    const SimulationOptions& options, double fps) {
+  CameraAnnotations out;
+  out.camera = camera.name;
+  const int num_frames = static_cast<int>(truth.world_from_cam.size());
+  const int wanted = options.pov.clicked_frames;
+  if (wanted <= 0 || num_frames == 0) return out;
+  Rng rng(static_cast<uint64_t>(options.seed), "annotations/" + camera.name);
+  Camera view(camera.name, camera.intrinsics, truth.world_from_cam.front());
+  const auto shown = [&](int frame) {
+    view.SetPose(truth.world_from_cam[static_cast<size_t>(frame)]);
+    int n = 0;
+    for (const LandmarkGroup& group : scene.landmarks_in_world)
+      for (const LandmarkPoint& point : group.points) {
+        const auto pixel = view.ProjectWorld(point.position_in_world);
+        n += pixel && view.InImage(*pixel);
+      }
+    return n;
+  };
+  const int window = static_cast<int>(std::lround(2.0 * fps));
+  int previous = -1;
+  for (int k = 1; k <= wanted; ++k) {
+    const int centre = static_cast<int>(static_cast<int64_t>(num_frames) * k / (wanted + 1));
+    int best = -1, best_count = 3;
+    for (int f = std::max(previous + 1, centre - window); f <= std::min(num_frames - 1, centre + window); f += 5) {
+      const int n = shown(f);
+      if (n > best_count || (n == best_count && best >= 0 && std::abs(f - centre) < std::abs(best - centre)))
+        best = f, best_count = n;
+    }
+    if (best < 0) continue;
+    previous = best;
+    view.SetPose(truth.world_from_cam[static_cast<size_t>(best)]);
+    for (const LandmarkGroup& group : scene.landmarks_in_world)
+      for (const LandmarkPoint& point : group.points) {
+        PointAnnotation pa;
+        pa.group = group.name;
+        pa.point = point.name;
+        pa.frame = best;
+        const Eigen::Vector2d noise(rng.Normal(options.annotation_click_noise_px),
+                                    rng.Normal(options.annotation_click_noise_px));
+        const auto pixel = view.ProjectWorld(point.position_in_world);
+        if (pixel && view.InImage(*pixel)) {
+          const Eigen::Vector2d clicked = *pixel + noise;
+          pa.pixel = Eigen::Vector2d(std::clamp(clicked.x(), 0.0, static_cast<double>(camera.intrinsics.width_px)),
+                                     std::clamp(clicked.y(), 0.0, static_cast<double>(camera.intrinsics.height_px)));
+        }
+        out.points.push_back(pa);
+      }
+  }
+  return out;
 }
 
 PovTruth SimulatePovPath(const CameraConfig& camera, const SimulatedScene& scene, const MotionPlan& motion,

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "mvtrack/camera/rigid3.h"
+#include "mvtrack/io/annotations.h"
 #include "mvtrack/io/moving_camera.h"
 #include "mvtrack/io/reference_trajectories.h"
 #include "mvtrack/io/scene_config.h"
@@ -39,6 +40,13 @@ struct PovTruth {
 // The head's path and the camera's true poses over every frame of `motion`.
 PovTruth SimulatePovPath(const CameraConfig& camera, const SimulatedScene& scene, const MotionPlan& motion,
                          const SimulationOptions& options);
+
+// A person's clicks of the rig's landmark points in `pov.clicked_frames` frames of the moving
+// camera, one near each of as many evenly spread times (within 2 s, the frame that shows the
+// most points), true pixel plus annotation_click_noise_px; points outside the image are null.
+// Frames that show fewer than 4 points are not clicked. Stream "annotations/<camera>".
+CameraAnnotations SimulatePovClicks(const CameraConfig& camera, const PovTruth& truth, const SimulatedScene& scene,
+                                    const SimulationOptions& options, double fps);
 
 // The head as a Motive rigid body named the camera's moving.body, sampled at the reference's
 // rate on the mocap clock (t_ref = t_trial + reference.time_offset_s), positions and

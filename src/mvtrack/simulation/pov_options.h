@@ -19,6 +19,7 @@ struct PovSimulationOptions {
   double mocap_rotation_noise_deg = 0.1;
   double dropout_share = 0.02;
   double mean_dropout_s = 0.1;
+  int clicked_frames = 4;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -35,6 +36,8 @@ struct PovSimulationOptions {
     v("mocap_rotation_noise_deg", mocap_rotation_noise_deg, "normal noise of the head rotation about each axis [deg]");
     v("dropout_share", dropout_share, "long-run share of head samples lost (in runs)");
     v("mean_dropout_s", mean_dropout_s, "mean length of a head dropout run [s]");
+    v("clicked_frames", clicked_frames,
+      "video frames with simulated landmark clicks (imageannotations.yaml), spread over the trial; 0: none [frames]");
   }
   void Check() const;
 };

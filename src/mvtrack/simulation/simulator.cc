@@ -57,6 +57,8 @@ SimulatedTrial SimulateTrial(const RigConfig& config, const SimulationOptions& o
   for (const CameraConfig& cc : config.scene.cameras) {
     if (!cc.moving) continue;
     trial.pov.push_back(SimulatePovPath(cc, trial.scene, trial.motion, options));
+    CameraAnnotations clicks = SimulatePovClicks(cc, trial.pov.back(), trial.scene, options, trial.fps);
+    if (!clicks.points.empty()) trial.annotations.cameras.push_back(std::move(clicks));
     with_moving.cameras.emplace_back(cc.name, cc.intrinsics, trial.pov.back().world_from_cam.front());
   }
   trial.cameras = with_moving.cameras;

@@ -37,22 +37,27 @@ PointEdit ParsePointEdit(const Json& body) {
 
 CameraSkip ParseCameraSkip(const Json& body) { return {JsonString(body, "camera"), JsonBool(body, "skipped")}; }
 
+SessionCamera NewSessionCamera(const SceneConfig& scene, const CameraConfig& camera, int frame) {
+  SessionCamera session_camera;
+  session_camera.name = frame >= 0 ? fmt::format("{}@{}", camera.name, frame) : camera.name;
+  session_camera.camera = camera.name;
+  session_camera.frame = frame;
+  session_camera.width_px = camera.intrinsics.width_px;
+  session_camera.height_px = camera.intrinsics.height_px;
+  for (const LandmarkGroup& group : scene.landmarks)
+    for (const LandmarkPoint& point : group.points) {
+      SessionPoint p;
+      p.group = group.name;
+      p.point = point.name;
+      session_camera.points.push_back(std::move(p));
+    }
+  return session_camera;
+}
+
 std::vector<SessionCamera> NewSessionCameras(const SceneConfig& scene) {
   std::vector<SessionCamera> cameras;
-  for (const CameraConfig& camera : scene.cameras) {
-    SessionCamera session_camera;
-    session_camera.name = camera.name;
-    session_camera.width_px = camera.intrinsics.width_px;
-    session_camera.height_px = camera.intrinsics.height_px;
-    for (const LandmarkGroup& group : scene.landmarks)
-      for (const LandmarkPoint& point : group.points) {
-        SessionPoint p;
-        p.group = group.name;
-        p.point = point.name;
-        session_camera.points.push_back(std::move(p));
-      }
-    cameras.push_back(std::move(session_camera));
-  }
+  for (const CameraConfig& camera : scene.cameras)
+    if (!camera.moving) cameras.push_back(NewSessionCamera(scene, camera));
   return cameras;
 }
 

@@ -35,9 +35,11 @@ struct CameraSkip {
 };
 CameraSkip ParseCameraSkip(const Json& body);  // InputError as ParsePointEdit
 
-// One camera per camera of the scene with every landmark point of the config as "todo", in
-// config order (what a session starts from).
+// One camera per stationary camera of the scene with every landmark point of the config as
+// "todo", in config order (what a session starts from; moving cameras add their frames).
 std::vector<SessionCamera> NewSessionCameras(const SceneConfig& scene);
+// `camera`'s picture (of video frame `frame` when >= 0, named "<camera>@<frame>"), all points "todo".
+SessionCamera NewSessionCamera(const SceneConfig& scene, const CameraConfig& camera, int frame = -1);
 
 // Applies the edit to its camera and returns that camera. Throws NotFoundError for a camera or
 // landmark not in `cameras`, InputError for a pixel outside the camera's image; `cameras` is

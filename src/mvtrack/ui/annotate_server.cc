@@ -25,6 +25,7 @@ AnnotateServeReport ServeAnnotate(const RigConfig& config, const std::filesystem
   AnnotateSessionOptions session_options;
   session_options.calibration = config.Read<CalibrationOptions>();
   session_options.transfer = options.transfer;
+  session_options.moving_camera_frames = options.moving_camera_frames;
   std::optional<TrialFiles> from;
   if (!from_dir.empty()) from = DiscoverTrial(from_dir);
   AnnotateSession session(config, DiscoverTrial(trial_dir), session_options, from);

@@ -16,6 +16,7 @@
 
 #include "mvtrack/ui/annotate_session.h"
 #include "mvtrack/ui/web_server.h"
+#include "mvtrack/util/error.h"
 
 namespace mvtrack {
 
@@ -27,15 +28,23 @@ struct AnnotateOptions {
   static constexpr const char* kSection = "annotate";  // rig config section
   ImageTransferOptions transfer;
   WebServerOptions server;
+  // A moving camera (cameras[].moving) is clicked in single video frames: the head moves, so
+  // no background exists. Four to six views of the landmarks from around the room pose its
+  // mount and, through the head's motion between them, the mocap clock offset.
+  int moving_camera_frames = 6;
 
   template <typename V>
   void VisitFields(V& v) {
     v("transfer", transfer, "`annotate --from`: carrying clicks over from another trial");
+    v("moving_camera_frames", moving_camera_frames,
+      "video frames of each moving camera offered for clicking, evenly spread (besides those clicked) [frames]");
     v("server", server, "the local web server");
   }
   void Check() const {
     transfer.Check();
     server.Check();
+    MVTRACK_CHECK_OPTION(moving_camera_frames >= 0 && moving_camera_frames <= 100,
+                         "annotate.moving_camera_frames must be in [0, 100], got {}", moving_camera_frames);
   }
 };
 

@@ -6,12 +6,14 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 #include <thread>
 
 #include <gtest/gtest.h>
 
 #include "mvtrack/io/annotations.h"
 #include "mvtrack/simulation/simulator.h"
+#include "mvtrack/simulation/video_renderer.h"
 #include "mvtrack/ui/annotate_session.h"
 #include "mvtrack/ui/annotate_transfer.h"
 #include "mvtrack/util/file_util.h"
@@ -316,6 +318,78 @@ TEST(AnnotateTransfer, TakesOverCarriesOrRefusesByTheImageRegistration) {
   const CameraTransfer resized = TransferCameraAnnotations(clicks, before, RandomTexture(320, 180, 1), options);
   EXPECT_EQ(resized.outcome, TransferOutcome::kNotTransferred);
   EXPECT_NE(resized.detail.find("sizes differ"), std::string::npos);
+}
+
+// A head camera (preset tsd-pov) is clicked in single video frames: the session offers evenly
+// spread frames besides those already clicked, shows each frame's own picture, and saves every
+// frame's clicks under the camera with their frame.
+TEST(AnnotateMovingCamera, OffersVideoFramesAndKeepsEachFramesClicks) {
+  const fs::path dir = fs::temp_directory_path() / ("mvtrack_annotate_pov_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const RigConfig config = LoadRigConfigOrDefault(fs::path("tsd-pov"));
+  SimulationOptions options = ReadSimulationOptions(config, "");
+  options.duration_s = 4.0;
+  options.seed = 5;
+  const SimulatedTrial trial = SimulateTrial(config, options);
+  TrialFiles layout;
+  layout.dir = dir;
+  layout.prefix = TrialPrefix(900, 1);
+  WriteSimulatedTrial(trial, layout);
+  VideoRenderOptions render;
+  render.scale = 0.25;
+  RenderSimulatedVideos(trial, SyntheticClassColours(config.scene), layout, render);
+  const ImageAnnotations simulated = ReadImageAnnotations(*DiscoverTrial(dir).annotations);
+  const CameraAnnotations* pov_clicks = simulated.Find("pov");
+  ASSERT_NE(pov_clicks, nullptr);
+  std::set<int> clicked;
+  for (const PointAnnotation& p : pov_clicks->points) clicked.insert(p.frame);
+  ASSERT_GE(clicked.size(), 3u);
+  EXPECT_EQ(clicked.count(-1), 0u);
+
+  AnnotateSessionOptions session_options;
+  session_options.moving_camera_frames = 3;  // 120 frames: 30, 60, 90
+  AnnotateSession session(config, DiscoverTrial(dir), session_options);
+  std::set<int> offered = clicked;
+  offered.insert({30, 60, 90});
+  std::set<int> shown;
+  const Json state = session.StateJson();
+  for (const Json& camera : state["cameras"]) {
+    if (camera["camera"] != "pov") continue;
+    const int frame = camera["frame"].get<int>();
+    shown.insert(frame);
+    EXPECT_EQ(camera["name"], fmt::format("pov@{}", frame));
+    // The simulated clicks are loaded into their frame's picture.
+    int placed = 0;
+    for (const Json& p : camera["points"]) placed += p["state"] == "placed";
+    if (clicked.count(frame)) {
+      EXPECT_GE(placed, 4) << frame;
+    }
+  }
+  EXPECT_EQ(shown, offered);
+  EXPECT_NE(session.ImagePng("pov@30"), session.ImagePng("pov@90"));  // each frame its own picture
+  EXPECT_THROW(session.ImagePng("pov@31"), NotFoundError);
+
+  const LandmarkGroup& group = config.scene.landmarks.front();
+  session.SetPoint({{"camera", "pov@60"}, {"group", group.name}, {"point", group.points.front().name},
+                    {"state", "placed"}, {"pixel", {100.0, 120.0}}});
+  const ImageAnnotations saved = ReadImageAnnotations(*DiscoverTrial(dir).annotations);
+  const CameraAnnotations* pov = saved.Find("pov");
+  ASSERT_NE(pov, nullptr);
+  std::set<int> saved_frames;
+  for (const PointAnnotation& p : pov->points)
+    if (p.pixel) saved_frames.insert(p.frame);
+  std::set<int> expected = clicked;
+  expected.insert(60);
+  EXPECT_EQ(saved_frames, expected);
+  const auto at_60 = std::find_if(pov->points.begin(), pov->points.end(), [&](const PointAnnotation& p) {
+    return p.frame == 60 && p.pixel && p.group == group.name && p.point == group.points.front().name;
+  });
+  ASSERT_NE(at_60, pov->points.end());
+  EXPECT_EQ(*at_60->pixel, Eigen::Vector2d(100.0, 120.0));
+  // The stationary cameras' clicks are untouched.
+  EXPECT_EQ(saved.Find(config.scene.cameras.front().name)->NumAnnotated(),
+            simulated.Find(config.scene.cameras.front().name)->NumAnnotated());
+  fs::remove_all(dir);
 }
 
 }  // namespace

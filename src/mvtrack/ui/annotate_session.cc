@@ -1,11 +1,14 @@
 #include "mvtrack/ui/annotate_session.h"
 
+#include <algorithm>
 #include <cmath>
+#include <set>
 #include <fstream>
 
 #include "mvtrack/calibration/calibrate.h"
 #include "mvtrack/camera/camera.h"
 #include "mvtrack/ui/annotate_requests.h"
+#include "mvtrack/ui/frame_source.h"
 #include "mvtrack/ui/json_util.h"
 #include "mvtrack/ui/trial_file_guard.h"
 #include "mvtrack/util/file_util.h"
@@ -23,7 +26,8 @@ Json CameraJson(const SessionCamera& camera) {
   for (const SessionPoint& p : camera.points)
     points.push_back({{"group", p.group}, {"point", p.point}, {"state", PointStateName(p.state)},
                       {"pixel", PixelToJson(p.pixel)}, {"review", p.review}});
-  Json json = {{"name", camera.name}, {"width", camera.width_px}, {"height", camera.height_px},
+  Json json = {{"name", camera.name}, {"camera", camera.camera}, {"frame", camera.frame},
+               {"width", camera.width_px}, {"height", camera.height_px},
                {"skipped", camera.skipped}, {"points", points}, {"transfer", nullptr}};
   if (camera.transfer)
     json["transfer"] = {{"outcome", TransferOutcomeName(camera.transfer->outcome)},
@@ -54,6 +58,9 @@ AnnotateSession::AnnotateSession(RigConfig config, TrialFiles trial, const Annot
   for (auto& [camera, video] : trial_.videos) video = guard.Resolve(video.filename().string());
   canvas_poses_ = FindCanvasPoses(trial_);
   cameras_ = NewSessionCameras(config_.scene);
+  std::optional<ImageAnnotations> existing;
+  if (trial_.annotations) existing = ReadImageAnnotations(*trial_.annotations);
+  AddMovingCameraFrames(existing);
   LoadExisting();
   if (from_trial) TransferFrom(*from_trial);
 }
@@ -62,21 +69,57 @@ std::filesystem::path AnnotateSession::SideFilePath() const {
   return trial_.ObjectTrackingPath("imageannotations.annotate.json");
 }
 
+void AnnotateSession::AddMovingCameraFrames(const std::optional<ImageAnnotations>& existing) {
+  for (const CameraConfig& camera : config_.scene.cameras) {
+    if (!camera.moving) continue;
+    std::set<int> frames;
+    if (existing)
+      if (const CameraAnnotations* clicked = existing->Find(camera.name))
+        for (const PointAnnotation& p : clicked->points)
+          if (p.frame >= 0) frames.insert(p.frame);
+    const auto video = trial_.videos.find(camera.name);
+    if (video != trial_.videos.end() && options_.moving_camera_frames > 0) {
+      const int num_frames = FrameSource(video->second, FrameSourceOptions{}).num_frames();
+      const int n = options_.moving_camera_frames;
+      for (int k = 1; k <= n && num_frames > 0; ++k)
+        frames.insert(static_cast<int>(static_cast<int64_t>(num_frames) * k / (n + 1)));
+    } else if (frames.empty()) {
+      MVTRACK_LOG_WARN("annotate: moving camera {} has no video ({}): none of its frames to click in", camera.name,
+                       trial_.VideoPath(camera.name).filename().string());
+    }
+    for (const int frame : frames) cameras_.push_back(NewSessionCamera(config_.scene, camera, frame));
+  }
+}
+
 void AnnotateSession::LoadExisting() {
   if (!trial_.annotations) return;
   const ImageAnnotations existing = ReadImageAnnotations(*trial_.annotations);
   for (const CameraAnnotations& camera_annotations : existing.cameras) {
-    const auto it = std::find_if(cameras_.begin(), cameras_.end(),
-                                 [&](const SessionCamera& c) { return c.name == camera_annotations.camera; });
-    if (it == cameras_.end())
+    if (!config_.scene.FindCamera(camera_annotations.camera))
       throw DataError(fmt::format("{}: camera '{}' is not in the rig config", trial_.annotations->string(),
                                   camera_annotations.camera));
-    for (const PointAnnotation& annotation : camera_annotations.points)
+    int unplaced = 0;
+    for (const PointAnnotation& annotation : camera_annotations.points) {
+      const auto it = std::find_if(cameras_.begin(), cameras_.end(), [&](const SessionCamera& c) {
+        return c.camera == camera_annotations.camera && c.frame == annotation.frame;
+      });
+      if (it == cameras_.end()) {
+        unplaced += annotation.pixel.has_value();
+        continue;
+      }
       for (SessionPoint& point : it->points)
         if (point.group == annotation.group && point.point == annotation.point) {
           point.pixel = annotation.pixel;
           point.state = annotation.pixel ? PointState::kPlaced : PointState::kInvisible;
         }
+    }
+    // A stationary camera's clicks with frames, or a moving camera's without: neither can be used.
+    if (unplaced > 0)
+      MVTRACK_LOG_WARN("annotate: {}: {} clicks of camera '{}' {}; they are not shown and the next save drops them",
+                       trial_.annotations->string(), unplaced, camera_annotations.camera,
+                       config_.scene.FindCamera(camera_annotations.camera)->moving
+                           ? "have no video frame (a moving camera's clicks need one)"
+                           : "name video frames (the camera is not moving)");
   }
   // The side file refines what the TSD file cannot say (todo vs invisible, review, skipped).
   const auto side = SideFilePath();
@@ -113,6 +156,8 @@ void AnnotateSession::TransferFrom(const TrialFiles& from_trial) {
   const ImageAnnotations source = ReadImageAnnotations(*from_trial.annotations);
   const CanvasPoses from_canvas = FindCanvasPoses(from_trial);
   for (SessionCamera& camera : cameras_) {
+    // A moving camera's frames show other views in another trial: nothing to carry over.
+    if (camera.frame >= 0) continue;
     const CameraAnnotations* source_camera = source.Find(camera.name);
     if (source_camera == nullptr) continue;
     const bool has_own = std::any_of(camera.points.begin(), camera.points.end(),
@@ -124,7 +169,7 @@ void AnnotateSession::TransferFrom(const TrialFiles& from_trial) {
       camera.transfer = kept;
       continue;
     }
-    const CameraConfig& camera_config = *config_.scene.FindCamera(camera.name);
+    const CameraConfig& camera_config = *config_.scene.FindCamera(camera.camera);
     const TrialImage source_image = LoadTrialImage(from_trial, config_.scene, camera_config, from_canvas,
                                                    options_.calibration.background_frames);
     CameraTransfer transfer =
@@ -152,10 +197,11 @@ const SessionCamera& AnnotateSession::FindCamera(const std::string& name) const 
 const TrialImage& AnnotateSession::Image(const std::string& camera) {
   const auto it = images_.find(camera);
   if (it != images_.end()) return it->second;
-  const CameraConfig* camera_config = config_.scene.FindCamera(camera);
-  if (camera_config == nullptr) throw NotFoundError("no camera '" + camera + "' in the rig config");
+  const SessionCamera& session_camera = FindCamera(camera);  // NotFoundError for an unknown one
+  const CameraConfig* camera_config = config_.scene.FindCamera(session_camera.camera);
+  MVTRACK_CHECK(camera_config != nullptr);
   TrialImage image = LoadTrialImage(trial_, config_.scene, *camera_config, canvas_poses_,
-                                    options_.calibration.background_frames);
+                                    options_.calibration.background_frames, session_camera.frame);
   return images_.emplace(camera, std::move(image)).first->second;
 }
 
@@ -204,10 +250,15 @@ ImageAnnotations AnnotateSession::AnnotationsLocked() const {
   ImageAnnotations annotations;
   for (const SessionCamera& camera : cameras_) {
     if (camera.skipped) continue;
-    CameraAnnotations out;
-    out.camera = camera.name;
-    for (const SessionPoint& p : camera.points) out.points.push_back({p.group, p.point, p.pixel, 0});
-    if (out.NumAnnotated() > 0) annotations.cameras.push_back(std::move(out));
+    if (std::none_of(camera.points.begin(), camera.points.end(), [](const SessionPoint& p) { return p.pixel.has_value(); }))
+      continue;
+    // A moving camera's frames are one camera of the file, each click with its frame.
+    CameraAnnotations* out = annotations.Find(camera.camera);
+    if (out == nullptr) {
+      annotations.cameras.push_back(CameraAnnotations{camera.camera, {}});
+      out = &annotations.cameras.back();
+    }
+    for (const SessionPoint& p : camera.points) out->points.push_back({p.group, p.point, p.pixel, 0, camera.frame});
   }
   return annotations;
 }

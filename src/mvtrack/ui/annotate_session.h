@@ -39,8 +39,12 @@ struct SessionPoint {
   bool review = false;                   // carried from another trial by an image transform
 };
 
+// One picture to click in: a stationary camera's background, or one video frame of a moving
+// camera (name "<camera>@<frame>", clicks saved under the camera with their frame).
 struct SessionCamera {
   std::string name;
+  std::string camera;  // the rig config's camera
+  int frame = -1;      // a moving camera's video frame; -1: a stationary camera
   int width_px = 0;
   int height_px = 0;
   bool skipped = false;
@@ -51,6 +55,9 @@ struct SessionCamera {
 struct AnnotateSessionOptions {
   CalibrationOptions calibration;  // the solve, and background_frames of the images
   ImageTransferOptions transfer;   // --from
+  // A moving camera with a video offers this many frames, evenly spread, besides those
+  // already clicked (AnnotateOptions::moving_camera_frames).
+  int moving_camera_frames = 6;
 };
 
 class AnnotateSession {
@@ -92,6 +99,7 @@ class AnnotateSession {
   ImageAnnotations AnnotationsLocked() const;
   Json SaveLocked();
   void LoadExisting();
+  void AddMovingCameraFrames(const std::optional<ImageAnnotations>& existing);
   void TransferFrom(const TrialFiles& from_trial);
 
   RigConfig config_;

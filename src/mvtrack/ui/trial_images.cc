@@ -7,6 +7,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mvtrack/camera/camera.h"
+#include "mvtrack/ui/frame_source.h"
+#include "mvtrack/ui/web_server.h"
 #include "mvtrack/util/logging.h"
 
 namespace mvtrack {
@@ -69,12 +71,21 @@ CanvasPoses FindCanvasPoses(const TrialFiles& trial) {
 }
 
 TrialImage LoadTrialImage(const TrialFiles& trial, const SceneConfig& scene, const CameraConfig& camera,
-                          const CanvasPoses& canvas_poses, int background_frames) {
+                          const CanvasPoses& canvas_poses, int background_frames, int frame) {
   const Intrinsics& intrinsics = camera.intrinsics;
   const auto video = trial.videos.find(camera.name);
+  if (frame >= 0 && video == trial.videos.end())
+    throw NotFoundError(fmt::format("camera '{}' has no video to show frame {} of", camera.name, frame));
   if (video != trial.videos.end()) {
-    ImageBgr8 background = MedianBackground(video->second, background_frames);
-    std::string source = fmt::format("video background (median of {} frames)", background_frames);
+    ImageBgr8 background;
+    std::string source;
+    if (frame >= 0) {
+      background = FrameSource(video->second, FrameSourceOptions{}).Decode(frame);
+      source = fmt::format("video frame {}", frame);
+    } else {
+      background = MedianBackground(video->second, background_frames);
+      source = fmt::format("video background (median of {} frames)", background_frames);
+    }
     if (background.width != intrinsics.width_px || background.height != intrinsics.height_px) {
       // A video recorded (or rendered) at a lower resolution: shown in the camera's pixels so
       // clicks are in the calibration's coordinates. Another aspect ratio is not that camera.

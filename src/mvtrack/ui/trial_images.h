@@ -29,9 +29,11 @@ struct CanvasPoses {
 // none (the canvas then uses each camera's initial_pose). Unreadable files are skipped.
 CanvasPoses FindCanvasPoses(const TrialFiles& trial);
 
-// Throws FileError when the video exists but cannot be read.
+// Throws FileError when the video exists but cannot be read. `frame` >= 0: that one video
+// frame instead of the background (a moving camera's picture changes every frame); NotFoundError
+// when the camera has no video or the video has no such frame.
 TrialImage LoadTrialImage(const TrialFiles& trial, const SceneConfig& scene, const CameraConfig& camera,
-                          const CanvasPoses& canvas_poses, int background_frames);
+                          const CanvasPoses& canvas_poses, int background_frames, int frame = -1);
 
 // PNG bytes of an image (for an HTTP response).
 std::string EncodePngString(const ImageBgr8& image);
