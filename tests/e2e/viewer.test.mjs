@@ -3,7 +3,7 @@
 //                        [--screenshot <png>] [--trial <existing tracked trial> --frame <n> --select <track>]
 //                        [--config <rig config or preset>]
 // Simulates a short trial with rendered videos and a head-worn camera (preset tsd-pov),
-// calibrates it from the simulated clicks, calibrates the head camera's mount and tracks it
+// calibrates it from the simulated clicks (the head camera's mount too) and tracks it
 // (the real commands), loads the viewer, scrubs to a frame with the timeline and
 // the arrow keys, and checks what the page drew: every object the truth puts in a camera's
 // image has a track drawn within a few pixels of it, the canvas shows the track's class colour
@@ -33,8 +33,7 @@ if (!trial) {
   trial = join(work, 'trial');
   runMvtrack(mvtrack, withConfig(['simulate', trial, '--duration', '12', '--objects', '10', '--seed', '5',
                                   '--render-videos']));
-  runMvtrack(mvtrack, withConfig(['calibrate', trial]));
-  runMvtrack(mvtrack, withConfig(['calibrate-mount', trial]));
+  runMvtrack(mvtrack, withConfig(['calibrate', trial]));  // the stationary poses, then the head camera's mount
   runMvtrack(mvtrack, withConfig(['track', trial]));
 }
 

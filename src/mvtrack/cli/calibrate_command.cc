@@ -1,6 +1,7 @@
 // `mvtrack calibrate <trial-dir> [--config rig.yaml] [--from-guess] [--no-images]`: solves the
 // camera poses of a trial from its `*.imageannotations.yaml`, writes `*.cameraposes.yaml`, the
-// report (`*.calibration.report.yaml` / `.txt`) and one picture per camera, prints the report.
+// report (`*.calibration.report.yaml` / `.txt`) and one picture per camera, prints the report;
+// then each moving camera's mount where the trial has what it needs (as calibrate-mount).
 // A rejected trial (RMS above calibration.max_rms_px) writes the report but no poses: exit 1.
 //
 // `mvtrack calibrate --refine-intrinsics <trial-dir>... [-o rig.refined.yaml]`: refines the
@@ -44,7 +45,7 @@ void RunCalibrateCommand(const CalibrateCommandOptions& cli) {
                                  cli.trial_dirs.size()));
   try {
     const CalibrateTrialReport report = CalibrateTrial(config, cli.trial_dirs.front(), options, !cli.no_images);
-    std::cout << report.text << "wrote " << report.trial.CameraPosesPath().string() << "\n";
+    std::cout << report.text << "wrote " << report.trial.CameraPosesPath().string() << "\n" << report.mount_text;
   } catch (const CalibrationRejectedError& e) {
     std::cout << e.report_text();  // the rejected report before the one-line error
     throw;

@@ -86,4 +86,9 @@ std::vector<MountStageReport> CalibrateMountTrialFolder(const RigConfig& config,
 std::vector<MountStageReport> CalibrateMountTrialFolder(const RigConfig& config, const std::filesystem::path& dir,
                                                         const std::string& camera = "", bool clicks_only = false);
 
+// What `mvtrack calibrate-mount` prints for one camera: the match, the clicks, the offset,
+// the mount at t = 0 with its sigmas, the drift, the notes, the errors against a simulated
+// truth, the files written.
+std::string FormatMountStageReport(const MountStageReport& report);
+
 }  // namespace mvtrack

@@ -59,6 +59,31 @@ RigConfig WithSection(const std::string& section, const std::string& yaml) {
   return config;
 }
 
+// A rig with a head camera (tsd-pov): the mount is calibrated between the stationary poses and
+// the tracking, the track stage uses it, and a second run finds both up to date; without a
+// moving camera the stage does not apply.
+TEST(RunTrial, CalibratesAMovingCamerasMountBeforeTracking) {
+  const RigConfig config = LoadRigConfigOrDefault(fs::path("tsd-pov"));
+  SimulationOptions options = ReadSimulationOptions(config);
+  options.duration_s = 30.0;
+  options.seed = 2;
+  const TrialFiles trial =
+      DiscoverTrial(SimulateTrialFolder(config, TestFolder() / "s900t01", options, {900, 1, false}).layout.dir);
+  const RunTrialReport first = RunTrial(config, trial.dir, NoImages());
+  ASSERT_TRUE(first.ok) << first.ToText();
+  for (const char* stage : {"calibrate", "calibrate-mount", "track"}) EXPECT_EQ(Status(first, stage), StageStatus::kRan);
+  EXPECT_TRUE(fs::exists(trial.MountPath("pov")));
+  EXPECT_TRUE(fs::exists(trial.CameraPathCsvPath("pov")));
+  const RunTrialReport second = RunTrial(config, trial.dir, NoImages());
+  for (const char* stage : {"calibrate-mount", "track"}) EXPECT_EQ(Status(second, stage), StageStatus::kUpToDate);
+
+  const TrialFiles plain = SimulateSmallTrial(BuiltinTsdConfig(), TestFolder() / "s901t01", 901);
+  const RunTrialReport without = RunTrial(BuiltinTsdConfig(), plain.dir, NoImages());
+  ASSERT_TRUE(without.ok) << without.ToText();
+  EXPECT_EQ(Status(without, "calibrate-mount"), StageStatus::kNotApplicable);
+  EXPECT_EQ(without.Find("calibrate-mount")->note, "no moving camera");
+}
+
 TEST(RunTrial, SkipsUpToDateStagesAndRerunsFromAChangedOption) {
   const RigConfig config = BuiltinTsdConfig();
   const TrialFiles trial = SimulateSmallTrial(config, TestFolder() / "s900t01");

@@ -9,6 +9,7 @@
 #include "mvtrack/io/annotations.h"
 #include "mvtrack/io/ground_truth.h"
 #include "mvtrack/io/trajectories.h"
+#include "mvtrack/pipeline/moving_cameras.h"
 #include "mvtrack/pipeline/trial_stages.h"
 #include "mvtrack/plotting/palette.h"
 #include "mvtrack/simulation/mocap_reference.h"
@@ -51,6 +52,31 @@ CalibrateTrialReport CalibrateTrial(const RigConfig& config, const fs::path& tri
   report.trial = DiscoverTrial(trial_dir);
   report.result = CalibrateTrialFolder(config, report.trial, options, write_images);
   report.text = FormatCalibrationReport(report.result, report.trial.prefix);
+  // The moving cameras' mounts need the poses just written: the folder is read again.
+  const TrialFiles trial = DiscoverTrial(trial_dir);
+  const ImageAnnotations annotations =
+      trial.annotations ? ReadImageAnnotations(*trial.annotations) : ImageAnnotations{};
+  for (const CameraConfig& camera : config.scene.cameras) {
+    if (!camera.moving) continue;
+    const fs::path mocap = MocapFileFor(trial, *camera.moving);
+    const bool detections = trial.detections.count(camera.name) > 0;
+    const CameraAnnotations* clicked = annotations.Find(camera.name);
+    const bool clicks = clicked && std::any_of(clicked->points.begin(), clicked->points.end(),
+                                               [](const PointAnnotation& p) { return p.frame >= 0 && p.pixel; });
+    std::string missing;
+    if (!fs::exists(mocap)) missing = fmt::format("no mocap file {}", mocap.filename().string());
+    else if (!detections && !clicks) missing = "no detections of it and no clicked frames";
+    if (!missing.empty()) {
+      report.mount_text += fmt::format(
+          "camera '{}' moves: its mount is not calibrated here ({}); `mvtrack calibrate-mount` does it once they exist\n",
+          camera.name, missing);
+      continue;
+    }
+    for (MountStageReport& mount : CalibrateMountTrialFolder(config, trial, camera.name, /*clicks_only=*/!detections)) {
+      report.mount_text += FormatMountStageReport(mount);
+      report.mounts.push_back(std::move(mount));
+    }
+  }
   return report;
 }
 

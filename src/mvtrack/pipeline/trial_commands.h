@@ -14,6 +14,7 @@
 #include "mvtrack/evaluation/evaluate.h"
 #include "mvtrack/io/scene_config.h"
 #include "mvtrack/io/trial.h"
+#include "mvtrack/pipeline/mount_stage.h"
 #include "mvtrack/plotting/plot_options.h"
 #include "mvtrack/simulation/simulation_options.h"
 #include "mvtrack/simulation/video_renderer.h"
@@ -25,9 +26,15 @@ struct CalibrateTrialReport {
   TrialFiles trial;
   CalibrationResult result;
   std::string text;  // the report as written to `*.calibration.report.txt`
+  // Each moving camera of the config: its mount calibration, or why it was not done here.
+  std::vector<MountStageReport> mounts;
+  std::string mount_text;
 };
-// `mvtrack calibrate DIR`: CalibrateTrialFolder on the discovered folder. Throws
-// CalibrationRejectedError for a rejected trial.
+// `mvtrack calibrate DIR`: CalibrateTrialFolder on the discovered folder, then the mount of
+// each moving camera whose mocap file and detections (or clicked frames) the trial has
+// (CalibrateMountTrialFolder; a camera without them is left for `mvtrack calibrate-mount`,
+// mount_text says why). Throws CalibrationRejectedError for a rejected trial; an error of the
+// mount calibration propagates after the camera poses are written.
 CalibrateTrialReport CalibrateTrial(const RigConfig& config, const std::filesystem::path& trial_dir,
                                     const CalibrationOptions& options, bool write_images);
 
