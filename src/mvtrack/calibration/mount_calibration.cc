@@ -153,9 +153,7 @@ std::vector<Association> ClickAssociations(const std::vector<FrameData>& frames,
   const double margin_s = 2.0 / problem.fps;
   for (size_t f = 0; f < frames.size(); ++f) {
     const double t_mocap_s = frames[f].t_trial_s + state.time_offset_s;
-    if (!problem.world_from_head->At(t_mocap_s) || !problem.world_from_head->At(t_mocap_s - margin_s) ||
-        !problem.world_from_head->At(t_mocap_s + margin_s))
-      continue;
+    if (!mount_internal::PoseAround(*problem.world_from_head, t_mocap_s, margin_s)) continue;
     for (size_t i = 0; i < frames[f].pixel.size(); ++i) {
       Association a;
       a.frame_index = static_cast<int>(first_index + f);

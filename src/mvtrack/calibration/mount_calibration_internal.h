@@ -41,6 +41,16 @@ struct Projector {
   double focal_px;
 };
 
+// Whether the head has a pose all over [t - margin, t + margin] (checked every margin / 4, finer
+// than the shortest dropout PoseSeries does not bridge): the solver moves the offset within
+// that margin, and a pose that exists at t alone (a lone valid sample between dropouts) would
+// make every step fail to evaluate and stall the solve.
+inline bool PoseAround(const PoseSeries& series, double t_s, double margin_s) {
+  for (int k = -4; k <= 4; ++k)
+    if (!series.At(t_s + 0.25 * k * margin_s)) return false;
+  return true;
+}
+
 // The grid search's answer: the mount's rotation (translation stays nominal) and the clock offset.
 struct SearchResult {
   Eigen::Quaterniond head_from_cam_rotation = Eigen::Quaterniond::Identity();

@@ -94,9 +94,7 @@ std::vector<Association> Associate(const std::vector<FrameData>& frames, const M
     const FrameData& frame = frames[f];
     const double t_mocap_s = frame.t_trial_s + state.time_offset_s;
     const std::optional<Rigid3d> world_from_head = problem.world_from_head->At(t_mocap_s);
-    if (!world_from_head || !problem.world_from_head->At(t_mocap_s - margin_s) ||
-        !problem.world_from_head->At(t_mocap_s + margin_s))
-      continue;
+    if (!world_from_head || !PoseAround(*problem.world_from_head, t_mocap_s, margin_s)) continue;
     const Rigid3d cam_from_world = (*world_from_head * state.BodyFromCamAt(frame.t_trial_s)).Inverse();
     const Eigen::Matrix3d cam_from_world_rotation = cam_from_world.rotation.toRotationMatrix();
     const size_t n = frame.landmark_in_world.size();
