@@ -41,6 +41,9 @@ struct SyntheticOptions {
   double mocap_rotation_sigma_deg = 0.1;
   double mocap_position_sigma_m = 0.0003;
   unsigned seed = 11;
+  // A stretch [20, 25) s where only 5 of every 12 mocap samples survive: 33 ms of pose, then a
+  // 67 ms dropout (longer than PoseSeries bridges).
+  bool short_mocap_pieces = false;
 };
 
 struct SyntheticTrial {
@@ -120,6 +123,7 @@ SyntheticTrial MakeTrial(const SyntheticOptions& o) {
     mocap_t.push_back(t);
     bool dropped = false;
     for (const auto& d : dropouts) dropped = dropped || (t >= d[0] && t <= d[1]);
+    if (o.short_mocap_pieces && t >= 20.0 && t < 25.0 && (mocap_t.size() - 1) % 12 > 4) dropped = true;
     if (dropped) {
       mocap_pose.push_back(std::nullopt);
       continue;
@@ -325,6 +329,25 @@ TEST(MountCalibrationTest, FollowsSlowDriftOfTwoCmAndTwoDegOverThreeMinutes) {
     EXPECT_LT(e.translation_m, 3.0 * calibration.TranslationSigmaAt(knot.t_s)) << "knot at " << knot.t_s << " s";
     EXPECT_LT(e.rotation_deg * kDeg, 3.0 * calibration.RotationSigmaAt(knot.t_s)) << "knot at " << knot.t_s << " s";
   }
+}
+
+// Frames whose head pose exists at their own time but not a few milliseconds to one side (the
+// ends of short pieces of mocap between dropouts; the one-frame offset grid puts frames exactly
+// on samples) must not stall the solve: every step that moves the offset would fail to evaluate.
+TEST(MountCalibrationTest, ShortMocapPiecesBetweenDropoutsDoNotStallTheSolve) {
+  SyntheticOptions synthetic;
+  synthetic.duration_s = 60.0;
+  synthetic.short_mocap_pieces = true;
+  const SyntheticTrial trial = MakeTrial(synthetic);
+  ASSERT_TRUE(trial.world_from_head->At(20.101));  // a piece starts at the sample of t = 20.1 s
+  ASSERT_FALSE(trial.world_from_head->At(20.096));
+  MountCalibrationOptions options;
+  options.drift_knot_spacing_s = 0.0;
+  const MountCalibration calibration = TimedCalibrate(trial.problem, options, "short mocap pieces");
+  const MountErrors e = ErrorsAt(calibration, trial, 0.0);
+  EXPECT_LT(e.translation_m, 0.01);
+  EXPECT_LT(e.rotation_deg, 0.5);
+  EXPECT_LT(std::abs(calibration.time_offset_s - trial.true_time_offset_s), 1.0 / 30.0);
 }
 
 TEST(MountCalibrationTest, OffsetOutsideTheSearchWindowThrows) {
