@@ -229,6 +229,14 @@ MountErrors ErrorsAt(const MountCalibration& calibration, const SyntheticTrial& 
   return {(estimate.translation - truth.translation).norm(), estimate.rotation.angularDistance(truth.rotation) / kDeg};
 }
 
+// The bars at the trial's start: within 1 cm, 0.5 degrees and one video frame.
+void ExpectWithinBars(const MountCalibration& calibration, const SyntheticTrial& trial) {
+  const MountErrors e = ErrorsAt(calibration, trial, 0.0);
+  EXPECT_LT(e.translation_m, 0.01);
+  EXPECT_LT(e.rotation_deg, 0.5);
+  EXPECT_LT(std::abs(calibration.time_offset_s - trial.true_time_offset_s), 1.0 / 30.0);
+}
+
 MountCalibration TimedCalibrate(const MountProblem& problem, const MountCalibrationOptions& options,
                                 const std::string& label) {
   const auto start = std::chrono::steady_clock::now();
@@ -343,11 +351,7 @@ TEST(MountCalibrationTest, ShortMocapPiecesBetweenDropoutsDoNotStallTheSolve) {
   ASSERT_FALSE(trial.world_from_head->At(20.096));
   MountCalibrationOptions options;
   options.drift_knot_spacing_s = 0.0;
-  const MountCalibration calibration = TimedCalibrate(trial.problem, options, "short mocap pieces");
-  const MountErrors e = ErrorsAt(calibration, trial, 0.0);
-  EXPECT_LT(e.translation_m, 0.01);
-  EXPECT_LT(e.rotation_deg, 0.5);
-  EXPECT_LT(std::abs(calibration.time_offset_s - trial.true_time_offset_s), 1.0 / 30.0);
+  ExpectWithinBars(TimedCalibrate(trial.problem, options, "short mocap pieces"), trial);
 }
 
 TEST(MountCalibrationTest, OffsetOutsideTheSearchWindowThrows) {
@@ -456,10 +460,7 @@ TEST(MountCalibrationTest, ClickedFramesAloneGiveTheMountAndTheOffset) {
   const MountCalibration both = TimedCalibrate(trial.problem, options, "clicks and detections");
   EXPECT_EQ(both.num_clicks, static_cast<int>(trial.problem.clicks.size()));
   EXPECT_GT(both.num_inliers, 15000);
-  const MountErrors b = ErrorsAt(both, trial, 0.0);
-  EXPECT_LT(b.translation_m, 0.01);
-  EXPECT_LT(b.rotation_deg, 0.5);
-  EXPECT_LT(std::abs(both.time_offset_s - trial.true_time_offset_s), 1.0 / 30.0);
+  ExpectWithinBars(both, trial);
 }
 
 TEST(MountCalibrationTest, ClicksThatCannotPoseTheCameraThrow) {

@@ -26,18 +26,24 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TrialFiles SimulateExactTrial(const fs::path& dir) {
+// A simulated trial of `duration_s` (seed 5) written to `dir` as s900t01.
+SimulatedTrial SimulateInto(const RigConfig& config, const fs::path& dir, double duration_s, double click_noise_px,
+                            TrialFiles* layout) {
   fs::remove_all(dir);
-  const RigConfig config = BuiltinTsdConfig();
   SimulationOptions options = ReadSimulationOptions(config, "");
-  options.duration_s = 1.0;
+  options.duration_s = duration_s;
   options.seed = 5;
-  options.annotation_click_noise_px = 0.0;
-  const SimulatedTrial trial = SimulateTrial(config, options);
+  options.annotation_click_noise_px = click_noise_px;
+  SimulatedTrial trial = SimulateTrial(config, options);
+  layout->dir = dir;
+  layout->prefix = TrialPrefix(900, 1);
+  WriteSimulatedTrial(trial, *layout);
+  return trial;
+}
+
+TrialFiles SimulateExactTrial(const fs::path& dir) {
   TrialFiles layout;
-  layout.dir = dir;
-  layout.prefix = TrialPrefix(900, 1);
-  WriteSimulatedTrial(trial, layout);
+  SimulateInto(BuiltinTsdConfig(), dir, 1.0, 0.0, &layout);
   return DiscoverTrial(dir);
 }
 
@@ -325,16 +331,9 @@ TEST(AnnotateTransfer, TakesOverCarriesOrRefusesByTheImageRegistration) {
 // frame's clicks under the camera with their frame.
 TEST(AnnotateMovingCamera, OffersVideoFramesAndKeepsEachFramesClicks) {
   const fs::path dir = fs::temp_directory_path() / ("mvtrack_annotate_pov_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
   const RigConfig config = LoadRigConfigOrDefault(fs::path("tsd-pov"));
-  SimulationOptions options = ReadSimulationOptions(config, "");
-  options.duration_s = 4.0;
-  options.seed = 5;
-  const SimulatedTrial trial = SimulateTrial(config, options);
   TrialFiles layout;
-  layout.dir = dir;
-  layout.prefix = TrialPrefix(900, 1);
-  WriteSimulatedTrial(trial, layout);
+  const SimulatedTrial trial = SimulateInto(config, dir, 4.0, 1.0, &layout);
   VideoRenderOptions render;
   render.scale = 0.25;
   RenderSimulatedVideos(trial, SyntheticClassColours(config.scene), layout, render);
