@@ -8,7 +8,8 @@ namespace mvtrack {
 void AddAnnotateRoutes(WebServer& server, AnnotateSession& session) {
   server.ServeAssets(kAnnotatePagePath, "annotate/");
   server.AddJsonGet("/api/session", [&session](const HttpRequest&) { return session.StateJson(); });
-  server.AddBinaryGet(R"(/api/image/([A-Za-z0-9_.-]+)\.png)", [&session](const HttpRequest& request) {
+  // A moving camera's frame is "<camera>@<frame>" (annotate_session.h).
+  server.AddBinaryGet(R"(/api/image/([A-Za-z0-9_.-]+(?:@[0-9]+)?)\.png)", [&session](const HttpRequest& request) {
     return BinaryBody{"image/png", session.ImagePng(request.matches.at(1))};
   });
   server.AddJsonPut("/api/point", [&session](const HttpRequest&, const Json& body) { return session.SetPoint(body); });

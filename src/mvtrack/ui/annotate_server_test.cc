@@ -367,6 +367,22 @@ TEST(AnnotateMovingCamera, OffersVideoFramesAndKeepsEachFramesClicks) {
   EXPECT_EQ(shown, offered);
   EXPECT_NE(session.ImagePng("pov@30"), session.ImagePng("pov@90"));  // each frame its own picture
   EXPECT_THROW(session.ImagePng("pov@31"), NotFoundError);
+  {  // ... and the page can ask for it (the name is URL-encoded there)
+    WebServer server(WebServerOptions{});
+    AddAnnotateRoutes(server, session);
+    const int port = server.Bind();
+    std::thread thread([&] { server.Run(false); });
+    httplib::Client client("127.0.0.1", port);
+    client.set_default_headers(test::OwnerHeaders(server));
+    const auto image = client.Get("/api/image/pov%4030.png");
+    ASSERT_TRUE(image);
+    EXPECT_EQ(image->status, 200);
+    EXPECT_EQ(image->body, session.ImagePng("pov@30"));
+    EXPECT_EQ(client.Get("/api/image/pov%40x.png")->status, 404);
+    EXPECT_EQ(client.Get("/api/image/pov%4031.png")->status, 404);
+    server.Stop();
+    thread.join();
+  }
 
   const LandmarkGroup& group = config.scene.landmarks.front();
   session.SetPoint({{"camera", "pov@60"}, {"group", group.name}, {"point", group.points.front().name},
