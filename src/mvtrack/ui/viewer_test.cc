@@ -205,6 +205,36 @@ class ViewerAppTest : public ::testing::Test {
   TrialFiles layout_;
 };
 
+// A head camera (tsd-pov) is read with its per-frame poses: the tracked ones
+// (P.pov.poses.csv), else the simulated truth's; without either it is left out.
+TEST(ViewerInputsTest, AMovingCameraComesWithItsPosesOrIsLeftOut) {
+  const RigConfig config = LoadRigConfigOrDefault(std::filesystem::path("tsd-pov"));
+  SimulationOptions o = ReadSimulationOptions(config);
+  o.duration_s = 2.0;
+  o.num_objects = 4;
+  TrialFiles layout;
+  layout.dir = TempDir("pov");
+  layout.prefix = "s900t01";
+  WriteSimulatedTrial(SimulateTrial(config, o), layout);
+  const auto truth_csv = layout.ObjectTrackingPath("pov.poses.groundtruth.csv");
+  ViewerInputs in = LoadViewerInputs(config, DiscoverTrial(layout.dir));
+  ASSERT_EQ(in.cameras.size(), 7u);
+  EXPECT_EQ(in.cameras.back().name(), "pov");
+  ASSERT_EQ(in.camera_paths.size(), 7u);
+  EXPECT_TRUE(in.camera_paths.front().empty());  // stationary
+  EXPECT_EQ(in.camera_paths.back().size(), 60u);
+  EXPECT_EQ(in.camera_path_sources.back(), truth_csv.filename().string());
+  std::filesystem::copy_file(truth_csv, layout.CameraPathCsvPath("pov"));
+  in = LoadViewerInputs(config, DiscoverTrial(layout.dir));
+  EXPECT_EQ(in.camera_path_sources.back(), layout.CameraPathCsvPath("pov").filename().string());
+  std::filesystem::remove(truth_csv);
+  std::filesystem::remove(layout.CameraPathCsvPath("pov"));
+  in = LoadViewerInputs(config, DiscoverTrial(layout.dir));
+  EXPECT_EQ(in.cameras.size(), 6u);
+  EXPECT_TRUE(in.camera_paths.empty());
+  std::filesystem::remove_all(layout.dir);
+}
+
 TEST_F(ViewerAppTest, TracksProjectOntoTheTruthAndFramesComeFromTheVideos) {
   ViewerApp app(config_, DiscoverTrial(layout_.dir), ViewerOptions{});
   EXPECT_EQ(app.data().num_frames(), 60);
