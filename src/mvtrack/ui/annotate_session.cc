@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
 #include <fstream>
+#include <set>
 
 #include "mvtrack/calibration/calibrate.h"
 #include "mvtrack/camera/camera.h"
@@ -61,7 +61,7 @@ AnnotateSession::AnnotateSession(RigConfig config, TrialFiles trial, const Annot
   std::optional<ImageAnnotations> existing;
   if (trial_.annotations) existing = ReadImageAnnotations(*trial_.annotations);
   AddMovingCameraFrames(existing);
-  LoadExisting();
+  LoadExisting(existing);
   if (from_trial) TransferFrom(*from_trial);
 }
 
@@ -91,10 +91,9 @@ void AnnotateSession::AddMovingCameraFrames(const std::optional<ImageAnnotations
   }
 }
 
-void AnnotateSession::LoadExisting() {
-  if (!trial_.annotations) return;
-  const ImageAnnotations existing = ReadImageAnnotations(*trial_.annotations);
-  for (const CameraAnnotations& camera_annotations : existing.cameras) {
+void AnnotateSession::LoadExisting(const std::optional<ImageAnnotations>& existing) {
+  if (!existing) return;
+  for (const CameraAnnotations& camera_annotations : existing->cameras) {
     if (!config_.scene.FindCamera(camera_annotations.camera))
       throw DataError(fmt::format("{}: camera '{}' is not in the rig config", trial_.annotations->string(),
                                   camera_annotations.camera));

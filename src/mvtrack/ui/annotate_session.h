@@ -98,8 +98,9 @@ class AnnotateSession {
   const TrialImage& Image(const std::string& camera);  // lock held
   ImageAnnotations AnnotationsLocked() const;
   Json SaveLocked();
-  void LoadExisting();
+  // `existing`: the trial's annotations file as read at construction (none: nothing to load).
   void AddMovingCameraFrames(const std::optional<ImageAnnotations>& existing);
+  void LoadExisting(const std::optional<ImageAnnotations>& existing);
   void TransferFrom(const TrialFiles& from_trial);
 
   RigConfig config_;
