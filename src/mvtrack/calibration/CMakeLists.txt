@@ -10,6 +10,7 @@ mvtrack_add_library(NAME mvtrack_calibration
     intrinsics_report.cc
     joint_solver.cc
     mount_calibration.cc
+    mount_calibration_clicks.cc
     mount_calibration_refine.cc
     mount_calibration_search.cc
     observations.cc

@@ -161,6 +161,22 @@ SearchResult SearchMount(const std::vector<FrameData>& search_frames, const std:
                          const MountProblem& problem, const MountCalibrationOptions& options,
                          std::vector<std::string>* notes);
 
+// The clicked frames (MountProblem::clicks) as FrameData, one per frame: each click an
+// observation with its own world point as the only candidate, no landmark covariance, and one
+// covariance cluster per frame (its clicks share that frame's head-pose error).
+std::vector<FrameData> BuildClickFrames(const MountProblem& problem);
+
+// Every click of `frames` (association frame indices from `first_index` on) whose frame has a
+// head pose all over +-2 video frames of the state's offset, whitened by click_sigma_px.
+std::vector<Association> ClickAssociations(const std::vector<FrameData>& frames, size_t first_index,
+                                           const MountState& state, const MountProblem& problem,
+                                           const MountCalibrationOptions& options);
+
+// The start from the clicks alone (mount_calibration.h, "Clicks"): a constant mount and an
+// offset; nullopt when no frame has 4 clicks that PnP can solve. Appends a note.
+std::optional<MountState> StartFromClicks(const std::vector<FrameData>& click_frames, const MountProblem& problem,
+                                          const MountCalibrationOptions& options, std::vector<std::string>* notes);
+
 // The DataError of an offset at the edge of the search window.
 [[noreturn]] void ThrowOffsetAtEdge(double best_offset_s, const MountProblem& problem,
                                     const MountCalibrationOptions& options);
