@@ -204,6 +204,8 @@ CalibrationResult CalibrateTrial(const SceneConfig& scene, const ImageAnnotation
   std::vector<ActiveCamera> active;
   std::vector<std::string> reasons;
   for (const CameraObservations& obs : observations) {
+    // A moving camera's clicks pose it in single frames (the mount calibration's), not here.
+    if (scene.cameras[obs.camera_index].moving) continue;
     CameraCalibration& out = result.cameras[obs.camera_index];
     out.num_points = static_cast<int>(obs.points.size());
     std::string reason = DegeneracyReason(obs.points, options);

@@ -60,5 +60,19 @@ TEST(CalibrateSimulated, RecoversPosesOverManySeeds) {
   EXPECT_LT(median(angle_errors_deg), 0.35);
 }
 
+// A moving camera (cameras[].moving) is posed per frame from its mount: its clicks, whether
+// per frame or not, never make it a stationary camera here, and no warning says it lacks points.
+TEST(CalibrateSimulated, AMovingCameraIsLeftOutWithItsReason) {
+  SceneConfig scene = BuiltinTsdConfig().scene;
+  const SimulatedRig rig = SimulateRig(scene, 3, /*noise_px=*/1.0, /*max_dropped=*/0);
+  scene.cameras.back().moving = MovingCameraOptions{};
+  const CalibrationResult result = CalibrateTrial(scene, rig.annotations, CalibrationOptions{});
+  const CameraCalibration& moving = result.cameras.back();
+  EXPECT_FALSE(moving.solved);
+  EXPECT_NE(moving.left_out_reason.find("it moves"), std::string::npos) << moving.left_out_reason;
+  for (const std::string& w : result.warnings) EXPECT_EQ(w.find(moving.camera), std::string::npos) << w;
+  for (size_t i = 0; i + 1 < result.cameras.size(); ++i) EXPECT_TRUE(result.cameras[i].solved) << i;
+}
+
 }  // namespace
 }  // namespace mvtrack

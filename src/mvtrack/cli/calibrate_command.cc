@@ -1,4 +1,4 @@
-// `mvtrack calibrate <trial-dir> [--config rig.yaml] [--from-guess] [--no-images]`: solves the
+// `mvtrack calibrate <trial-dir> [--config rig.yaml] [--from-guess] [--no-images] [--no-mount]`: solves the
 // camera poses of a trial from its `*.imageannotations.yaml`, writes `*.cameraposes.yaml`, the
 // report (`*.calibration.report.yaml` / `.txt`) and one picture per camera, prints the report;
 // then each moving camera's mount where the trial has what it needs (as calibrate-mount).
@@ -24,6 +24,7 @@ struct CalibrateCommandOptions {
   std::vector<std::string> trial_dirs;
   bool from_guess = false;
   bool no_images = false;
+  bool no_mount = false;
   bool refine_intrinsics = false;
   std::string output_config = "rig.refined.yaml";
 };
@@ -44,7 +45,7 @@ void RunCalibrateCommand(const CalibrateCommandOptions& cli) {
     throw OptionError(fmt::format("calibrate takes one trial folder (got {}); several only with --refine-intrinsics",
                                  cli.trial_dirs.size()));
   try {
-    const CalibrateTrialReport report = CalibrateTrial(config, cli.trial_dirs.front(), options, !cli.no_images);
+    const CalibrateTrialReport report = CalibrateTrial(config, cli.trial_dirs.front(), options, !cli.no_images, !cli.no_mount);
     std::cout << report.text << "wrote " << report.trial.CameraPosesPath().string() << "\n" << report.mount_text;
   } catch (const CalibrationRejectedError& e) {
     std::cout << e.report_text();  // the rejected report before the one-line error
@@ -63,6 +64,8 @@ void SetupCalibrateCommand(CLI::App& app) {
   AddConfigOption(cmd);
   cmd->add_flag("--from-guess", options->from_guess, "Start from the config's initial_pose instead of PnP");
   cmd->add_flag("--no-images", options->no_images, "Do not draw the per-camera pictures");
+  cmd->add_flag("--no-mount", options->no_mount,
+                "Only the stationary cameras' poses (a moving camera's mount: calibrate-mount)");
   cmd->add_flag("--refine-intrinsics", options->refine_intrinsics,
                 "Refine the cameras' f, k1, k2 jointly over all given trials and write a rig config");
   cmd->add_option("--output-config,-o", options->output_config,

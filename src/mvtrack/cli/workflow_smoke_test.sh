@@ -70,4 +70,21 @@ ok=$(grep -c ',ok,' "$broken_summary" || true)
 incomplete=$(grep -c ',incomplete,' "$broken_summary" || true)
 ((ok == 2 && incomplete == 1)) || { cat "$broken_summary"; fail "summary after a failed trial: $ok ok, $incomplete incomplete"; }
 grep ',incomplete,' "$broken_summary" | grep -q 's901t02' || { cat "$broken_summary"; fail "the incomplete trial is not s901t02"; }
-echo "snakemake and mvtrack batch agree on $compared files of 3 trials; a failed trial still gets a summary"
+# A rig with a head camera (preset tsd-pov): snakemake's calibrate_mount rule and batch's
+# calibrate-mount stage give the same mount (its report's timing aside) and the same tracks.
+"$MVTRACK" --quiet simulate "$W/pov_batch/s903/t01" --config tsd-pov --duration 20 --objects 6 --seed 4 \
+  --session 903 --trial 1 >/dev/null
+cp -r "$W/pov_batch" "$W/pov_workflow"
+"$MVTRACK" --quiet batch "$W/pov_batch" --jobs 2 --config tsd-pov >"$W/pov_batch.log" 2>&1 ||
+  { cat "$W/pov_batch.log"; fail "mvtrack batch --config tsd-pov failed"; }
+(cd "$W" && snakemake -s "$SNAKEFILE" --cores 2 --config data_root="$W/pov_workflow" mvtrack="$MVTRACK" \
+  rig_config=tsd-pov >"$W/pov_snakemake.log" 2>&1) || { tail -50 "$W/pov_snakemake.log"; fail "snakemake (tsd-pov) failed"; }
+P=s903t01.mocap.objecttracking
+[[ -s "$W/pov_workflow/s903/t01/$P.pov.mount.yaml" ]] || fail "snakemake wrote no mount for the head camera"
+cmp <(sed '/^report:/,$d' "$W/pov_batch/s903/t01/$P.pov.mount.yaml") \
+    <(sed '/^report:/,$d' "$W/pov_workflow/s903/t01/$P.pov.mount.yaml") || fail "the mounts differ"
+for f in "$P.3dtrajetories.csv" "$P.pov.poses.csv"; do
+  cmp "$W/pov_batch/s903/t01/$f" "$W/pov_workflow/s903/t01/$f" || fail "$f differs between mvtrack batch and snakemake (tsd-pov)"
+done
+echo "snakemake and mvtrack batch agree on $compared files of 3 trials, and on a head camera's mount and tracks;" \
+  "a failed trial still gets a summary"

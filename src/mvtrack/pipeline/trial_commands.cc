@@ -47,11 +47,12 @@ ClassColourBgr LightPaletteColours(const SceneConfig& scene) {
 }  // namespace
 
 CalibrateTrialReport CalibrateTrial(const RigConfig& config, const fs::path& trial_dir,
-                                    const CalibrationOptions& options, bool write_images) {
+                                    const CalibrationOptions& options, bool write_images, bool calibrate_mounts) {
   CalibrateTrialReport report;
   report.trial = DiscoverTrial(trial_dir);
   report.result = CalibrateTrialFolder(config, report.trial, options, write_images);
   report.text = FormatCalibrationReport(report.result, report.trial.prefix);
+  if (!calibrate_mounts) return report;
   // The moving cameras' mounts need the poses just written: the folder is read again.
   const TrialFiles trial = DiscoverTrial(trial_dir);
   const ImageAnnotations annotations =

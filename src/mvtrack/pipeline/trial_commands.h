@@ -33,10 +33,11 @@ struct CalibrateTrialReport {
 // `mvtrack calibrate DIR`: CalibrateTrialFolder on the discovered folder, then the mount of
 // each moving camera whose mocap file and detections (or clicked frames) the trial has
 // (CalibrateMountTrialFolder; a camera without them is left for `mvtrack calibrate-mount`,
-// mount_text says why). Throws CalibrationRejectedError for a rejected trial; an error of the
-// mount calibration propagates after the camera poses are written.
+// mount_text says why; `calibrate_mounts` false: none, as the calibrate stage of `mvtrack run`).
+// Throws CalibrationRejectedError for a rejected trial; an error of the mount calibration
+// propagates after the camera poses are written.
 CalibrateTrialReport CalibrateTrial(const RigConfig& config, const std::filesystem::path& trial_dir,
-                                    const CalibrationOptions& options, bool write_images);
+                                    const CalibrationOptions& options, bool write_images, bool calibrate_mounts = true);
 
 struct RefineIntrinsicsReport {
   std::string text;  // the refinement report
