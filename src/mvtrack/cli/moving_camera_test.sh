@@ -28,6 +28,12 @@ truth=$(grep "against the simulated truth" "$W/clicks.log") || fail "no comparis
 centre=$(echo "$truth" | num "centre RMS"); rotation=$(echo "$truth" | num "rotation RMS"); offset=$(echo "$truth" | num "offset")
 awk -v c="$centre" -v r="$rotation" -v o="$offset" 'BEGIN { exit !(c < 1.0 && r < 0.5 && o > -33.3 && o < 33.3) }' ||
   fail "mount from clicks off: centre RMS $centre cm, rotation RMS $rotation deg, offset $offset ms"
+# ... also without any PoV detections file (the clicks need none).
+mv "$P.pov.yolodetections.yaml" "$W/pov.yolodetections.yaml"
+"$MVTRACK" --quiet calibrate-mount "$T" --config tsd-pov --clicks-only >"$W/clicks_nodet.log" 2>&1 ||
+  { cat "$W/clicks_nodet.log"; fail "calibrate-mount --clicks-only without PoV detections failed"; }
+grep -q "clicked landmark points in [3-9] frames used" "$W/clicks_nodet.log" || { cat "$W/clicks_nodet.log"; fail "no mount from the clicks without PoV detections"; }
+mv "$W/pov.yolodetections.yaml" "$P.pov.yolodetections.yaml"
 # (b) Without any clicked PoV frame (the poses above are the true ones: the clicks are not needed).
 rm "$P.imageannotations.yaml" "$P.pov.mount.yaml"
 "$MVTRACK" --quiet calibrate-mount "$T" --config tsd-pov >"$W/mount.log" 2>&1 || { cat "$W/mount.log"; fail "calibrate-mount failed"; }

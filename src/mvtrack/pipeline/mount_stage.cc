@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -144,34 +145,56 @@ std::vector<MountStageReport> CalibrateMountTrialFolder(const RigConfig& config,
   }
   const double seconds_tracking = tracking_timer.ElapsedSeconds();
 
+  // Trial length: the detections' (a moving camera without detections has only its clicks).
+  int num_frames = 0;
+  for (const CameraDetections& d : in.detections) num_frames = std::max(num_frames, static_cast<int>(d.frames.size()));
   std::vector<MountStageReport> reports;
-  for (const CameraPath& path : in.moving) {
-    const std::string& name = in.cameras[static_cast<size_t>(path.camera)].name();
-    if (!camera.empty() && name != camera) continue;
-    const CameraConfig& cc = *config.scene.FindCamera(name);
-    // Read once, by ReadTrackingInputs.
-    const PoseSeries& body = in.moving_bodies[static_cast<size_t>(&path - in.moving.data())];
-    const CameraDetections& dets = in.detections[static_cast<size_t>(path.camera)];
+  for (const CameraConfig& cc : config.scene.cameras) {
+    if (!cc.moving || (!camera.empty() && cc.name != camera)) continue;
+    const std::string& name = cc.name;
+    const auto path = std::find_if(in.moving.begin(), in.moving.end(), [&](const CameraPath& p) {
+      return in.cameras[static_cast<size_t>(p.camera)].name() == name;
+    });
+    const bool detected = path != in.moving.end();
     MountProblem problem;
+    problem.clicks = ClickedLandmarks(config.scene, annotations, name, poses);
+    if (!detected && problem.clicks.empty()) {
+      // ReadTrackingInputs warned about the missing detections file.
+      if (!camera.empty())
+        throw DataError(fmt::format("{}: moving camera '{}' has neither detections ({}) nor clicked frames ({})",
+                                    trial.dir.string(), name, trial.DetectionsPath(name).filename().string(),
+                                    trial.AnnotationsPath().filename().string()));
+      continue;
+    }
+    // The body as ReadTrackingInputs read it, or (no detections) read here.
+    std::optional<PoseSeries> body_read_here;
+    if (!detected) body_read_here = ReadBodyPoseSeries(trial, cc);
+    const PoseSeries& body =
+        detected ? in.moving_bodies[static_cast<size_t>(path - in.moving.begin())] : *body_read_here;
     problem.intrinsics = cc.intrinsics;
     problem.fps = config.scene.fps;
     problem.world_from_head = &body;
     problem.nominal_head_from_cam = cc.moving->NominalBodyFromCam();
     problem.nominal_time_offset_s = cc.moving->time_offset_s;
-    problem.num_frames = static_cast<int>(dets.frames.size());
-    std::vector<int> class_map;
-    for (const std::string& cls : dets.class_names) class_map.push_back(config.scene.TrackedClassIndex(cls));
-    for (size_t f = 0; f < dets.frames.size(); ++f)
-      for (const Detection& d : dets.frames[f]) {
-        const int k = d.class_id >= 0 && d.class_id < static_cast<int>(class_map.size()) ? class_map[static_cast<size_t>(d.class_id)] : -1;
-        if (k < 0 || !std::isfinite(d.x_centre_px) || !std::isfinite(d.y_centre_px)) continue;
-        // A class with an object under way in this frame: its boxes may be the carried one.
-        if (k < 64 && f < unsettled.size() && (unsettled[f] >> k & 1)) continue;
-        problem.observations.push_back({static_cast<int>(f), k, Eigen::Vector2d(d.x_centre_px, d.y_centre_px), d.confidence});
-      }
+    problem.num_frames = num_frames;
+    if (detected && calibration.mount.use_detections) {
+      const CameraDetections& dets = in.detections[static_cast<size_t>(path->camera)];
+      problem.num_frames = static_cast<int>(dets.frames.size());
+      std::vector<int> class_map;
+      for (const std::string& cls : dets.class_names) class_map.push_back(config.scene.TrackedClassIndex(cls));
+      for (size_t f = 0; f < dets.frames.size(); ++f)
+        for (const Detection& d : dets.frames[f]) {
+          const int k = d.class_id >= 0 && d.class_id < static_cast<int>(class_map.size())
+                            ? class_map[static_cast<size_t>(d.class_id)]
+                            : -1;
+          if (k < 0 || !std::isfinite(d.x_centre_px) || !std::isfinite(d.y_centre_px)) continue;
+          // A class with an object under way in this frame: its boxes may be the carried one.
+          if (k < 64 && f < unsettled.size() && (unsettled[f] >> k & 1)) continue;
+          problem.observations.push_back(
+              {static_cast<int>(f), k, Eigen::Vector2d(d.x_centre_px, d.y_centre_px), d.confidence});
+        }
+    }
     problem.landmarks = landmarks;
-    problem.clicks = ClickedLandmarks(config.scene, annotations, name, poses);
-    if (!calibration.mount.use_detections) problem.observations.clear();
     MountStageReport report;
     report.num_clicks = static_cast<int>(problem.clicks.size());
     report.camera = name;

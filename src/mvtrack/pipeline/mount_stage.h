@@ -11,10 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "mvtrack/calibration/mount_calibration.h"
 #include "mvtrack/io/annotations.h"
 #include "mvtrack/io/camera_poses.h"
-
-#include "mvtrack/calibration/mount_calibration.h"
 #include "mvtrack/io/moving_camera.h"
 #include "mvtrack/io/scene_config.h"
 #include "mvtrack/io/trajectories.h"
@@ -76,11 +75,11 @@ struct MountStageReport {
 std::vector<MountClick> ClickedLandmarks(const SceneConfig& scene, const ImageAnnotations& annotations,
                                          const std::string& camera, const CameraPoses& poses);
 
-// Every moving camera of the config with detections in the trial (or only `camera` when not
-// empty), from the detections of resting objects and the clicked PoV frames when the trial has
-// any (`clicks_only`: from the clicked frames alone). Throws FileError / DataError with what is
-// missing (no moving camera, no mocap file, no body, too few landmarks); nothing is written for
-// a camera whose calibration fails.
+// Every moving camera of the config with detections or clicked frames in the trial (or only
+// `camera` when not empty: a DataError when it has neither), from the detections of resting
+// objects and the clicked PoV frames (`clicks_only`: from the clicked frames alone). Throws
+// FileError / DataError with what is missing (no moving camera, no mocap file, no body, too few
+// landmarks); nothing is written for a camera whose calibration fails.
 std::vector<MountStageReport> CalibrateMountTrialFolder(const RigConfig& config, const TrialFiles& trial,
                                                         const std::string& camera = "", bool clicks_only = false);
 std::vector<MountStageReport> CalibrateMountTrialFolder(const RigConfig& config, const std::filesystem::path& dir,
