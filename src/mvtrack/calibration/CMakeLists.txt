@@ -23,5 +23,5 @@ mvtrack_add_library(NAME mvtrack_calibration
 mvtrack_add_test(NAME calibration_test
   SRCS calibration_image_test.cc calibrate_test.cc calibrate_bound_test.cc calibrate_real_test.cc
     intrinsics_refinement_test.cc checkerboard_calibration_test.cc
-    mount_calibration_test.cc
+    mount_calibration_test.cc mount_calibration_clicks_test.cc
   LINK mvtrack_calibration opencv_imgcodecs opencv_imgproc)
