@@ -5,6 +5,7 @@ mvtrack_add_library(NAME mvtrack_simulation
     motion.cc
     pov_camera.cc
     scene.cc
+    simulated_clicks.cc
     mocap_reference.cc
     simulation_options.cc
     simulator.cc

@@ -7,6 +7,7 @@
 #include "mvtrack/camera/camera.h"
 #include "mvtrack/camera/pose_series.h"
 #include "mvtrack/simulation/random.h"
+#include "mvtrack/simulation/simulated_clicks.h"
 #include "mvtrack/simulation/simulation_options.h"
 #include "mvtrack/util/error.h"
 
@@ -94,22 +95,7 @@ CameraAnnotations SimulatePovClicks(const CameraConfig& camera, const PovTruth& 
     if (best < 0) continue;
     previous = best;
     view.SetPose(truth.world_from_cam[static_cast<size_t>(best)]);
-    for (const LandmarkGroup& group : scene.landmarks_in_world)
-      for (const LandmarkPoint& point : group.points) {
-        PointAnnotation pa;
-        pa.group = group.name;
-        pa.point = point.name;
-        pa.frame = best;
-        const Eigen::Vector2d noise(rng.Normal(options.annotation_click_noise_px),
-                                    rng.Normal(options.annotation_click_noise_px));
-        const auto pixel = view.ProjectWorld(point.position_in_world);
-        if (pixel && view.InImage(*pixel)) {
-          const Eigen::Vector2d clicked = *pixel + noise;
-          pa.pixel = Eigen::Vector2d(std::clamp(clicked.x(), 0.0, static_cast<double>(camera.intrinsics.width_px)),
-                                     std::clamp(clicked.y(), 0.0, static_cast<double>(camera.intrinsics.height_px)));
-        }
-        out.points.push_back(pa);
-      }
+    AppendSimulatedClicks(view, scene.landmarks_in_world, options.annotation_click_noise_px, best, &rng, &out);
   }
   return out;
 }

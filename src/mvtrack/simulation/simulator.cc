@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "mvtrack/simulation/random.h"
+#include "mvtrack/simulation/simulated_clicks.h"
 #include "mvtrack/util/error.h"
 #include "mvtrack/util/logging.h"
 #include "mvtrack/util/timer.h"
@@ -17,22 +18,7 @@ ImageAnnotations SimulateAnnotations(const SimulatedScene& scene, const Simulati
     Rng rng(static_cast<uint64_t>(options.seed), "annotations/" + camera.name());
     CameraAnnotations ca;
     ca.camera = camera.name();
-    for (const LandmarkGroup& group : scene.landmarks_in_world)
-      for (const LandmarkPoint& point : group.points) {
-        PointAnnotation pa;
-        pa.group = group.name;
-        pa.point = point.name;
-        const Eigen::Vector2d noise(rng.Normal(options.annotation_click_noise_px),
-                                    rng.Normal(options.annotation_click_noise_px));
-        const auto pixel = camera.ProjectWorld(point.position_in_world);
-        if (pixel && camera.InImage(*pixel)) {
-          // A person clicks inside the image, whatever the noise.
-          const Eigen::Vector2d clicked = *pixel + noise;
-          pa.pixel = Eigen::Vector2d(std::clamp(clicked.x(), 0.0, static_cast<double>(camera.intrinsics().width_px)),
-                                     std::clamp(clicked.y(), 0.0, static_cast<double>(camera.intrinsics().height_px)));
-        }
-        ca.points.push_back(pa);
-      }
+    AppendSimulatedClicks(camera, scene.landmarks_in_world, options.annotation_click_noise_px, /*frame=*/-1, &rng, &ca);
     annotations.cameras.push_back(ca);
   }
   return annotations;
