@@ -13,6 +13,7 @@ into --work as the ctests prepare them (unpack, `mvtrack convert`), then tracked
 scripts/perturbed_runs.py's functions with the settings of their ctests:
   s951t01, s952t01         independent simulator, TSD-like, built-in config, 0.15 m
   s951t01_two_cameras      s951t01 seen by its table-side and front cameras only
+  s952t01_two_cameras      s952t01 likewise
   cmc1, cmc2               CMC, people preset, 3D centroid at 0.5 m
   wildtrack                WILDTRACK's shared first 200 annotated frames, ground plane at 1 m
 
@@ -34,7 +35,7 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "scripts"))
 import perturbed_runs  # noqa: E402  (its drop / frame-rate / scoring functions)
 
-DATASETS = ("s951t01", "s952t01", "s951t01_two_cameras", "cmc1", "cmc2", "wildtrack")
+DATASETS = ("s951t01", "s952t01", "s951t01_two_cameras", "s952t01_two_cameras", "cmc1", "cmc2", "wildtrack")
 METRICS = ("mota", "idf1", "hota")
 
 

@@ -27,9 +27,11 @@ endfunction()
 
 mvtrack_independent_sim_test(s951t01 s951t01 0.90 0.90)
 mvtrack_independent_sim_test(s952t01 s952t01 0.85 0.90)
-# The same trial seen by two cameras only (table-side and front), built-in config: the
+# The same trials seen by two cameras only (table-side and front), built-in config: the
 # third view a class with several instances waits for by default cannot come, and the track
-# command says what it adapted. Measured 0.740 / 0.599 (0.121 / 0.217 before the adaptation,
-# the issue's figures on another such trial); issue 28's bar for held-out trials is 0.75 / 0.70.
-mvtrack_independent_sim_test(s951t01_two_cameras s951t01 0.70 0.55 "table-side;front"
+# command says what it adapted; a resting object one camera sees and the other misses keeps its
+# track (tracking.ending.max_cameras_missing_at_rest). Floors a little below today's figures
+# (docs/results.md, "Two cameras"); issue 28's bar for held-out trials is 0.75 / 0.70.
+mvtrack_independent_sim_test(s951t01_two_cameras s951t01 0.78 0.60 "table-side;front"
                              "adapted to this rig: tracking.initiation.multi_class_min_cameras 3 -> 2")
+mvtrack_independent_sim_test(s952t01_two_cameras s952t01 0.53 0.47 "table-side;front")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "mvtrack/util/error.h"
 
@@ -13,6 +14,9 @@ void EndingOptions::Check() const {
   MVTRACK_CHECK_OPTION(max_missed_s > 0.0, "tracking.ending.max_missed_s must be > 0, got {}", max_missed_s);
   MVTRACK_CHECK_OPTION(max_single_camera_s > 0.0, "tracking.ending.max_single_camera_s must be > 0, got {}",
                        max_single_camera_s);
+  MVTRACK_CHECK_OPTION(max_cameras_missing_at_rest >= -1,
+                       "tracking.ending.max_cameras_missing_at_rest must be >= -1 (-1: the clock never stops), got {}",
+                       max_cameras_missing_at_rest);
   MVTRACK_CHECK_OPTION(max_position_sigma_m > 0.0, "tracking.ending.max_position_sigma_m must be > 0, got {}",
                        max_position_sigma_m);
   MVTRACK_CHECK_OPTION(min_measured_s >= 0.0, "tracking.ending.min_measured_s must be >= 0, got {}", min_measured_s);
@@ -41,6 +45,26 @@ void Deleter::AfterUpdate(const Camera& camera, Track* t) {
   }
 }
 
+void Deleter::ClockSingleCamera(std::span<const Camera> cameras, uint64_t working_cameras, Track* t) const {
+  const int measured_by = t->steps.back().num_cameras;
+  if (measured_by > 1) {
+    t->single_camera_clock_stopped_frames = 0;
+    return;
+  }
+  // A one-model filter has no resting model (its slot 0 is whatever the model is).
+  const bool rests = t->state.num_models > 1 && MostProbableModel(t->state) == kRestModel;
+  if (!single_camera_ || options_.max_cameras_missing_at_rest < 0 || measured_by != 1 || !rests) return;
+  const Eigen::Vector3d p = t->state.CombinedPosition().mean;
+  int missing = 0;
+  for (size_t c = 0; c < cameras.size(); ++c) {
+    const uint64_t bit = CameraBit(static_cast<int>(c));
+    if (!(working_cameras & bit) || (t->cameras_this_frame & bit)) continue;
+    const std::optional<Eigen::Vector2d> px = cameras[c].ProjectWorld(p);
+    if (px && cameras[c].InImage(*px) && ++missing > options_.max_cameras_missing_at_rest) return;
+  }
+  ++t->single_camera_clock_stopped_frames;
+}
+
 void Deleter::EndInvalid(int frame, const TrackingVolume& volume, std::vector<Track>* tracks) {
   if (!outside_volume_ && !uncertain_) return;
   const double max_var = options_.max_position_sigma_m * options_.max_position_sigma_m;
@@ -61,7 +85,7 @@ void Deleter::EndLost(int frame, std::vector<Track>* tracks) {
       t.keep_until_frame = t.last_measurement_frame;
       ++counts_.missed;
     }
-    if (single_camera_ && !t.ended() && frame - t.last_multi_camera_frame >= max_single_camera_frames_) {
+    if (single_camera_ && !t.ended() && frame - t.last_multi_camera_frame - t.single_camera_clock_stopped_frames >= max_single_camera_frames_) {
       t.keep_until_frame = t.last_measurement_frame;
       ++counts_.single_camera;
     }

@@ -4,7 +4,11 @@
 //   missed          no camera measured it for max_missed_s;
 //   single_camera   no two cameras measured it in one frame for max_single_camera_s: depth is
 //                   observed only by two, and a track one camera kept alive that long has no
-//                   position along that camera's ray any more;
+//                   position along that camera's ray any more. The clock stops while the track
+//                   rests (the resting model of rest_move is the likelier), one camera measures
+//                   it and at most max_cameras_missing_at_rest of the other cameras that have
+//                   it in their image (and detected anything in the frame) miss it: a resting
+//                   object keeps the depth the two-camera frames gave it;
 //   outside_volume  it is further than the volume's end_margin_m outside the tracking volume;
 //   uncertain       its position sigma (sqrt of the covariance trace) exceeds max_position_sigma_m;
 //   behind_camera   a camera measured a point behind itself: the update pulled the track
@@ -39,6 +43,11 @@ struct EndingOptions {
   // A hand hides a carried object for up to a few seconds.
   double max_missed_s = 3.3333333333333335;
   double max_single_camera_s = 2.0;
+  // The person handling things hides a resting object from one side at a time (the body from
+  // one camera, a hand from another). A resting object that two or more of the cameras that
+  // have it in view miss at once, while a third still sees something there, has most likely
+  // been taken away: counting on, its track does not outlive it. -1: the clock never stops.
+  int max_cameras_missing_at_rest = 1;
   // Beyond 1.5 m of uncertainty a position says nothing about a room-sized scene.
   double max_position_sigma_m = 1.5;
   // A second of two-camera measurements tells an object from a coincidence of rays.
@@ -54,6 +63,7 @@ struct EndingOptions {
     v("rules", rules, "the end rules that apply, of missed, single_camera, outside_volume, uncertain, behind_camera");
     v("max_missed_s", max_missed_s, "missed: a track without any measurement for this long ends [s]");
     v("max_single_camera_s", max_single_camera_s, "single_camera: a track without two cameras measuring it in one frame for this long ends [s]");
+    v("max_cameras_missing_at_rest", max_cameras_missing_at_rest, "single_camera: the clock stops while the track rests, one camera measures it and at most this many other cameras that have it in view miss it (-1: never stops) [cameras]");
     v("max_position_sigma_m", max_position_sigma_m, "uncertain: a track whose position sigma (sqrt of the covariance trace) exceeds this ends [m]");
     v("min_measured_s", min_measured_s, "tracks measured (see min_measured_cameras) for less than this in total are dropped [s]");
     v("min_measured_cameras", min_measured_cameras, "a frame counts as measured for min_measured_s when this many cameras updated the track (1 or 2)");
@@ -72,6 +82,10 @@ class Deleter {
   void AfterUpdate(const Camera& camera, Track* track);
   // After the frame's updates: outside_volume and uncertain.
   void EndInvalid(int frame, const TrackingVolume& volume, std::vector<Track>* tracks);
+  // After the frame's updates of `track` (its counts recorded): whether the single_camera
+  // clock counts this frame (see the rule above). `working_cameras`: bits (CameraBit) of the
+  // cameras with any detection in the frame; a camera without is blind, not missing it.
+  void ClockSingleCamera(std::span<const Camera> cameras, uint64_t working_cameras, Track* track) const;
   // At the end of the frame: missed and single_camera.
   void EndLost(int frame, std::vector<Track>* tracks);
   // Whether a finished track was measured long enough to be written (counts those that were not).

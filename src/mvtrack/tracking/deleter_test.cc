@@ -4,6 +4,8 @@
 
 #include "mvtrack/tracking/deleter.h"
 
+#include <bit>
+
 #include <gtest/gtest.h>
 
 #include "mvtrack/tracking/motion_model.h"
@@ -131,6 +133,80 @@ TEST(Deleter, SingleCameraEndsATrackAtMaxSingleCameraFrames) {
   deleter.EndLost(110, &both);
   EXPECT_EQ(both[0].keep_until_frame, 10);
   EXPECT_EQ(deleter.counts().missed, 1);
+  EXPECT_EQ(deleter.counts().single_camera, 1);
+}
+
+// Three cameras 3 m from a resting object at (0.5, 0.2, 0.8), each with it in its image.
+std::vector<Camera> ThreeCamerasAround(const Eigen::Vector3d& p) {
+  return {test::LookAtCamera("a", p + Eigen::Vector3d(3.0, 0.0, 1.0), p),
+          test::LookAtCamera("b", p + Eigen::Vector3d(0.0, 3.0, 1.0), p),
+          test::LookAtCamera("c", p + Eigen::Vector3d(-3.0, 0.0, 1.0), p)};
+}
+
+// The track's last step measured by the cameras in `measured_by` (bits) only.
+void MeasuredBy(uint64_t measured_by, Track* t) {
+  t->cameras_this_frame = measured_by;
+  t->steps.back().num_cameras = std::popcount(measured_by);
+}
+
+// The single_camera clock stops while a resting track that one camera measures is missed by at
+// most max_cameras_missing_at_rest (1) of the other cameras that have it in view and detected
+// anything in the frame; otherwise it runs, and two cameras in one frame reset it.
+TEST(Deleter, SingleCameraClockStopsWhileOneOtherCameraMissesARestingTrack) {
+  const Eigen::Vector3d p(0.5, 0.2, 0.8);
+  const std::vector<Camera> cams = ThreeCamerasAround(p);
+  for (const Camera& c : cams) ASSERT_TRUE(c.InImage(*c.ProjectWorld(p)));
+  const uint64_t all = 0b111;
+  const Deleter deleter(EndingOptions(), kFps);
+  Track t = MakeTrack(p);
+  ASSERT_EQ(MostProbableModel(t.state), kRestModel);
+  const auto stopped_after = [&](Track* track, uint64_t measured_by, uint64_t working) {
+    MeasuredBy(measured_by, track);
+    deleter.ClockSingleCamera(cams, working, track);
+    return track->single_camera_clock_stopped_frames;
+  };
+  EXPECT_EQ(stopped_after(&t, 0b001, 0b011), 1);  // b misses it, c detects nothing this frame
+  EXPECT_EQ(stopped_after(&t, 0b001, all), 1);    // b and c both miss it: the clock runs
+  EXPECT_EQ(stopped_after(&t, 0b000, 0b011), 1);  // no camera measured it: the clock runs
+  EXPECT_EQ(stopped_after(&t, 0b010, 0b011), 2);
+  EXPECT_EQ(stopped_after(&t, 0b011, all), 0);  // two cameras: reset
+  // A camera that does not have the track in its image does not miss it.
+  std::vector<Camera> away = cams;
+  away[2] = test::LookAtCamera("c", p + Eigen::Vector3d(-3.0, 0.0, 1.0), p + Eigen::Vector3d(-6.0, 0.0, 1.0));
+  MeasuredBy(0b001, &t);
+  deleter.ClockSingleCamera(away, all, &t);
+  EXPECT_EQ(t.single_camera_clock_stopped_frames, 1);
+
+  // A moving track, a one-model filter (no resting model) and -1 never stop the clock.
+  Track moving = MakeTrack(p);
+  moving.state.probability = Eigen::Vector2d(0.3, 0.7);
+  EXPECT_EQ(stopped_after(&moving, 0b001, 0b011), 0);
+  MotionOptions cv;
+  cv.model = MotionKind::kConstantVelocity;
+  Track one_model = MakeTrack(p);
+  one_model.state = MakeInitialState(MakeMotionModels(cv, 1.0 / kFps), cv, p, 1e-4 * Eigen::Matrix3d::Identity());
+  EXPECT_EQ(stopped_after(&one_model, 0b001, 0b011), 0);
+  EndingOptions never;
+  never.max_cameras_missing_at_rest = -1;
+  Track u = MakeTrack(p);
+  MeasuredBy(0b001, &u);
+  Deleter(never, kFps).ClockSingleCamera(cams, 0b011, &u);
+  EXPECT_EQ(u.single_camera_clock_stopped_frames, 0);
+  never.max_cameras_missing_at_rest = -2;
+  EXPECT_THROW(never.Check(), OptionError);
+}
+
+// The frames the clock stopped do not count toward max_single_camera_s (60 frames).
+TEST(Deleter, SingleCameraEndsAfterTheFramesItsClockCounted) {
+  Deleter deleter(EndingOptions(), kFps);
+  std::vector<Track> tracks = {MakeTrack({0.8, -0.8, 0.8}, 95)};
+  tracks[0].last_multi_camera_frame = 10;
+  tracks[0].single_camera_clock_stopped_frames = 30;
+  deleter.EndLost(99, &tracks);  // 89 frames without a second camera, 59 counted
+  EXPECT_FALSE(tracks[0].ended());
+  deleter.EndLost(100, &tracks);
+  EXPECT_TRUE(tracks[0].ended());
+  EXPECT_EQ(tracks[0].keep_until_frame, 95);
   EXPECT_EQ(deleter.counts().single_camera, 1);
 }
 

@@ -22,6 +22,10 @@ struct Track {
   int last_multi_camera_frame = 0;   // last frame two or more cameras did
   int num_measurements = 0;          // frames with at least one update
   int num_multi_camera_frames = 0;   // frames with updates from two or more cameras
+  // Frames since last_multi_camera_frame that the single_camera clock did not count: one
+  // camera measured the track while it rested and another camera's miss was not evidence
+  // against it (Deleter::ClockSingleCamera).
+  int single_camera_clock_stopped_frames = 0;
   // >= 0 once the track has ended: the last frame of its good part (what is written).
   int keep_until_frame = -1;
   // The track of its class it has stayed within the duplicate distance of, and since when.

@@ -39,9 +39,12 @@ void Tracker::ProcessFrame(int frame, std::vector<PixelObservation>* observation
   associator_.Associate({cameras_, measurement_, options_.initiation, volume_}, obs, &alive_, this, &used_, &choices_);
   scorer_.AddFrameTerms(cameras_, classes_, measurement_, alive_, &choices_.cost);
   for (char u : used_) detections_used_ += u;
+  uint64_t working_cameras = 0;
+  for (const PixelObservation& o : obs) working_cameras |= CameraBit(o.camera);
   for (Track& t : alive_) {
     measurement_.ApplyDepthModel(cameras_, &t);
     RecordStep(frame, &t);
+    deleter_.ClockSingleCamera(cameras_, working_cameras, &t);
   }
   deleter_.EndInvalid(frame, volume_, &alive_);
   initiator_.Initiate(frame, cameras_, obs, used_, volume_, alive_, &seeds_);

@@ -2,6 +2,8 @@
 // cameras, the tracking volume, class-aware duplicates, births that need two cameras, and the
 // heavy-tailed update.
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "mvtrack/tracking/ekf_update.h"
@@ -24,26 +26,48 @@ TEST(RobustSigma, InflatesOnlyOutlyingDetections) {
   EXPECT_GT(RobustSigmaPx(1.0, 13.0, 4.0), RobustSigmaPx(1.0, 6.0, 4.0));
 }
 
+// From frame 100 only camera 0 sees a resting cereal box, its boxes drifting by 0.1 px per
+// frame; the other cameras still detect a plate elsewhere, so they miss the box: the track ends
+// after max_single_camera_s, its depth along camera 0's ray held until then. Where the other
+// cameras detect nothing at all (blind, not missing it), the resting track lives on.
 TEST(TrackerRules, OneCameraHoldsDepthAndEndsTheTrack) {
   const auto cameras = test::RingCameras(5);
   const Eigen::Vector3d truth(0.8, -0.8, 0.8);
-  auto dets = test::ProjectObjects(cameras, {{"cereal", Still(truth)}}, kFrames, 0.5, 21);
-  // From frame 100 only camera 0 sees it, and its boxes drift by 0.1 px per frame.
-  for (size_t c = 1; c < cameras.size(); ++c)
-    for (int f = 100; f < kFrames; ++f) dets[c].frames[f].clear();
-  for (int f = 100; f < kFrames; ++f)
-    for (Detection& d : dets[0].frames[f]) d.x_centre_px += 0.1 * (f - 100);
-  TrackerOptions options;
-  const TrackerResult r = TrackObjects(cameras, dets, Classes(), options);
-  ASSERT_EQ(r.tracklets.size(), 1u);
-  const Tracklet& t = r.tracklets[0];
-  // Ended after max_single_camera_s (2 s = 60 frames) without a second camera.
-  EXPECT_LE(t.points.back().frame, 100 + 60);
-  EXPECT_EQ(r.report.tracks_ended_single_camera, 1);
-  // Along camera 0's ray the track kept its depth (within 2 cm) while one camera measured it.
-  const Eigen::Vector3d centre = cameras[0].centre_in_world();
-  const double true_depth = (truth - centre).norm();
-  for (const TrajectoryPoint& p : t.points) EXPECT_NEAR((p.position_in_world - centre).norm(), true_depth, 0.02) << p.frame;
+  const Eigen::Vector3d plate(-0.8, 0.8, 0.8);
+  for (const bool others_see_the_plate : {true, false}) {
+    SCOPED_TRACE(others_see_the_plate ? "the other cameras miss it" : "the other cameras are blind");
+    std::vector<test::SyntheticObject> objects = {{"cereal", Still(truth)}};
+    if (others_see_the_plate) objects.push_back({"plate", Still(plate)});
+    auto dets = test::ProjectObjects(cameras, objects, kFrames, 0.5, 21);
+    for (size_t c = 1; c < cameras.size(); ++c) {
+      const int cereal = dets[c].InternClass("cereal");
+      for (int f = 100; f < kFrames; ++f)
+        std::erase_if(dets[c].frames[f], [&](const Detection& d) { return d.class_id == cereal; });
+    }
+    const int cereal0 = dets[0].InternClass("cereal");
+    for (int f = 100; f < kFrames; ++f)
+      for (Detection& d : dets[0].frames[f])
+        if (d.class_id == cereal0) d.x_centre_px += 0.1 * (f - 100);
+    const TrackerResult r = TrackObjects(cameras, dets, Classes(), TrackerOptions());
+    const auto it = std::find_if(r.tracklets.begin(), r.tracklets.end(),
+                                 [](const Tracklet& t) { return t.class_name == "cereal"; });
+    ASSERT_NE(it, r.tracklets.end());
+    EXPECT_EQ(r.tracklets.size(), others_see_the_plate ? 2u : 1u);
+    const Tracklet& t = *it;
+    if (others_see_the_plate) {
+      // Ended after max_single_camera_s (2 s = 60 frames) without a second camera.
+      EXPECT_LE(t.points.back().frame, 100 + 60);
+      EXPECT_EQ(r.report.tracks_ended_single_camera, 1);
+    } else {
+      EXPECT_EQ(t.points.back().frame, kFrames - 1);
+      EXPECT_EQ(r.report.tracks_ended_single_camera, 0);
+    }
+    // Along camera 0's ray the track kept its depth (within 2 cm) while one camera measured it.
+    const Eigen::Vector3d centre = cameras[0].centre_in_world();
+    const double true_depth = (truth - centre).norm();
+    for (const TrajectoryPoint& p : t.points)
+      EXPECT_NEAR((p.position_in_world - centre).norm(), true_depth, 0.02) << p.frame;
+  }
 }
 
 TEST(TrackerRules, TracksEndWhereTheVolumeEndsAndKeepTheirPartInside) {
