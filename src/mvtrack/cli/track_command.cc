@@ -3,6 +3,7 @@
 // (`*.3dtrajetories.yaml`, conventions.md §7), the CSV and the two top-down plots.
 
 #include <iostream>
+#include <string>
 
 #include "mvtrack/cli/command.h"
 #include "mvtrack/pipeline/trial_commands.h"
@@ -17,7 +18,8 @@ struct TrackCommandOptions {
 
 void RunTrackCommand(const TrackCommandOptions& options) {
   const RigConfig config = options.paper_mode ? WithPresetApplied(LoadConfigOption(), "paper") : LoadConfigOption();
-  const TrackTrialReport report = TrackTrial(config, options.trial_dir, config.Read<TrackerOptions>());
+  const TrackerOptions tracker_options = config.Read<TrackerOptions>();
+  const TrackTrialReport report = TrackTrial(config, options.trial_dir, tracker_options);
 
   const TrackerReport& r = report.result.report;
   std::cout << fmt::format("{} frames, {} cameras{}: {} detections, {} used, rejected {} low-confidence, {} invalid, "
@@ -39,10 +41,13 @@ void RunTrackCommand(const TrackCommandOptions& options) {
     std::cout << fmt::format("{} updates read a box as cut at the bottom (its top measured)\n", r.cut_boxes_used);
   if (r.box_heights_used > 0)
     std::cout << fmt::format("{} boxes' heights updated their track's depth and height\n", r.box_heights_used);
+  const std::string longer =
+      r.tracklets_linked_longer_gaps > 0 ? fmt::format(", {} of them over longer gaps", r.tracklets_linked_longer_gaps) : "";
   std::cout << fmt::format("{} tracklets ({} started, {} duplicates deleted, {} too short, {} linked onto an earlier "
-                           "one) in {:.2f} s ({:.0f} frames/s)\n",
+                           "one{}) in {:.2f} s ({:.0f} frames/s)\n",
                            report.result.tracklets.size(), r.tracks_started, r.tracks_deleted_as_duplicates,
-                           r.tracks_too_short, r.tracklets_linked, r.seconds_total, r.num_frames / std::max(1e-9, r.seconds_total));
+                           r.tracks_too_short, r.tracklets_linked, longer, r.seconds_total,
+                           r.num_frames / std::max(1e-9, r.seconds_total));
   std::cout << fmt::format("ended early: {} missed, {} single camera, {} left the volume, {} uncertain, {} behind a "
                            "camera, {} merged into a duplicate; {} unused detections' rays missed the volume\n",
                            r.tracks_ended_missed, r.tracks_ended_single_camera, r.tracks_ended_outside_volume,
@@ -63,6 +68,10 @@ void RunTrackCommand(const TrackCommandOptions& options) {
                              "dominates, fewer than tracking.measurement.noise_estimate_samples\n",
                              r.noise.samples);
   }
+  const TrackerOptions& o = tracker_options;
+  for (const std::string& line : FormatEstimates(r.estimates, o.hypotheses.detection_probability,
+                                                 o.hypotheses.clutter_per_image, o.measurement.box_height_log_sigma))
+    std::cout << line << "\n";
   for (const auto& [name, count] : r.tracklets_per_class) std::cout << fmt::format("  {}: {}\n", name, count);
   std::cout << "wrote " << report.trial.TrajectoriesPath().string() << "\n      "
             << report.trial.TrajectoriesCsvPath().string() << "\n";

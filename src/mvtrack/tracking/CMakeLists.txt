@@ -16,6 +16,7 @@ mvtrack_add_library(NAME mvtrack_tracking
     multi_view_association.cc
     pixel_noise_estimator.cc
     rts_smoother.cc
+    sequence_statistics.cc
     tracker.cc
     tracker_options.cc
     tracklet_linking.cc
@@ -29,7 +30,7 @@ mvtrack_add_test(NAME tracking_test
        tracker_rules_test.cc tracking_volume_test.cc
        pixel_noise_estimator_test.cc beam_search_test.cc tracker_people_test.cc
        hypothesiser_test.cc measurement_model_test.cc measurement_boxes_test.cc measurement_depth_test.cc associator_test.cc deleter_test.cc
-       duplicate_merger_test.cc tracker_options_test.cc
+       duplicate_merger_test.cc tracker_options_test.cc sequence_statistics_test.cc
   LINK mvtrack_tracking)
 
 # The accuracy bars on a simulated 3-minute paper-preset trial (simulation + evaluation are

@@ -16,7 +16,8 @@ Tracker::Tracker(const std::vector<Camera>& cameras, const SceneConfig& scene, c
       motion_(MakeMotionModels(options.motion, 1.0 / scene.fps)), measurement_(options.measurement, classes_),
       volume_(TrackingVolume::FromOptions(options.volume, scene, volume_cameras)), associator_(options.association),
       initiator_(options.initiation, classes_, scene.fps), duplicates_(options.duplicates, classes_, scene.fps),
-      deleter_(options.ending, scene.fps), scorer_(options.hypotheses) {
+      deleter_(options.ending, scene.fps), scorer_(options.hypotheses),
+      statistics_(static_cast<int>(cameras.size()), options.motion.model != MotionKind::kRandomWalk, scene.fps) {
   associator_.CheckRig(static_cast<int>(cameras.size()));
   choices_.wanted = scorer_.active();
   choices_.clutter_per_image = options.hypotheses.clutter_per_image;
@@ -46,6 +47,7 @@ void Tracker::ProcessFrame(int frame, std::vector<PixelObservation>* observation
     RecordStep(frame, &t);
     deleter_.ClockSingleCamera(cameras_, working_cameras, &t);
   }
+  statistics_.AddFrame(frame, cameras_, working_cameras, obs, used_, alive_, deleter_);
   deleter_.EndInvalid(frame, volume_, &alive_);
   initiator_.Initiate(frame, cameras_, obs, used_, volume_, alive_, &seeds_);
   StartTracks(frame, seeds_);
@@ -60,7 +62,11 @@ void Tracker::Update(const Camera& cam, const PixelInnovation& linearised, const
     for (int j = 0; j < t->state.num_models; ++j) t->mean_before_update[j] = t->state.models[j].mean;
     t->first_update_camera = o.camera;
   }
-  if (measurement_.Update(cam, linearised, o, whole_box, deleter_.Established(*t), &t->state)) ++box_heights_used_;
+  const bool established = deleter_.Established(*t);
+  if (established && whole_box && o.box_height_px > 0.0 && options_.measurement.box_height_log_sigma > 0.0)
+    statistics_.AddBoxHeight(o.box_height_px,
+                             measurement_.PredictedHeightPx(cam, t->class_index, t->state.CombinedPosition().mean));
+  if (measurement_.Update(cam, linearised, o, whole_box, established, &t->state)) ++box_heights_used_;
   ++t->steps.back().num_cameras;
   t->cameras_this_frame |= CameraBit(o.camera);
   deleter_.AfterUpdate(cam, t);
@@ -189,6 +195,9 @@ TrackerResult Tracker::TakeResult() {
   report.tracks_too_short = ended.too_short;
   report.noise = measurement_.NoiseSummary();
   report.noise_estimated = options_.measurement.estimate_noise;
+  std::vector<std::string> names;
+  for (const Camera& c : cameras_) names.push_back(c.name());
+  report.estimates = statistics_.Estimates(names);
   return result;
 }
 
@@ -215,7 +224,9 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   hypotheses.tracker->FinishAll();
   TrackerResult result = hypotheses.tracker->TakeResult();
   TrackerReport& report = result.report;
-  report.tracklets_linked = LinkTracklets(options.linking, scene.fps, &result.tracklets).links;
+  const TrackletLinkReport links = LinkTracklets(options.linking, scene.fps, &result.tracklets);
+  report.tracklets_linked = links.links;
+  report.tracklets_linked_longer_gaps = links.links_longer_gaps;
   for (const Tracklet& t : result.tracklets) ++report.tracklets_per_class[t.class_name];
   report.hypotheses = options.hypotheses.count;
   report.hypothesis_branches = hypotheses.branches;

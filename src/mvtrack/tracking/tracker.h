@@ -35,6 +35,7 @@
 #include "mvtrack/io/trajectories.h"
 #include "mvtrack/tracking/detection_source.h"
 #include "mvtrack/tracking/pixel_noise_estimator.h"
+#include "mvtrack/tracking/sequence_statistics.h"
 #include "mvtrack/tracking/tracker_options.h"
 #include "mvtrack/util/timer.h"
 
@@ -60,6 +61,7 @@ struct TrackerReport {
   int tracks_ended_behind_camera = 0;   // measured behind a camera
   int tracks_too_short = 0;             // measured by two cameras for less than min_measured_s
   int tracklets_linked = 0;             // joined onto an earlier tracklet of their object (link_*)
+  int tracklets_linked_longer_gaps = 0; // ... of them over a gap longer than linking.max_gap_s
   // tracking.hypotheses.count > 1: the histories branched (a frame's association took a second best),
   // the cost of the one chosen (twice its negative log-likelihood ratio against clutter) and
   // that of the history of each camera's best assignment, which hypotheses = 1 gives.
@@ -72,6 +74,8 @@ struct TrackerReport {
   // tracking.measurement.estimate_noise: the scales found for the configured pixel noise.
   PixelNoiseEstimator::Summary noise;
   bool noise_estimated = false;  // tracking.measurement.estimate_noise was on
+  // What the sequence says about its cameras, detector and objects (sequence_statistics.h).
+  SequenceEstimates estimates;
   // Defaults this rig cannot meet, and what they became (AdaptToRig), one line each.
   std::vector<std::string> adapted_to_rig;
   // How each moving camera was posed (the pipeline's lines: mount, frames without a pose).

@@ -14,6 +14,7 @@
 #include "mvtrack/tracking/initiator.h"
 #include "mvtrack/tracking/measurement_model.h"
 #include "mvtrack/tracking/motion_model.h"
+#include "mvtrack/tracking/sequence_statistics.h"
 #include "mvtrack/tracking/track.h"
 #include "mvtrack/tracking/tracker.h"
 #include "mvtrack/tracking/tracker_options.h"
@@ -62,6 +63,7 @@ class Tracker : public TrackUpdater {
   DuplicateMerger duplicates_;
   Deleter deleter_;
   HistoryScorer scorer_;
+  SequenceStatistics statistics_;
   std::vector<Track> alive_;  // in order of birth
   std::vector<Track> finished_;
   int next_id_ = 0;

@@ -36,33 +36,32 @@ void TrackletLinkOptions::Check() const {
   MVTRACK_CHECK_OPTION(speed_m_per_s >= 0.0, "tracking.linking.speed_m_per_s must be >= 0, got {}", speed_m_per_s);
 }
 
-TrackletLinkReport LinkTracklets(const TrackletLinkOptions& options, double fps, std::vector<Tracklet>* tracklets) {
-  TrackletLinkReport report;
-  std::vector<Tracklet>& all = *tracklets;
-  if (!options.enabled || all.size() < 2) return report;
-  MVTRACK_CHECK(fps > 0.0);
-  const double max_gap_frames = options.max_gap_s * fps;
-  const double max_overlap_frames = options.max_overlap_s * fps;
-  std::map<std::string, std::vector<int>> by_class;
-  for (int i = 0; i < static_cast<int>(all.size()); ++i)
-    if (!all[i].points.empty()) by_class[all[i].class_name].push_back(i);
+namespace {
 
-  std::vector<int> next(all.size(), -1), previous(all.size(), -1);
+// One round of linking: the ends without a continuation yet (next < 0) to the starts without a
+// predecessor yet (previous < 0) of their class, over gaps of at most `max_gap_frames`, by a
+// minimum-cost assignment on the distance relative to the reach. Returns the links made.
+int LinkRound(const TrackletLinkOptions& options, double fps, double max_gap_frames,
+              const std::map<std::string, std::vector<int>>& by_class, const std::vector<Tracklet>& all,
+              std::vector<int>* next, std::vector<int>* previous) {
+  const double max_overlap_frames = options.max_overlap_s * fps;
+  int links = 0;
   for (const auto& [name, members] : by_class) {
     const int n = static_cast<int>(members.size());
     if (n < 2) continue;
     // Rows: ends, columns: starts, then one "no link" column per end at the gate's cost 1.
     Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(n, 2 * n, std::numeric_limits<double>::infinity());
     for (int a = 0; a < n; ++a) {
+      cost(a, n + a) = 1.0;
+      if ((*next)[members[a]] >= 0) continue;
       const Tracklet& ta = all[members[a]];
       // The gap counts from where two cameras last fixed a: single-camera updates and
       // predictions after that do not show the object still there (a lost track coasts, or
       // follows a ghost box, while the carried object is already elsewhere).
       const TrajectoryPoint& last = LastFixed(ta);
-      cost(a, n + a) = 1.0;
       for (int b = 0; b < n; ++b) {
         const Tracklet& tb = all[members[b]];
-        if (a == b) continue;
+        if (a == b || (*previous)[members[b]] >= 0) continue;
         // b continues a: starts after a started, ends after a ended, within the gap limits.
         if (tb.points.front().frame <= ta.points.front().frame || tb.points.back().frame <= ta.points.back().frame)
           continue;
@@ -78,9 +77,36 @@ TrackletLinkReport LinkTracklets(const TrackletLinkOptions& options, double fps,
     const std::vector<int> match = MinCostAssignment(cost);
     for (int a = 0; a < n; ++a) {
       if (match[a] < 0 || match[a] >= n) continue;
-      next[members[a]] = members[match[a]];
-      previous[members[match[a]]] = members[a];
+      (*next)[members[a]] = members[match[a]];
+      (*previous)[members[match[a]]] = members[a];
+      ++links;
     }
+  }
+  return links;
+}
+
+}  // namespace
+
+TrackletLinkReport LinkTracklets(const TrackletLinkOptions& options, double fps, std::vector<Tracklet>* tracklets) {
+  TrackletLinkReport report;
+  std::vector<Tracklet>& all = *tracklets;
+  if (!options.enabled || all.size() < 2) return report;
+  MVTRACK_CHECK(fps > 0.0);
+  std::map<std::string, std::vector<int>> by_class;
+  int first_frame = std::numeric_limits<int>::max(), last_frame = std::numeric_limits<int>::min();
+  for (int i = 0; i < static_cast<int>(all.size()); ++i) {
+    if (all[i].points.empty()) continue;
+    by_class[all[i].class_name].push_back(i);
+    first_frame = std::min(first_frame, all[i].points.front().frame);
+    last_frame = std::max(last_frame, all[i].points.back().frame);
+  }
+  std::vector<int> next(all.size(), -1), previous(all.size(), -1);
+  double max_gap_frames = options.max_gap_s * fps;
+  LinkRound(options, fps, max_gap_frames, by_class, all, &next, &previous);
+  // Doubling rounds until a round's gap spans every tracklet (a gap of 0 cannot double).
+  while (options.longer_gaps && max_gap_frames > 0.0 && max_gap_frames < last_frame - first_frame) {
+    max_gap_frames *= 2.0;
+    report.links_longer_gaps += LinkRound(options, fps, max_gap_frames, by_class, all, &next, &previous);
   }
 
   // Chains from their first tracklet (a chain's links all start later, so none is a cycle).

@@ -27,6 +27,12 @@ struct TrackletLinkOptions {
   double max_overlap_s = 1.0;     // a start may come this long before the end (a duplicate born early)
   double distance_m = 0.2;        // largest end-to-start distance at no gap
   double speed_m_per_s = 1.5;     // ... growing by this per second of gap
+  // Tableware is not created or destroyed in the scene: an object lost for longer than
+  // max_gap_s (carried where one camera alone sees it, left where no two cameras do) still
+  // comes back as a later tracklet of its class. Links are decided shortest gap first, since
+  // an object lost for a moment is more surely the one found again close by: every link within
+  // max_gap_s, then, among the tracklets left, within twice that, four times, ... to the end.
+  bool longer_gaps = true;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -35,12 +41,14 @@ struct TrackletLinkOptions {
     v("max_overlap_s", max_overlap_s, "the later tracklet may start this long before the earlier one ends [s]");
     v("distance_m", distance_m, "largest distance from the earlier tracklet's end to the later one's start at no gap [m]");
     v("speed_m_per_s", speed_m_per_s, "... growing by this per second of gap [m/s]");
+    v("longer_gaps", longer_gaps, "then join the tracklets left over gaps of twice max_gap_s, four times, ... to the end, shortest gaps first (objects are not created or destroyed in the scene)");
   }
   void Check() const;
 };
 
 struct TrackletLinkReport {
-  int links = 0;  // tracklets joined onto an earlier one
+  int links = 0;             // tracklets joined onto an earlier one
+  int links_longer_gaps = 0;  // ... of them over a gap longer than max_gap_s (longer_gaps)
 };
 
 // Joins tracklets of one class per the options; `tracklets` keeps its order of first frame

@@ -51,7 +51,9 @@ TEST(LinkTracklets, TooFarOrTooLateStaysApartAndOverlapKeepsTheLaterPoints) {
   std::vector<Tracklet> far = {Line(0, "plate", 0, 99, 0, 0), Line(1, "plate", 160, 200, 3.5, 3.5)};
   EXPECT_EQ(LinkTracklets(o, 30.0, &far).links, 0);
   std::vector<Tracklet> late = {Line(0, "plate", 0, 99, 0, 0), Line(1, "plate", 100 + 330, 500, 0.1, 0.1)};
+  o.longer_gaps = false;
   EXPECT_EQ(LinkTracklets(o, 30.0, &late).links, 0);
+  o.longer_gaps = true;
   // A duplicate born 10 frames before the first ends, at its place: joined, frames 90..99
   // taken from the later tracklet.
   std::vector<Tracklet> overlap = {Line(0, "plate", 0, 99, 0, 0), Line(1, "plate", 90, 200, 0.05, 0.05)};
@@ -95,6 +97,46 @@ TEST(LinkTracklets, TheGapCountsFromTheLastFrameTwoCamerasFixed) {
   // start: 1.5 m is beyond 0.2 m + 0.2 s · 1 m/s, two objects.
   std::vector<Tracklet> fixed = {Line(0, "fork", 0, 144, 0.0, 0.0, 2), Line(1, "fork", 150, 250, 1.5, 1.6, 3)};
   EXPECT_EQ(LinkTracklets(o, 30.0, &fixed).links, 0);
+}
+
+// longer_gaps: a fork lost for 25 s (carried where one camera alone saw it) and found 1 m away
+// is joined in a later round (gaps up to 20 s, then 40 s); without longer_gaps it stays apart.
+// The rounds stop at the trial's span, and a max_gap_s of 0 does not double.
+TEST(LinkTracklets, LongerGapsJoinWhatIsLeftInDoublingRounds) {
+  TrackletLinkOptions o;
+  const auto lost_for_25_s = [] { return std::vector<Tracklet>{Line(0, "fork", 0, 99, 0, 0), Line(1, "fork", 850, 999, 1, 1)}; };
+  std::vector<Tracklet> t = lost_for_25_s();
+  TrackletLinkReport r = LinkTracklets(o, 30.0, &t);
+  EXPECT_EQ(r.links, 1);
+  EXPECT_EQ(r.links_longer_gaps, 1);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t[0].points.size(), 100u + 150u);
+  o.longer_gaps = false;
+  t = lost_for_25_s();
+  r = LinkTracklets(o, 30.0, &t);
+  EXPECT_EQ(r.links, 0);
+  EXPECT_EQ(r.links_longer_gaps, 0);
+  o.longer_gaps = true;
+  o.max_gap_s = 0.0;
+  t = lost_for_25_s();
+  EXPECT_EQ(LinkTracklets(o, 30.0, &t).links, 0);
+}
+
+// Shortest gap first: two forks 0.3 m from a fork found at frame 600, one lost 17 s before
+// (its d / reach 0.01), one lost 1.7 s before (0.11). One assignment over every gap would give
+// the start to the first; the first round (gaps up to 10 s) gives it to the second, and the
+// first is left without (no start of its class after it).
+TEST(LinkTracklets, ShorterGapsAreDecidedFirst) {
+  const TrackletLinkOptions o;
+  std::vector<Tracklet> t = {Line(0, "fork", 0, 99, 0.0, 0.0), Line(1, "fork", 0, 549, 0.6, 0.6),
+                             Line(2, "fork", 600, 700, 0.3, 0.3)};
+  const TrackletLinkReport r = LinkTracklets(o, 30.0, &t);
+  EXPECT_EQ(r.links, 1);
+  EXPECT_EQ(r.links_longer_gaps, 0);
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0].points.back().frame, 99);
+  EXPECT_DOUBLE_EQ(t[1].points.front().position_in_world.x(), 0.6);
+  EXPECT_EQ(t[1].points.back().frame, 700);
 }
 
 }  // namespace
