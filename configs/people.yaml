@@ -73,9 +73,10 @@ tracking:
   hypotheses:
     # In a crowd one camera's best assignment is often wrong and only later frames tell (who
     # was behind whom): the 32 most likely histories of assignments are kept, ranked by their
-    # likelihood (a person hidden behind a nearer one is detected about half the time, one in
-    # the open nine times in ten), and the likeliest at the end wins. About 10 x the time of
-    # deciding at once (count: 1).
+    # likelihood (a person hidden behind a nearer one is detected about half the time; how
+    # often one in the open is, and how many false boxes a camera gives, a first pass measures
+    # on the sequence: hypotheses.from_sequence), and the likeliest at the end wins. About
+    # 10 x the time of deciding at once (count: 1).
     count: 32
     # Two people cannot stand in one place: a history in which two tracks' centres are closer
     # than a body's depth (0.4 m; people in view at once are that close in well under 1 % of

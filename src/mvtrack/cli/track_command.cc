@@ -72,6 +72,10 @@ void RunTrackCommand(const TrackCommandOptions& options) {
   for (const std::string& line : FormatEstimates(r.estimates, o.hypotheses.detection_probability,
                                                  o.hypotheses.clutter_per_image, o.measurement.box_height_log_sigma))
     std::cout << line << "\n";
+  if (r.hypotheses_from_sequence)
+    std::cout << fmt::format("histories scored with detection probability {:.3f} and {:.2f} false boxes per image and "
+                             "class, measured by a first pass that decided at once (tracking.hypotheses.from_sequence)\n",
+                             r.hypotheses_detection_probability, r.hypotheses_clutter_per_image);
   for (const auto& [name, count] : r.tracklets_per_class) std::cout << fmt::format("  {}: {}\n", name, count);
   std::cout << "wrote " << report.trial.TrajectoriesPath().string() << "\n      "
             << report.trial.TrajectoriesCsvPath().string() << "\n";

@@ -42,6 +42,12 @@ struct HypothesesOptions {
   double new_track_cost = 20.0;
   // False detections of a class per camera and frame, spread over the image.
   double clutter_per_image = 1.0;
+  // A detector's miss rate and false boxes differ by rig, crowd and detector (a people
+  // detector misses 1-16 % of the people in view, and leaves 0.1-3.5 boxes a frame to no
+  // track): with count > 1 a first pass that decides at once measures both on its established
+  // tracks (sequence_statistics.h), and the histories are scored with those; the two values
+  // above remain where the first pass has no established track in view.
+  bool from_sequence = true;
   // Two objects of one class cannot stand in one place: a history in which two tracks'
   // centres are closer than exclusion_distance_m on the floor pays exclusion_cost (1 - d /
   // exclusion_distance_m)² per frame (twice the negative log of a soft hard-core prior).
@@ -58,6 +64,7 @@ struct HypothesesOptions {
     v("occluded_detection_probability", occluded_detection_probability, "the same for a track behind a nearer one of its class there (0..1)");
     v("new_track_cost", new_track_cost, "what a new track costs a history (-2 ln of its prior odds; squared Mahalanobis units)");
     v("clutter_per_image", clutter_per_image, "false detections of a class per camera and frame expected, spread over the image");
+    v("from_sequence", from_sequence, "with count > 1: detection_probability and clutter_per_image measured on the sequence by a first pass that decides at once (the values above where it has no established track in view)");
     v("exclusion_distance_m", exclusion_distance_m, "two tracks of a class closer than this on the floor are improbable (0: off; stacked objects) [m]");
     v("exclusion_cost", exclusion_cost, "what two tracks at one place cost a history per frame, falling as (1 - d / exclusion_distance_m)^2 (squared Mahalanobis units)");
   }

@@ -55,6 +55,10 @@ TrackerOptions CrowdOptions(int hypotheses, double margin) {
   o.duplicates.merge_distance_m = 0.03;
   o.hypotheses.count = hypotheses;
   o.hypotheses.margin = margin;
+  // Scored with the configured detection probability and clutter, as the figures below were
+  // measured (this near-perfect synthetic detector's own keep the cups' identities shorter:
+  // docs/results.md, "What each sequence says about itself").
+  o.hypotheses.from_sequence = false;
   return o;
 }
 

@@ -119,6 +119,24 @@ SequenceEstimates SequenceStatistics::Estimates(const std::vector<std::string>& 
   return e;
 }
 
+bool ScoreWithEstimates(const SequenceEstimates& e, int num_classes, HypothesesOptions* options) {
+  int64_t in_view = 0, measured = 0, working = 0, unexplained = 0;
+  for (const CameraEstimates& c : e.cameras) {
+    in_view += c.track_frames_in_view;
+    measured += c.track_frames_measured;
+    working += c.working_frames;
+    unexplained += c.unexplained_detections;
+  }
+  if (in_view < 100 || working == 0 || num_classes < 1) return false;
+  // Within the open interval HypothesesOptions::Check asks for: a camera never (or always)
+  // detecting would make a miss (or a detection) infinitely costly.
+  options->detection_probability =
+      std::clamp(static_cast<double>(measured) / static_cast<double>(in_view), 0.01, 0.99);
+  options->clutter_per_image =
+      std::max(0.01, static_cast<double>(unexplained) / static_cast<double>(working) / num_classes);
+  return true;
+}
+
 std::vector<std::string> FormatEstimates(const SequenceEstimates& e, double configured_detection_probability,
                                          double configured_clutter_per_image, double configured_box_height_log_sigma) {
   std::vector<std::string> lines;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "mvtrack/camera/camera.h"
+#include "mvtrack/tracking/beam_search.h"
 #include "mvtrack/tracking/deleter.h"
 #include "mvtrack/tracking/pixel_observation.h"
 #include "mvtrack/tracking/track.h"
@@ -105,6 +106,13 @@ class SequenceStatistics {
 // established track measured.
 std::vector<std::string> FormatEstimates(const SequenceEstimates& e, double configured_detection_probability,
                                          double configured_clutter_per_image, double configured_box_height_log_sigma);
+
+// Sets options->detection_probability to the share of established track-frames in view that
+// their cameras measured (all cameras pooled) and options->clutter_per_image to the boxes no
+// track took per working camera frame, divided among `num_classes` classes, where the
+// estimates rest on at least 100 track-frames in view; clamps both into the options' valid
+// ranges. Returns whether it set them.
+bool ScoreWithEstimates(const SequenceEstimates& e, int num_classes, HypothesesOptions* options);
 
 // Wilson's 95 % interval of a proportion of `successes` in `trials` (> 0).
 void WilsonInterval(int64_t successes, int64_t trials, double* low, double* high);

@@ -116,5 +116,78 @@ TEST(SequenceStatistics, BoxHeightsGiveTheMedianRatioAndARobustSigma) {
   EXPECT_NE(lines[1].find("box_height_log_sigma 0.1"), std::string::npos) << lines[1];
 }
 
+// The hypotheses' detection probability and clutter from the estimates: pooled over cameras,
+// clutter shared among the classes, clamped into the valid ranges; nothing set on too little.
+TEST(ScoreWithEstimates, PoolsTheCamerasAndKeepsTheConfiguredValuesWithoutData) {
+  SequenceEstimates e;
+  e.cameras.resize(2);
+  e.cameras[0].track_frames_in_view = 300;
+  e.cameras[0].track_frames_measured = 240;
+  e.cameras[0].working_frames = 100;
+  e.cameras[0].unexplained_detections = 500;
+  e.cameras[1].track_frames_in_view = 100;
+  e.cameras[1].track_frames_measured = 100;
+  e.cameras[1].working_frames = 100;
+  e.cameras[1].unexplained_detections = 100;
+  HypothesesOptions o;
+  ASSERT_TRUE(ScoreWithEstimates(e, 2, &o));
+  EXPECT_DOUBLE_EQ(o.detection_probability, 340.0 / 400.0);
+  EXPECT_DOUBLE_EQ(o.clutter_per_image, 600.0 / 200.0 / 2.0);
+  EXPECT_NO_THROW(o.Check());
+  // Every track always detected and nothing left over: inside (0, 1) and > 0 still.
+  e.cameras[0].track_frames_measured = 300;
+  e.cameras[0].unexplained_detections = e.cameras[1].unexplained_detections = 0;
+  ASSERT_TRUE(ScoreWithEstimates(e, 1, &o));
+  EXPECT_DOUBLE_EQ(o.detection_probability, 0.99);
+  EXPECT_DOUBLE_EQ(o.clutter_per_image, 0.01);
+  EXPECT_NO_THROW(o.Check());
+  // Fewer than 100 track-frames in view: the configured values stay.
+  e.cameras[0].track_frames_in_view = e.cameras[0].track_frames_measured = 50;
+  e.cameras[1].track_frames_in_view = e.cameras[1].track_frames_measured = 40;
+  HypothesesOptions configured;
+  EXPECT_FALSE(ScoreWithEstimates(e, 1, &configured));
+  EXPECT_EQ(configured.detection_probability, HypothesesOptions().detection_probability);
+  EXPECT_EQ(configured.clutter_per_image, HypothesesOptions().clutter_per_image);
+}
+
+// With hypotheses the tracker scores its histories with the first pass's estimates (the scene
+// of the test above: camera 1 detects 70 %, camera 2 adds 3 false boxes a frame), and says so;
+// with from_sequence off, or deciding at once, the configured values.
+TEST(ScoreWithEstimates, TheTrackerScoresItsHistoriesWithTheFirstPassEstimates) {
+  const auto cameras = test::RingCameras(5);
+  constexpr int kFrames = 300;
+  auto dets = test::ProjectObjects(cameras, {{"cereal", std::vector<Eigen::Vector3d>(kFrames, {0.8, -0.8, 0.8})}},
+                                   kFrames, 0.5, 3);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int f = 0; f < kFrames; ++f) {
+    std::erase_if(dets[1].frames[f], [&](const Detection&) { return u(rng) > 0.7; });
+    for (int k = 0; k < 3; ++k) {
+      Detection d;
+      d.class_id = dets[2].InternClass("cereal");
+      d.x_centre_px = 40.0 + 10.0 * k;
+      d.y_centre_px = 40.0;
+      d.width_px = d.height_px = 30.0;
+      d.confidence = 0.9;
+      dets[2].frames[f].push_back(d);
+    }
+  }
+  const SceneConfig scene = test::MakeScene({{"cereal", true}});
+  TrackerOptions options;
+  options.hypotheses.count = 4;
+  const TrackerReport r = TrackObjects(cameras, dets, scene, options).report;
+  EXPECT_TRUE(r.hypotheses_from_sequence);
+  // (4 cameras x 1.0 + 0.7) / 5, with camera 1's silent frames left out of its share.
+  EXPECT_NEAR(r.hypotheses_detection_probability, (4.0 + 0.7) / 5.0, 0.02);
+  EXPECT_NEAR(r.hypotheses_clutter_per_image, 3.0 / 5.0, 0.05);
+  options.hypotheses.from_sequence = false;
+  const TrackerReport off = TrackObjects(cameras, dets, scene, options).report;
+  EXPECT_FALSE(off.hypotheses_from_sequence);
+  EXPECT_EQ(off.hypotheses_detection_probability, options.hypotheses.detection_probability);
+  options.hypotheses.from_sequence = true;
+  options.hypotheses.count = 1;
+  EXPECT_FALSE(TrackObjects(cameras, dets, scene, options).report.hypotheses_from_sequence);
+}
+
 }  // namespace
 }  // namespace mvtrack

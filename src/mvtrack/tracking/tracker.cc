@@ -195,10 +195,14 @@ TrackerResult Tracker::TakeResult() {
   report.tracks_too_short = ended.too_short;
   report.noise = measurement_.NoiseSummary();
   report.noise_estimated = options_.measurement.estimate_noise;
+  report.estimates = Estimates();
+  return result;
+}
+
+SequenceEstimates Tracker::Estimates() const {
   std::vector<std::string> names;
   for (const Camera& c : cameras_) names.push_back(c.name());
-  report.estimates = statistics_.Estimates(names);
-  return result;
+  return statistics_.Estimates(names);
 }
 
 }  // namespace tracker_internal
@@ -215,11 +219,24 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   for (size_t c = 0; c < model_cameras.size(); ++c)
     if (std::none_of(moving.begin(), moving.end(), [&](const CameraPath& p) { return p.camera == static_cast<int>(c); }))
       stationary.push_back(model_cameras[c]);
-  const tracker_internal::Tracker initial(model_cameras, scene, options, stationary);
-  const DetectionSource source(&model_cameras, moving, detections, scene, options.input, initial.measurement());
+  const tracker_internal::Tracker configured(model_cameras, scene, options, stationary);
+  const DetectionSource source(&model_cameras, moving, detections, scene, options.input, configured.measurement());
+  TrackerOptions scored = options;
+  bool from_sequence = false;
+  if (options.hypotheses.count > 1 && options.hypotheses.from_sequence) {
+    TrackerOptions once = options;
+    once.hypotheses.count = 1;
+    const tracker_internal::Tracker first(model_cameras, scene, once, stationary);
+    DetectionCounts first_counts;
+    const tracker_internal::HypothesesResult first_pass =
+        tracker_internal::TrackWithHypotheses(first, source, once.hypotheses, &first_counts, nullptr);
+    from_sequence = ScoreWithEstimates(first_pass.tracker->Estimates(), static_cast<int>(scene.TrackedClasses().size()),
+                                       &scored.hypotheses);
+  }
+  const tracker_internal::Tracker initial(model_cameras, scene, scored, stationary);
   DetectionCounts counts;
   tracker_internal::HypothesesResult hypotheses =
-      tracker_internal::TrackWithHypotheses(initial, source, options.hypotheses, &counts, progress);
+      tracker_internal::TrackWithHypotheses(initial, source, scored.hypotheses, &counts, progress);
   if (progress) progress->Finish();
   hypotheses.tracker->FinishAll();
   TrackerResult result = hypotheses.tracker->TakeResult();
@@ -229,6 +246,9 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   report.tracklets_linked_longer_gaps = links.links_longer_gaps;
   for (const Tracklet& t : result.tracklets) ++report.tracklets_per_class[t.class_name];
   report.hypotheses = options.hypotheses.count;
+  report.hypotheses_from_sequence = from_sequence;
+  report.hypotheses_detection_probability = scored.hypotheses.detection_probability;
+  report.hypotheses_clutter_per_image = scored.hypotheses.clutter_per_image;
   report.hypothesis_branches = hypotheses.branches;
   report.hypotheses_merged = hypotheses.merged;
   report.hypothesis_cost = hypotheses.cost;

@@ -76,6 +76,11 @@ struct TrackerReport {
   bool noise_estimated = false;  // tracking.measurement.estimate_noise was on
   // What the sequence says about its cameras, detector and objects (sequence_statistics.h).
   SequenceEstimates estimates;
+  // hypotheses.from_sequence: the detection probability and clutter the histories were scored
+  // with, measured by a first pass that decided at once (false: the configured values).
+  bool hypotheses_from_sequence = false;
+  double hypotheses_detection_probability = 0.0;
+  double hypotheses_clutter_per_image = 0.0;
   // Defaults this rig cannot meet, and what they became (AdaptToRig), one line each.
   std::vector<std::string> adapted_to_rig;
   // How each moving camera was posed (the pipeline's lines: mount, frames without a pose).

@@ -41,6 +41,8 @@ class Tracker : public TrackUpdater {
   const MeasurementModel& measurement() const { return measurement_; }
   void FinishAll();
   TrackerResult TakeResult();
+  // What the sequence showed so far on the established tracks (sequence_statistics.h).
+  SequenceEstimates Estimates() const;
 
   // TrackUpdater: one detection's update of a track, with its bookkeeping and end rule.
   void Update(const Camera& camera, const PixelInnovation& linearised, const PixelObservation& o, bool whole_box,

@@ -103,6 +103,9 @@ TrackerOptions PeopleOptions(bool box_from_floor) {
   o.initiation.position_sigma_m = 0.2;
   o.motion.initial_velocity_sigma_m_per_s = 1.0;
   o.motion.initial_move_probability = 0.5;
+  // With hypotheses: scored with the configured detection probability and clutter, as the
+  // figures below were measured.
+  o.hypotheses.from_sequence = false;
   o.initiation.ray_distance_m = 0.3;
   o.initiation.max_reprojection_px = 60.0;
   o.initiation.min_distance_m = o.initiation.relaxed_distance_m = 0.5;
