@@ -5,6 +5,7 @@
 
 #include "mvtrack/tracking/tracker_internal.h"
 #include "mvtrack/util/error.h"
+#include "mvtrack/util/logging.h"
 #include "mvtrack/util/timer.h"
 
 namespace mvtrack {
@@ -224,6 +225,8 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   TrackerOptions scored = options;
   bool from_sequence = false;
   if (options.hypotheses.count > 1 && options.hypotheses.from_sequence) {
+    MVTRACK_LOG_INFO("track: a first pass deciding at once measures the detection probability and clutter the "
+                     "histories are scored with (tracking.hypotheses.from_sequence)");
     TrackerOptions once = options;
     once.hypotheses.count = 1;
     const tracker_internal::Tracker first(model_cameras, scene, once, stationary);
