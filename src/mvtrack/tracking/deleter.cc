@@ -1,8 +1,8 @@
 #include "mvtrack/tracking/deleter.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
-#include <optional>
 
 #include "mvtrack/util/error.h"
 
@@ -54,15 +54,9 @@ void Deleter::ClockSingleCamera(std::span<const Camera> cameras, uint64_t workin
   // A one-model filter has no resting model (its slot 0 is whatever the model is).
   const bool rests = t->state.num_models > 1 && MostProbableModel(t->state) == kRestModel;
   if (!single_camera_ || options_.max_cameras_missing_at_rest < 0 || measured_by != 1 || !rests) return;
-  const Eigen::Vector3d p = t->state.CombinedPosition().mean;
-  int missing = 0;
-  for (size_t c = 0; c < cameras.size(); ++c) {
-    const uint64_t bit = CameraBit(static_cast<int>(c));
-    if (!(working_cameras & bit) || (t->cameras_this_frame & bit)) continue;
-    const std::optional<Eigen::Vector2d> px = cameras[c].ProjectWorld(p);
-    if (px && cameras[c].InImage(*px) && ++missing > options_.max_cameras_missing_at_rest) return;
-  }
-  ++t->single_camera_clock_stopped_frames;
+  const uint64_t missing =
+      CamerasInView(cameras, t->state.CombinedPosition().mean, working_cameras & ~t->cameras_this_frame);
+  if (std::popcount(missing) <= options_.max_cameras_missing_at_rest) ++t->single_camera_clock_stopped_frames;
 }
 
 void Deleter::EndInvalid(int frame, const TrackingVolume& volume, std::vector<Track>* tracks) {
@@ -85,7 +79,8 @@ void Deleter::EndLost(int frame, std::vector<Track>* tracks) {
       t.keep_until_frame = t.last_measurement_frame;
       ++counts_.missed;
     }
-    if (single_camera_ && !t.ended() && frame - t.last_multi_camera_frame - t.single_camera_clock_stopped_frames >= max_single_camera_frames_) {
+    const int single_camera_frames = frame - t.last_multi_camera_frame - t.single_camera_clock_stopped_frames;
+    if (single_camera_ && !t.ended() && single_camera_frames >= max_single_camera_frames_) {
       t.keep_until_frame = t.last_measurement_frame;
       ++counts_.single_camera;
     }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 
 #include <fmt/format.h>
 
@@ -65,12 +64,10 @@ void SequenceStatistics::AddFrame(int frame, std::span<const Camera> cameras, ui
   }
   for (const Track& t : tracks) {
     if (t.ended() || !deleter.Established(t)) continue;
-    const Eigen::Vector3d p = t.state.CombinedPosition().mean;
+    const uint64_t in_view = CamerasInView(cameras, t.state.CombinedPosition().mean, recently_working);
     for (size_t c = 0; c < cameras.size(); ++c) {
       const uint64_t bit = CameraBit(static_cast<int>(c));
-      if (!(recently_working & bit)) continue;
-      const std::optional<Eigen::Vector2d> px = cameras[c].ProjectWorld(p);
-      if (!px || !cameras[c].InImage(*px)) continue;
+      if (!(in_view & bit)) continue;
       ++cameras_[c].in_view;
       if (t.cameras_this_frame & bit) ++cameras_[c].measured;
     }

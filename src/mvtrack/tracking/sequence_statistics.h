@@ -3,10 +3,12 @@
 // tracking on the established tracks (measured by two cameras for ending.min_measured_s, so
 // no longer their birth's guess): per camera, how often it detects an object it has in its
 // image (detection probability, occlusions included) and how many of its detections updated no
-// track (clutter: false positives, objects no track stands for, new tracks' first boxes); the scatter of box heights about the heights the tracks predict (with
+// track (clutter: false positives, objects no track stands for, new tracks' first boxes); the
+// scatter of box heights about the heights the tracks predict (with
 // measurement.box_height_log_sigma); and how fast the tracks move. Each comes with how sure
 // it is: an interval or the count it rests on. `mvtrack track` prints them beside the
-// configured values they correspond to; the tracker does not feed them back.
+// configured values they correspond to; with hypotheses.from_sequence the detection
+// probability and clutter also score the histories (ScoreWithEstimates), the rest is not fed back.
 //
 // Small and fixed in size (counters and histograms): the beam search copies whole trackers.
 

@@ -7,7 +7,10 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
+#include <span>
 
+#include "mvtrack/camera/camera.h"
 #include "mvtrack/tracking/imm_filter.h"
 #include "mvtrack/tracking/rts_smoother.h"
 #include "mvtrack/util/chunked_vector.h"
@@ -47,6 +50,18 @@ struct Track {
 // The bit of camera c in Track::cameras_this_frame (cameras beyond 64 have none: the
 // multi-view association refuses such rigs, the per-camera one needs none).
 inline uint64_t CameraBit(int camera) { return camera < 64 ? uint64_t{1} << camera : 0; }
+
+// The cameras among `among` (bits, CameraBit) that have `point_in_world` in their image.
+inline uint64_t CamerasInView(std::span<const Camera> cameras, const Eigen::Vector3d& point_in_world, uint64_t among) {
+  uint64_t in_view = 0;
+  for (size_t c = 0; c < cameras.size(); ++c) {
+    const uint64_t bit = CameraBit(static_cast<int>(c));
+    if (!(among & bit)) continue;
+    const std::optional<Eigen::Vector2d> px = cameras[c].ProjectWorld(point_in_world);
+    if (px && cameras[c].InImage(*px)) in_view |= bit;
+  }
+  return in_view;
+}
 
 // Whole frames in a duration (at least one).
 inline int FramesIn(double seconds, double fps) { return std::max(1, static_cast<int>(std::lround(seconds * fps))); }

@@ -220,8 +220,10 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   for (size_t c = 0; c < model_cameras.size(); ++c)
     if (std::none_of(moving.begin(), moving.end(), [&](const CameraPath& p) { return p.camera == static_cast<int>(c); }))
       stationary.push_back(model_cameras[c]);
-  const tracker_internal::Tracker configured(model_cameras, scene, options, stationary);
-  const DetectionSource source(&model_cameras, moving, detections, scene, options.input, configured.measurement());
+  // The source makes the observations with the model every tracker starts from (its noise
+  // estimates are each tracker's own).
+  const MeasurementModel measurement(options.measurement, scene.TrackedClasses());
+  const DetectionSource source(&model_cameras, moving, detections, scene, options.input, measurement);
   TrackerOptions scored = options;
   bool from_sequence = false;
   if (options.hypotheses.count > 1 && options.hypotheses.from_sequence) {
