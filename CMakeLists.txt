@@ -100,9 +100,11 @@ if(MVTRACK_BUILD_TESTS)
   add_test(NAME scripts.perturbed_runs COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/perturbed_runs_test.py
            $<TARGET_FILE:mvtrack>)
   # The generalisation protocol (scripts/generalisation.py, docs/results.md) on a small subset: two real
-  # datasets, as they are, at half their frame rate and with 5 % of the boxes dropped once.
+  # datasets, as they are, at half their frame rate and with 5 % of the boxes dropped once; --set with
+  # the people preset's own end margin exercises the option change without changing a figure.
   add_test(NAME scripts.generalisation COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/generalisation.py
            --datasets cmc1 wildtrack --seeds 1 --min-mean 0.85 --mvtrack $<TARGET_FILE:mvtrack>
+           --set tracking.volume.end_margin_m=0.25
            --work ${CMAKE_BINARY_DIR}/generalisation --json ${CMAKE_BINARY_DIR}/generalisation/quick.json)
   set_tests_properties(scripts.generalisation PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: " TIMEOUT 600)
   add_subdirectory(tests/e2e)  # web apps in headless Chromium (node + playwright-core)

@@ -32,6 +32,8 @@ tracking:
     point: centre
     # A detector's box centre wanders in proportion to the box: about 0.04-0.06 of the box
     # height from the projected body centre, about 0.08 sqrt(w h) for a person's box (w ~ 0.36 h).
+    # Added in quadrature, a box edge's own few pixels (2 px) matter only for small boxes: the
+    # box term is 12-50 px for people 150-600 px tall.
     sigma_px: 2.0
     box_sigma_fraction: 0.08
     # A real detector's low confidence marks a doubtful box (merged or partial, in a crowd),
@@ -65,8 +67,9 @@ tracking:
     # person's height through a crossing.
     move_acceleration_noise_m_per_s2: 0.5
     move_vertical_acceleration_noise_m_per_s2: 0.1
+    # A new person's velocity is unknown up to a brisk walk: 1 m/s (the sequences' 95th
+    # percentile of walking speed is 0.9-1.8 m/s on CMC and WILDTRACK; `mvtrack track` prints it).
     initial_velocity_sigma_m_per_s: 1.0
-    initial_move_probability: 0.5
   association:
     # A person's box centre is uncertain by tens of pixels: a wider gate than tableware's.
     gate_chi2: 20.0
@@ -86,11 +89,15 @@ tracking:
     exclusion_distance_m: 0.4
     exclusion_cost: 20.0
   initiation:
+    # Rays of two cameras to one person pass within a body's radius: the new track's centre is
+    # known to about that.
     position_sigma_m: 0.2
-    # Rays of two cameras to one person pass within a body's radius.
     ray_distance_m: 0.3
     # Three sigmas of a person's box centre (about 20 px at 1080p).
     max_reprojection_px: 60.0
+    # A box within a body's width of a tracked person is that person seen again (merged, cut,
+    # or a neighbour's), not a new one; people do not stack, so no closer births ever (the
+    # TSD's relaxed distance lets a plate start on a plate).
     min_distance_m: 0.5
     relaxed_distance_m: 0.5
   duplicates:

@@ -19,6 +19,10 @@ scripts/perturbed_runs.py's functions with the settings of their ctests:
 
   scripts/generalisation.py                       # every dataset, 4 seeds (about 10 min here)
   scripts/generalisation.py --datasets cmc2 --seeds 8 --json out.json
+  scripts/generalisation.py --datasets cmc1 cmc2 wildtrack --set tracking.association.gate_chi2=25
+With --set KEY=VALUE (repeatable) every run's config has that option changed (the dataset's
+rig.yaml, or the built-in config as `mvtrack config show` prints it): one change tried on every
+dataset and perturbation at once; VALUE is read as YAML.
 Exit 0 with "SKIPPED: ..." when the shared data is absent (the ctest's skip)."""
 
 import argparse
@@ -30,6 +34,8 @@ import subprocess
 import sys
 import tarfile
 import tempfile
+
+import yaml
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "scripts"))
@@ -91,11 +97,34 @@ def prepare(mvtrack, shared, work, name):
     return trial, evaluate
 
 
-def score_variant(mvtrack, trial, evaluate, scratch, label, every=1, drop=0.0, seed=0):
+def set_options(mvtrack, copy, config, settings):
+    """Writes the copy's rig.yaml with `settings` ((dotted key, YAML value) pairs) applied; returns it."""
+    rig = copy / "rig.yaml"
+    if config is None:
+        rig.write_text(subprocess.run([mvtrack, "--quiet", "config", "show"], check=True, capture_output=True,
+                                      text=True).stdout)
+    with open(rig) as f:
+        text = yaml.load(f, Loader=perturbed_runs.LOADER)
+    for key, value in settings:
+        *path, last = key.split(".")
+        node = text
+        for part in path:  # a file on a preset holds only the sections it changes
+            node = node.setdefault(part, {})
+            if not isinstance(node, dict):
+                sys.exit(f"generalisation: --set {key}: {part} is not a section in {rig}")
+        node[last] = yaml.load(value, Loader=perturbed_runs.LOADER)  # mvtrack refuses an unknown key
+    with open(rig, "w") as f:
+        yaml.dump(text, f, Dumper=perturbed_runs.DUMPER, default_flow_style=None, sort_keys=False)
+    return str(rig)
+
+
+def score_variant(mvtrack, trial, evaluate, scratch, label, every=1, drop=0.0, seed=0, settings=()):
     copy = scratch / label
     shutil.rmtree(copy, ignore_errors=True)
     shutil.copytree(trial, copy, ignore=shutil.ignore_patterns(*perturbed_runs.OUTPUTS))
     config = str(copy / "rig.yaml") if (copy / "rig.yaml").exists() else None
+    if settings:
+        config = set_options(mvtrack, copy, config, settings)
     if every > 1:
         config = perturbed_runs.keep_every(mvtrack, copy, config, every, 0)
     if drop > 0:
@@ -109,15 +138,27 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--datasets", nargs="+", choices=DATASETS, default=list(DATASETS))
     p.add_argument("--seeds", type=int, default=4, help="runs with 5 %% of the boxes dropped (default 4)")
+    p.add_argument("--first-seed", type=int, default=101,
+                   help="seed of the first dropped-box run (default 101: the people options were compared on "
+                        "scripts/perturbed_runs.py's seeds 1-32, and runs on those seeds favour the values chosen "
+                        "on them)")
     p.add_argument("--no-half-rate", action="store_true", help="skip the half frame rate run")
     p.add_argument("--shared", type=pathlib.Path, default=ROOT.parent / "shared" / "data")
     p.add_argument("--work", type=pathlib.Path, default=ROOT / "build" / "generalisation")
     p.add_argument("--mvtrack", default=str(ROOT / "build" / "src" / "mvtrack" / "cli" / "mvtrack"))
     p.add_argument("--json", type=pathlib.Path, help="write every run and the summary here")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="change this option in every run's config (repeatable), e.g. tracking.association.gate_chi2=25")
     p.add_argument("--min-mean", type=float, help="exit 1 when the mean MOTA or IDF1 over the datasets is below this")
     a = p.parse_args()
     if a.seeds < 0:
         sys.exit("generalisation: --seeds must be >= 0")
+    settings = []
+    for item in a.set:
+        key, eq, value = item.partition("=")
+        if not eq or not key:
+            sys.exit(f"generalisation: --set {item}: expected KEY=VALUE, e.g. tracking.association.gate_chi2=25")
+        settings.append((key, value))
     a.work.mkdir(parents=True, exist_ok=True)
     results = {}
     with tempfile.TemporaryDirectory(prefix="mvtrack_generalisation_") as tmp:
@@ -129,12 +170,13 @@ def main():
                 continue
             trial, evaluate = prepared
             try:
-                runs = [score_variant(a.mvtrack, trial, evaluate, scratch, "as is")]
+                runs = [score_variant(a.mvtrack, trial, evaluate, scratch, "as is", settings=settings)]
                 if not a.no_half_rate:
-                    runs.append(score_variant(a.mvtrack, trial, evaluate, scratch, "half rate", every=2))
-                for s in range(1, a.seeds + 1):
+                    runs.append(score_variant(a.mvtrack, trial, evaluate, scratch, "half rate", every=2,
+                                              settings=settings))
+                for s in range(a.first_seed, a.first_seed + a.seeds):
                     runs.append(score_variant(a.mvtrack, trial, evaluate, scratch, f"drop 5% seed {s}", drop=0.05,
-                                              seed=s))
+                                              seed=s, settings=settings))
             except subprocess.CalledProcessError as e:
                 sys.exit(f"generalisation: {name}: `{' '.join(map(str, e.cmd))}` failed (exit {e.returncode})")
             results[name] = runs

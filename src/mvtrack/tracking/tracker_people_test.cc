@@ -102,7 +102,6 @@ TrackerOptions PeopleOptions(bool box_from_floor) {
   o.motion.move_acceleration_noise_m_per_s2 = 0.5;
   o.initiation.position_sigma_m = 0.2;
   o.motion.initial_velocity_sigma_m_per_s = 1.0;
-  o.motion.initial_move_probability = 0.5;
   // With hypotheses: scored with the configured detection probability and clutter, as the
   // figures below were measured.
   o.hypotheses.from_sequence = false;
