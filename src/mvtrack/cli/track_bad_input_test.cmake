@@ -2,7 +2,8 @@
 #   unknown classes and detections far outside the image: warned about / counted, skipped;
 #   a NaN in a detections file and an empty detections file: exit 1 with a message naming
 #   the file, and no trajectories, CSV or plots written;
-#   poses that put a camera inside the table: a warning naming the camera, tracking still runs.
+#   poses that put a camera inside the table: a warning naming the camera, tracking still runs;
+#   detections made on larger images than the rig says: a warning per camera saying so.
 set(W ${OUT_DIR}/track_bad_input)
 file(REMOVE_RECURSE ${W})
 set(T ${W}/s910t01)
@@ -100,3 +101,21 @@ if(NOT rc EQUAL 1)
 endif()
 expect_match("old.yaml:2: 'tracking.hypotheses' has moved: it is now 'tracking.hypotheses.count'")
 expect_no_outputs()
+
+# Detections made on 1280 x 720 frames with a rig config that says 640 x 360: tracking runs,
+# and a warning per camera says how many boxes lie outside its image and what to give.
+execute_process(COMMAND ${MVTRACK} --quiet config show RESULT_VARIABLE rc OUTPUT_VARIABLE shown)
+string(REPLACE "width_px: 1280, height_px: 720" "width_px: 640, height_px: 360" small "${shown}")
+if(small STREQUAL shown)
+  message(FATAL_ERROR "config show: no 'width_px: 1280, height_px: 720' to replace")
+endif()
+file(WRITE ${W}/small.yaml "${small}")
+file(REMOVE ${outputs})
+execute_process(COMMAND ${MVTRACK} track ${T} --config ${W}/small.yaml RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                ERROR_VARIABLE err)
+set(LAST "${out}${err}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "track with a too small image size: exit ${rc}, expected 0\n${LAST}")
+endif()
+expect_match("camera '[a-z-]+': [0-9]+ of [0-9]+ boxes \\([0-9]+ %\\) lie outside its 640 x 360 px image")
+expect_match("Give the camera the intrinsics of the video they were made on")

@@ -39,6 +39,41 @@ DetectionSource::DetectionSource(const std::vector<Camera>& cameras, const std::
   }
   path_of_camera_.assign(cameras.size(), -1);
   pose_sigma_px_.assign(cameras.size(), 0.0);
+  CheckImageSizes();
+}
+
+bool DetectionSource::OutsideImage(const Intrinsics& intr, double x_px, double y_px) const {
+  const double margin_x = options_.max_outside_fraction * intr.width_px;
+  const double margin_y = options_.max_outside_fraction * intr.height_px;
+  return x_px < -margin_x || x_px > intr.width_px + margin_x || y_px < -margin_y || y_px > intr.height_px + margin_y;
+}
+
+void DetectionSource::CheckImageSizes() {
+  for (size_t c = 0; c < cameras_.size(); ++c) {
+    const Intrinsics& intr = cameras_[c].intrinsics();
+    int64_t boxes = 0, outside = 0;
+    double max_x = 0.0, max_y = 0.0;
+    for (const std::vector<Detection>& frame : detections_[c].frames)
+      for (const Detection& d : frame) {
+        const double x = d.x_centre_px, y = measurement_.MeasuredY(d);
+        const bool known = d.class_id >= 0 && d.class_id < static_cast<int>(class_map_[c].size()) &&
+                           class_map_[c][d.class_id] >= 0;
+        if (!known || !std::isfinite(x) || !std::isfinite(y)) continue;
+        ++boxes;
+        max_x = std::max(max_x, x);
+        max_y = std::max(max_y, y);
+        outside += OutsideImage(intr, x, y);
+      }
+    if (boxes == 0 || static_cast<double>(outside) <= kMaxShareOutsideImage * static_cast<double>(boxes)) continue;
+    image_size_warnings_.push_back(fmt::format(
+        "camera '{}': {} of {} boxes ({:.0f} %) lie outside its {} x {} px image (their points reach {:.0f} x "
+        "{:.0f} px) and are not used: were the detections made on images of another size? Give the camera the "
+        "intrinsics of the video they were made on (width_px, height_px, fx, fy, cx, cy; `mvtrack "
+        "calibrate-intrinsics`)",
+        cameras_[c].name(), outside, boxes, 100.0 * static_cast<double>(outside) / static_cast<double>(boxes),
+        intr.width_px, intr.height_px, max_x, max_y));
+    MVTRACK_LOG_WARN("tracker: {}", image_size_warnings_.back());
+  }
 }
 
 DetectionSource::DetectionSource(std::vector<Camera>* cameras, const std::vector<CameraPath>& moving,
@@ -110,8 +145,6 @@ void DetectionSource::Frame(int frame, std::vector<PixelObservation>* out, Detec
       (*movable_cameras_)[c].SetPose(*pose[static_cast<size_t>(frame)]);
     }
     const Intrinsics& intr = cameras_[c].intrinsics();
-    const double margin_x = options_.max_outside_fraction * intr.width_px;
-    const double margin_y = options_.max_outside_fraction * intr.height_px;
     const size_t first = out->size();
     boxes_.clear();
     for (const Detection& d : frames[frame]) {
@@ -125,8 +158,7 @@ void DetectionSource::Frame(int frame, std::vector<PixelObservation>* out, Detec
       const double x = d.x_centre_px;
       const double y = measurement_.MeasuredY(d);
       if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(d.confidence) || !std::isfinite(d.width_px) ||
-          !std::isfinite(d.height_px) || x < -margin_x || x > intr.width_px + margin_x || y < -margin_y ||
-          y > intr.height_px + margin_y) {
+          !std::isfinite(d.height_px) || OutsideImage(intr, x, y)) {
         ++counts->invalid;
         continue;
       }

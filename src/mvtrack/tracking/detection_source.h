@@ -70,12 +70,20 @@ class DetectionSource {
   int num_frames() const { return num_frames_; }
   // Detected classes no tracked class matches, in order of first appearance.
   const std::vector<std::string>& unknown_classes() const { return unknown_classes_; }
+  // One line per camera of which more than kMaxShareOutsideImage of the boxes (of known
+  // classes) measure a point beyond the image by more than max_outside_fraction: a detector's
+  // boxes lie in the image it ran on, so the detections were made on images of another size
+  // or the camera's intrinsics are not its own. Says how many, how far out, and what to check.
+  const std::vector<std::string>& image_size_warnings() const { return image_size_warnings_; }
+  static constexpr double kMaxShareOutsideImage = 0.05;
 
   // Valid observations of frame `frame` into *out (cleared first); counts what was rejected.
   void Frame(int frame, std::vector<PixelObservation>* out, DetectionCounts* counts) const;
 
  private:
   void SuppressDuplicates(size_t first, std::vector<PixelObservation>* out, DetectionCounts* counts) const;
+  bool OutsideImage(const Intrinsics& intr, double x_px, double y_px) const;
+  void CheckImageSizes();
 
   const std::vector<Camera>& cameras_;
   std::vector<Camera>* movable_cameras_ = nullptr;
@@ -88,6 +96,7 @@ class DetectionSource {
   const MeasurementModel& measurement_;
   std::vector<std::vector<int>> class_map_;  // per camera: class_id → tracked class or -1
   std::vector<std::string> unknown_classes_;
+  std::vector<std::string> image_size_warnings_;
   int num_frames_ = 0;
   // Per accepted observation of the camera being read: its detection (for the duplicate
   // suppression); buffers reused between calls.

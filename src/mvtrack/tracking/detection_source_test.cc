@@ -115,3 +115,52 @@ TEST(DetectionSource, AMovingCameraIsPlacedPerFrameAndUnusedWithoutAPose) {
 
 }  // namespace
 }  // namespace mvtrack
+
+namespace mvtrack {
+namespace {
+
+// Detections made on 1280 x 720 frames, read with a camera configured as 640 x 360: the boxes
+// beyond its image are not used, and the source says which camera, how many and what to check.
+TEST(DetectionSource, BoxesOutsideTheConfiguredImageSayTheImageSizeIsWrong) {
+  std::vector<Camera> cameras = test::RingCameras(2);
+  Intrinsics small = cameras[1].intrinsics();
+  small.width_px = 640;
+  small.height_px = 360;
+  cameras[1] = Camera(cameras[1].name(), small, cameras[1].world_from_cam());
+  const SceneConfig scene = test::MakeScene({{"cup", false}});
+  CameraDetections dets;
+  const int cup = dets.InternClass("cup"), chair = dets.InternClass("chair");
+  // 100 boxes spread over a 1280 x 720 frame; a chair (no tracked class) far outside.
+  for (int i = 0; i < 100; ++i)
+    dets.frames.push_back({{cup, 12.8 * i + 6.0, 100.0, 20, 20, 0.9}, {chair, 5000, 5000, 20, 20, 0.9}});
+  const std::vector<CameraDetections> per_camera = {dets, dets};
+  const InputOptions input;  // max_outside_fraction 0.25: points beyond x = 800 px are out: 37
+  const DetectionSource source(cameras, per_camera, scene, input,
+                               MeasurementModel(MeasurementOptions(), scene.TrackedClasses()));
+  ASSERT_EQ(source.image_size_warnings().size(), 1u);
+  const std::string& w = source.image_size_warnings()[0];
+  EXPECT_NE(w.find("camera '" + cameras[1].name() + "': 37 of 100 boxes (37 %) lie outside its 640 x 360 px image"),
+            std::string::npos)
+      << w;
+  EXPECT_NE(w.find("width_px, height_px"), std::string::npos) << w;
+  std::vector<PixelObservation> obs;
+  DetectionCounts counts;
+  int used_by_small = 0;
+  for (int f = 0; f < 100; ++f) {
+    source.Frame(f, &obs, &counts);
+    for (const PixelObservation& o : obs) used_by_small += o.camera == 1;
+  }
+  EXPECT_EQ(used_by_small, 63);
+  EXPECT_EQ(counts.invalid, 37);
+  // At most 5 % outside (a detector's boxes at the image's edges, annotations of people half
+  // out of view) is no sign of a wrong size.
+  for (int i = 0; i < 95; ++i) dets.frames[i][0].x_centre_px = 300.0;
+  const std::vector<CameraDetections> few_outside = {dets, dets};
+  EXPECT_TRUE(DetectionSource(cameras, few_outside, scene, input,
+                              MeasurementModel(MeasurementOptions(), scene.TrackedClasses()))
+                  .image_size_warnings()
+                  .empty());
+}
+
+}  // namespace
+}  // namespace mvtrack

@@ -266,6 +266,7 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   report.detections.duplicate = counts.duplicate;
   report.detections.without_camera_pose = counts.without_camera_pose;
   report.unknown_classes = source.unknown_classes();
+  report.image_size_warnings = source.image_size_warnings();
   report.num_frames = source.num_frames();
   report.num_cameras = static_cast<int>(cameras.size());
   report.seconds_total = total.ElapsedSeconds();

@@ -49,6 +49,7 @@ struct TrackerReport {
   int64_t cut_boxes_used = 0;           // of those, updates read as a box cut at the bottom (cut_box_probability)
   int64_t box_heights_used = 0;         // whole boxes whose height also updated the track (box_from_floor)
   std::vector<std::string> unknown_classes;
+  std::vector<std::string> image_size_warnings;  // cameras whose boxes lie outside their image (DetectionSource)
   int tracks_started = 0;
   int64_t detections_outside_volume = 0;  // unused detections whose ray misses the tracking volume
   int tracks_deleted_as_duplicates = 0; // near an older track of the class soon after birth
