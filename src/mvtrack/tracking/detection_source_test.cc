@@ -113,12 +113,6 @@ TEST(DetectionSource, AMovingCameraIsPlacedPerFrameAndUnusedWithoutAPose) {
   EXPECT_EQ(counts.total, 1 + 1 + 2 + 2);
 }
 
-}  // namespace
-}  // namespace mvtrack
-
-namespace mvtrack {
-namespace {
-
 // Detections made on 1280 x 720 frames, read with a camera configured as 640 x 360: the boxes
 // beyond its image are not used, and the source says which camera, how many and what to check.
 TEST(DetectionSource, BoxesOutsideTheConfiguredImageSayTheImageSizeIsWrong) {
@@ -135,8 +129,8 @@ TEST(DetectionSource, BoxesOutsideTheConfiguredImageSayTheImageSizeIsWrong) {
     dets.frames.push_back({{cup, 12.8 * i + 6.0, 100.0, 20, 20, 0.9}, {chair, 5000, 5000, 20, 20, 0.9}});
   const std::vector<CameraDetections> per_camera = {dets, dets};
   const InputOptions input;  // max_outside_fraction 0.25: points beyond x = 800 px are out: 37
-  const DetectionSource source(cameras, per_camera, scene, input,
-                               MeasurementModel(MeasurementOptions(), scene.TrackedClasses()));
+  const MeasurementModel measurement(MeasurementOptions(), scene.TrackedClasses());  // the source keeps references
+  const DetectionSource source(cameras, per_camera, scene, input, measurement);
   ASSERT_EQ(source.image_size_warnings().size(), 1u);
   const std::string& w = source.image_size_warnings()[0];
   EXPECT_NE(w.find("camera '" + cameras[1].name() + "': 37 of 100 boxes (37 %) lie outside its 640 x 360 px image"),
@@ -156,10 +150,7 @@ TEST(DetectionSource, BoxesOutsideTheConfiguredImageSayTheImageSizeIsWrong) {
   // out of view) is no sign of a wrong size.
   for (int i = 0; i < 95; ++i) dets.frames[i][0].x_centre_px = 300.0;
   const std::vector<CameraDetections> few_outside = {dets, dets};
-  EXPECT_TRUE(DetectionSource(cameras, few_outside, scene, input,
-                              MeasurementModel(MeasurementOptions(), scene.TrackedClasses()))
-                  .image_size_warnings()
-                  .empty());
+  EXPECT_TRUE(DetectionSource(cameras, few_outside, scene, input, measurement).image_size_warnings().empty());
 }
 
 }  // namespace
