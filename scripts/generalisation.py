@@ -99,23 +99,16 @@ def prepare(mvtrack, shared, work, name):
 
 def set_options(mvtrack, copy, config, settings):
     """Writes the copy's rig.yaml with `settings` ((dotted key, YAML value) pairs) applied; returns it."""
-    rig = copy / "rig.yaml"
-    if config is None:
-        rig.write_text(subprocess.run([mvtrack, "--quiet", "config", "show"], check=True, capture_output=True,
-                                      text=True).stdout)
-    with open(rig) as f:
-        text = yaml.load(f, Loader=perturbed_runs.LOADER)
-    for key, value in settings:
-        *path, last = key.split(".")
-        node = text
-        for part in path:  # a file on a preset holds only the sections it changes
-            node = node.setdefault(part, {})
-            if not isinstance(node, dict):
-                sys.exit(f"generalisation: --set {key}: {part} is not a section in {rig}")
-        node[last] = yaml.load(value, Loader=perturbed_runs.LOADER)  # mvtrack refuses an unknown key
-    with open(rig, "w") as f:
-        yaml.dump(text, f, Dumper=perturbed_runs.DUMPER, default_flow_style=None, sort_keys=False)
-    return str(rig)
+    def change(text):
+        for key, value in settings:
+            *path, last = key.split(".")
+            node = text
+            for part in path:  # a file on a preset holds only the sections it changes
+                node = node.setdefault(part, {})
+                if not isinstance(node, dict):
+                    sys.exit(f"generalisation: --set {key}: {part} is not a section of the rig config")
+            node[last] = yaml.load(value, Loader=perturbed_runs.LOADER)  # mvtrack refuses an unknown key
+    return perturbed_runs.edit_rig(mvtrack, copy, config, change)
 
 
 def score_variant(mvtrack, trial, evaluate, scratch, label, every=1, drop=0.0, seed=0, settings=()):

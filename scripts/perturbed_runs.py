@@ -81,6 +81,13 @@ def keep_every(mvtrack, trial, config, every, phase):
                             for r in rows[1:] if r and keep(int(r[column]))]
         with open(path, "w", newline="") as f:
             csv.writer(f, lineterminator="\n").writerows(kept)
+    return edit_rig(mvtrack, trial, config, lambda text: text.update(fps=float(text["fps"]) / every))
+
+
+def edit_rig(mvtrack, trial, config, change):
+    """Applies `change` (a function of the loaded YAML mapping) to `trial`'s rig.yaml, which is
+    first `config` as `mvtrack config show` prints it (the built-in config when None) unless
+    `config` is that file already; returns its path."""
     rig = trial / "rig.yaml"
     if config != str(rig):
         shown = subprocess.run([mvtrack, "--quiet", "config", "show"] + (["--config", config] if config else []),
@@ -88,7 +95,7 @@ def keep_every(mvtrack, trial, config, every, phase):
         rig.write_text(shown)
     with open(rig) as f:
         text = yaml.load(f, Loader=LOADER)
-    text["fps"] = float(text["fps"]) / every
+    change(text)
     with open(rig, "w") as f:
         yaml.dump(text, f, Dumper=DUMPER, default_flow_style=None, sort_keys=False)
     return str(rig)

@@ -17,11 +17,12 @@ file(COPY_FILE ${P}.cameraposes.groundtruth.yaml ${P}.cameraposes.yaml)
 set(outputs ${P}.3dtrajetories.yaml ${P}.3dtrajetories.csv ${P}.3dtrajetories.png
             ${P}.3dtrajetories.finalpositions.png)
 
+# track(<expected exit code> [extra arguments of mvtrack track...])
 function(track expect_rc)
   file(REMOVE ${outputs})
-  execute_process(COMMAND ${MVTRACK} track ${T} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  execute_process(COMMAND ${MVTRACK} track ${T} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL expect_rc)
-    message(FATAL_ERROR "track: exit ${rc}, expected ${expect_rc}\n${out}\n${err}")
+    message(FATAL_ERROR "track ${ARGN}: exit ${rc}, expected ${expect_rc}\n${out}\n${err}")
   endif()
   set(LAST "${out}${err}" PARENT_SCOPE)
 endfunction()
@@ -81,24 +82,13 @@ expect_match("camera 'table-top' at \\([-0-9.]+, [-0-9.]+, 0.50\\) m is inside/u
 
 # A preset that names no cameras given as the rig (people: a preset holds no room): exit 1
 # saying to write a rig config on it, nothing written.
-file(REMOVE ${outputs})
-execute_process(COMMAND ${MVTRACK} track ${T} --config people.yaml RESULT_VARIABLE rc OUTPUT_VARIABLE out
-                ERROR_VARIABLE err)
-set(LAST "${out}${err}")
-if(NOT rc EQUAL 1)
-  message(FATAL_ERROR "track --config people.yaml: exit ${rc}, expected 1\n${LAST}")
-endif()
+track(1 --config people.yaml)
 expect_match("no cameras: a preset names none; write a rig config with `preset: people` and your cameras")
 expect_no_outputs()
 
 # A rig config with a flat tracking key of an earlier release: exit 1 naming its new place.
 file(WRITE ${W}/old.yaml "preset: tsd\ntracking: {hypotheses: 8}\n")
-execute_process(COMMAND ${MVTRACK} track ${T} --config ${W}/old.yaml RESULT_VARIABLE rc OUTPUT_VARIABLE out
-                ERROR_VARIABLE err)
-set(LAST "${out}${err}")
-if(NOT rc EQUAL 1)
-  message(FATAL_ERROR "track with an old key: exit ${rc}, expected 1\n${LAST}")
-endif()
+track(1 --config ${W}/old.yaml)
 expect_match("old.yaml:2: 'tracking.hypotheses' has moved: it is now 'tracking.hypotheses.count'")
 expect_no_outputs()
 
@@ -110,12 +100,6 @@ if(small STREQUAL shown)
   message(FATAL_ERROR "config show: no 'width_px: 1280, height_px: 720' to replace")
 endif()
 file(WRITE ${W}/small.yaml "${small}")
-file(REMOVE ${outputs})
-execute_process(COMMAND ${MVTRACK} track ${T} --config ${W}/small.yaml RESULT_VARIABLE rc OUTPUT_VARIABLE out
-                ERROR_VARIABLE err)
-set(LAST "${out}${err}")
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "track with a too small image size: exit ${rc}, expected 0\n${LAST}")
-endif()
+track(0 --config ${W}/small.yaml)
 expect_match("camera '[a-z-]+': [0-9]+ of [0-9]+ boxes \\([0-9]+ %\\) lie outside its 640 x 360 px image")
 expect_match("Give the camera the intrinsics of the video they were made on")

@@ -42,6 +42,11 @@ DetectionSource::DetectionSource(const std::vector<Camera>& cameras, const std::
   CheckImageSizes();
 }
 
+int DetectionSource::TrackedClass(size_t camera, const Detection& d) const {
+  const std::vector<int>& map = class_map_[camera];
+  return d.class_id >= 0 && d.class_id < static_cast<int>(map.size()) ? map[static_cast<size_t>(d.class_id)] : -1;
+}
+
 bool DetectionSource::OutsideImage(const Intrinsics& intr, double x_px, double y_px) const {
   const double margin_x = options_.max_outside_fraction * intr.width_px;
   const double margin_y = options_.max_outside_fraction * intr.height_px;
@@ -56,9 +61,7 @@ void DetectionSource::CheckImageSizes() {
     for (const std::vector<Detection>& frame : detections_[c].frames)
       for (const Detection& d : frame) {
         const double x = d.x_centre_px, y = measurement_.MeasuredY(d);
-        const bool known = d.class_id >= 0 && d.class_id < static_cast<int>(class_map_[c].size()) &&
-                           class_map_[c][d.class_id] >= 0;
-        if (!known || !std::isfinite(x) || !std::isfinite(y)) continue;
+        if (TrackedClass(c, d) < 0 || !std::isfinite(x) || !std::isfinite(y)) continue;
         ++boxes;
         max_x = std::max(max_x, x);
         max_y = std::max(max_y, y);
@@ -149,8 +152,7 @@ void DetectionSource::Frame(int frame, std::vector<PixelObservation>* out, Detec
     boxes_.clear();
     for (const Detection& d : frames[frame]) {
       ++counts->total;
-      const int class_index = (d.class_id >= 0 && d.class_id < static_cast<int>(class_map_[c].size()))
-                                  ? class_map_[c][d.class_id] : -1;
+      const int class_index = TrackedClass(c, d);
       if (class_index < 0) {
         ++counts->unknown_class;
         continue;

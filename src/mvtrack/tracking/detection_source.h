@@ -82,6 +82,8 @@ class DetectionSource {
 
  private:
   void SuppressDuplicates(size_t first, std::vector<PixelObservation>* out, DetectionCounts* counts) const;
+  // The tracked class of camera `camera`'s detection `d`, or -1.
+  int TrackedClass(size_t camera, const Detection& d) const;
   bool OutsideImage(const Intrinsics& intr, double x_px, double y_px) const;
   void CheckImageSizes();
 

@@ -82,7 +82,9 @@ TEST(SequenceStatistics, FindsEachCamerasDetectionProbabilityClutterAndTheSpeed)
     EXPECT_NEAR(k.detection_probability, truth, 0.03);
     EXPECT_LE(k.detection_probability_low, k.detection_probability);
     EXPECT_GE(k.detection_probability_high, k.detection_probability);
-    if (c == 1) EXPECT_LT(k.detection_probability_high - k.detection_probability_low, 0.06);
+    if (c == 1) {
+      EXPECT_LT(k.detection_probability_high - k.detection_probability_low, 0.06);
+    }
     EXPECT_NEAR(k.unexplained_per_frame, c == 2 ? 3.0 : 0.0, 0.05);
   }
   EXPECT_NEAR(e.cameras[2].unexplained_per_frame_sigma, std::sqrt(3.0 * kFrames) / kFrames, 0.01);
