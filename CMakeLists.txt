@@ -99,6 +99,8 @@ if(MVTRACK_BUILD_TESTS)
   # The perturbation study behind docs/results.md's "mean of N runs with boxes dropped" figures.
   add_test(NAME scripts.perturbed_runs COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/perturbed_runs_test.py
            $<TARGET_FILE:mvtrack>)
+  # The likeliest-acceleration fit that docs/results.md compares the tracker's own estimate with.
+  add_test(NAME scripts.acceleration_fit COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/acceleration_fit_test.py)
   # The generalisation protocol (scripts/generalisation.py, docs/results.md) on a small subset: two real
   # datasets, as they are, at half their frame rate and with 5 % of the boxes dropped once; --set with
   # the people preset's own end margin exercises the option change without changing a figure.

@@ -64,7 +64,8 @@ tracking:
     model: constant_velocity
     # Walking is smooth: speed changes by about 0.5 m/s within a second; a person's height
     # much less (0.1 m/s within a second: sitting down takes a few), so a track keeps its
-    # person's height through a crossing.
+    # person's height through a crossing. `mvtrack track` prints how hard the sequence's own
+    # tracks accelerate (motion.acceleration_from_sequence: true tracks with that).
     move_acceleration_noise_m_per_s2: 0.5
     move_vertical_acceleration_noise_m_per_s2: 0.1
     # A new person's velocity is unknown up to a brisk walk: 1 m/s (the sequences' 95th

@@ -76,6 +76,15 @@ void RunTrackCommand(const TrackCommandOptions& options) {
     std::cout << fmt::format("histories scored with detection probability {:.3f} and {:.2f} false boxes per image and "
                              "class, measured by a first pass that decided at once (tracking.hypotheses.from_sequence)\n",
                              r.hypotheses_detection_probability, r.hypotheses_clutter_per_image);
+  if (r.acceleration_measured)
+    std::cout << fmt::format("accelerations the sequence's own tracks show: {:.2f} m/s² horizontally (95 %: {:.2f}-{:.2f}, "
+                             "{} tracks, {} passes); {} (tracking.motion.acceleration_from_sequence)\n",
+                             r.acceleration.sigma_m_per_s2, r.acceleration.sigma_low_m_per_s2,
+                             r.acceleration.sigma_high_m_per_s2, r.acceleration.tracks, r.acceleration_passes,
+                             r.acceleration_from_sequence
+                                 ? fmt::format("tracked with {:.2f} instead of the configured {:.2f}",
+                                               r.acceleration_noise_m_per_s2, o.motion.move_acceleration_noise_m_per_s2)
+                                 : fmt::format("tracked with the configured {:.2f}", r.acceleration_noise_m_per_s2));
   for (const auto& [name, count] : r.tracklets_per_class) std::cout << fmt::format("  {}: {}\n", name, count);
   std::cout << "wrote " << report.trial.TrajectoriesPath().string() << "\n      "
             << report.trial.TrajectoriesCsvPath().string() << "\n";

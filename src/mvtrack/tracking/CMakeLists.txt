@@ -1,6 +1,7 @@
 # module tracking: see docs/architecture.md
 mvtrack_add_library(NAME mvtrack_tracking
   SRCS
+    acceleration_noise_estimator.cc
     assignment.cc
     associator.cc
     beam_search.cc
@@ -25,7 +26,7 @@ mvtrack_add_library(NAME mvtrack_tracking
   PUBLIC_LINK mvtrack_io mvtrack_camera mvtrack_util)
 
 mvtrack_add_test(NAME tracking_test
-  SRCS assignment_test.cc ekf_update_test.cc imm_filter_test.cc motion_model_test.cc initiator_test.cc multi_view_association_test.cc
+  SRCS acceleration_noise_estimator_test.cc assignment_test.cc ekf_update_test.cc imm_filter_test.cc motion_model_test.cc initiator_test.cc multi_view_association_test.cc
        rts_smoother_test.cc tracker_test.cc tracklet_linking_test.cc detection_source_test.cc
        tracker_rules_test.cc tracking_volume_test.cc
        pixel_noise_estimator_test.cc beam_search_test.cc tracker_people_test.cc

@@ -59,6 +59,9 @@ TrackerOptions CrowdOptions(int hypotheses, double margin) {
   // measured (this near-perfect synthetic detector's own keep the cups' identities shorter:
   // docs/results.md, "What each sequence says about itself").
   o.hypotheses.from_sequence = false;
+  // Filtered with the configured accelerations, as the figures below were measured (the
+  // scene's objects follow smooth paths, not white accelerations).
+  o.motion.acceleration_from_sequence = false;
   return o;
 }
 

@@ -35,6 +35,14 @@ struct MotionOptions {
   // height changes far less than their course, and a height that stays is what tells two
   // people apart where their paths cross.
   double move_vertical_acceleration_noise_m_per_s2 = 0.0;
+  // constant_velocity: how hard people (or whatever is tracked) accelerate differs by place and
+  // purpose (pedestrians crossing a square, people turning in a small room). Where first passes
+  // run (hypotheses.from_sequence) they measure the likeliest horizontal density on their own
+  // tracks (acceleration_noise_estimator.h) and `mvtrack track` prints it; true: the tracking
+  // uses it, starting the passes from move_acceleration_noise_m_per_s2 (kept where fewer than
+  // three tracks measure it). Off by default: on the people datasets it helps pedestrians
+  // crossing a square and costs people turning in a small room (docs/results.md).
+  bool acceleration_from_sequence = false;
   // Model switching rates: an object is picked up about every 3 s of rest and put down about
   // 1.6 s after (the 30 fps per-frame probabilities 0.01 and 0.02 as rates).
   double rest_to_move_rate_per_s = 0.30150;
@@ -52,6 +60,7 @@ struct MotionOptions {
     v("rest_position_noise_m_per_sqrt_s", rest_position_noise_m_per_sqrt_s, "rest_move: random-walk density of a resting object [m/sqrt(s)]");
     v("move_acceleration_noise_m_per_s2", move_acceleration_noise_m_per_s2, "white acceleration of a moving object [m/s^2]");
     v("move_vertical_acceleration_noise_m_per_s2", move_vertical_acceleration_noise_m_per_s2, "0: as move_acceleration_noise_m_per_s2; else its vertical part [m/s^2] (people keep their height)");
+    v("acceleration_from_sequence", acceleration_from_sequence, "constant_velocity: track with the horizontal acceleration density measured on the sequence's own tracks by first passes that decide at once (printed whenever such passes run), starting from move_acceleration_noise_m_per_s2 (kept where fewer than 3 tracks measure it)");
     v("rest_to_move_rate_per_s", rest_to_move_rate_per_s, "rest_move: rate of switching from resting to moving [1/s]");
     v("move_to_rest_rate_per_s", move_to_rest_rate_per_s, "rest_move: rate of switching from moving to resting [1/s]");
     v("random_walk_variance_m2_per_s", random_walk_variance_m2_per_s, "random_walk: position variance added per second [m^2/s]");

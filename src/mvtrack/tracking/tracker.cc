@@ -1,7 +1,9 @@
 #include "mvtrack/tracking/tracker.h"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
+#include <optional>
 
 #include "mvtrack/tracking/tracker_internal.h"
 #include "mvtrack/util/error.h"
@@ -206,7 +208,93 @@ SequenceEstimates Tracker::Estimates() const {
   return statistics_.Estimates(names);
 }
 
+AccelerationNoiseEstimate Tracker::EstimateAccelerationNoise() const {
+  MVTRACK_CHECK(options_.motion.model == MotionKind::kConstantVelocity);
+  AccelerationNoiseEstimator estimator(motion_, motion_.models[0].blocks(0, 1));  // [1 dt; 0 1]
+  for (const Track& t : finished_) estimator.AddTrack(t.steps);
+  return estimator.Estimate();
+}
+
 }  // namespace tracker_internal
+
+namespace {
+
+// motion.acceleration_from_sequence. Fewer tracks than this say more about themselves than
+// about the sequence.
+constexpr int kMinAccelerationTracks = 3;
+// From a drift to a thrown object: an estimate beyond is a failure, not an acceleration.
+constexpr double kAccelerationRange[2] = {0.05, 20.0};
+// The search stops when its next step would change the density by less than this share (well
+// below the estimate's own uncertainty over a sequence's tracks), or after this many passes.
+constexpr double kAccelerationTolerance = 0.01;
+constexpr int kMaxAccelerationPasses = 8;
+
+// What first passes that decide at once measure (hypotheses.from_sequence: the detection
+// probability and clutter; the constant_velocity model's accelerations), and the options the
+// tracking then uses.
+struct FirstPasses {
+  TrackerOptions scored;
+  bool from_sequence = false;
+  bool acceleration_measured = false;
+  bool acceleration_used = false;
+  int acceleration_passes = 0;
+  AccelerationNoiseEstimate acceleration;
+};
+
+FirstPasses RunFirstPasses(const std::vector<Camera>& model_cameras, const std::vector<Camera>& stationary,
+                           const SceneConfig& scene, const TrackerOptions& options, const DetectionSource& source) {
+  FirstPasses out;
+  out.scored = options;
+  TrackerOptions& scored = out.scored;
+  const bool measure_detection = options.hypotheses.count > 1 && options.hypotheses.from_sequence;
+  // The accelerations are measured where first passes run anyway, and where they are used.
+  const bool use_acceleration =
+      options.motion.model == MotionKind::kConstantVelocity && options.motion.acceleration_from_sequence;
+  const bool measure_acceleration =
+      options.motion.model == MotionKind::kConstantVelocity && (use_acceleration || measure_detection);
+  AccelerationSearch search(options.motion.move_acceleration_noise_m_per_s2, kAccelerationTolerance,
+                            kMaxAccelerationPasses);
+  if (!measure_detection && !measure_acceleration) return out;
+  MVTRACK_LOG_INFO("track: first passes deciding at once measure what the sequence shows ({}{}{})",
+                   measure_detection ? "detection probability and clutter: tracking.hypotheses.from_sequence" : "",
+                   measure_detection && measure_acceleration ? "; " : "",
+                   measure_acceleration ? "accelerations: tracking.motion.acceleration_from_sequence" : "");
+  std::optional<SequenceEstimates> estimates;
+  while (true) {
+    TrackerOptions once = scored;
+    once.hypotheses.count = 1;
+    once.motion.move_acceleration_noise_m_per_s2 = search.next();
+    const tracker_internal::Tracker pass(model_cameras, scene, once, stationary);
+    DetectionCounts first_counts;
+    const tracker_internal::HypothesesResult result =
+        tracker_internal::TrackWithHypotheses(pass, source, once.hypotheses, &first_counts, nullptr);
+    // Measured with the accelerations the tracking uses: the configured ones (the first
+    // pass) unless the sequence's are (the last).
+    if (!estimates || use_acceleration) estimates = result.tracker->Estimates();
+    if (!measure_acceleration) break;
+    result.tracker->FinishAll();
+    const AccelerationNoiseEstimate step = result.tracker->EstimateAccelerationNoise();
+    if (step.tracks < kMinAccelerationTracks) break;
+    const double at = search.next();
+    const bool again = search.Add(std::clamp(step.sigma_m_per_s2, kAccelerationRange[0], kAccelerationRange[1]));
+    MVTRACK_LOG_INFO("track: pass {} with accelerations of {:.3f} m/s² estimates {:.3f} ({} tracks)", search.passes(),
+                     at, step.sigma_m_per_s2, step.tracks);
+    if (!again) {
+      out.acceleration = WidenForMissingInformation(step, search.em_rate());
+      out.acceleration_measured = true;
+      break;
+    }
+  }
+  if (use_acceleration && out.acceleration_measured)
+    scored.motion.move_acceleration_noise_m_per_s2 = search.best();
+  if (measure_detection)
+    out.from_sequence = ScoreWithEstimates(*estimates, static_cast<int>(scene.TrackedClasses().size()), &scored.hypotheses);
+  out.acceleration_used = use_acceleration && out.acceleration_measured;
+  out.acceleration_passes = search.passes();
+  return out;
+}
+
+}  // namespace
 
 TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector<CameraDetections>& detections,
                            const SceneConfig& scene, const TrackerOptions& options, ProgressReporter* progress,
@@ -224,20 +312,8 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   // estimates are each tracker's own).
   const MeasurementModel measurement(options.measurement, scene.TrackedClasses());
   const DetectionSource source(&model_cameras, moving, detections, scene, options.input, measurement);
-  TrackerOptions scored = options;
-  bool from_sequence = false;
-  if (options.hypotheses.count > 1 && options.hypotheses.from_sequence) {
-    MVTRACK_LOG_INFO("track: a first pass deciding at once measures the detection probability and clutter the "
-                     "histories are scored with (tracking.hypotheses.from_sequence)");
-    TrackerOptions once = options;
-    once.hypotheses.count = 1;
-    const tracker_internal::Tracker first(model_cameras, scene, once, stationary);
-    DetectionCounts first_counts;
-    const tracker_internal::HypothesesResult first_pass =
-        tracker_internal::TrackWithHypotheses(first, source, once.hypotheses, &first_counts, nullptr);
-    from_sequence = ScoreWithEstimates(first_pass.tracker->Estimates(), static_cast<int>(scene.TrackedClasses().size()),
-                                       &scored.hypotheses);
-  }
+  const FirstPasses first = RunFirstPasses(model_cameras, stationary, scene, options, source);
+  const TrackerOptions& scored = first.scored;
   const tracker_internal::Tracker initial(model_cameras, scene, scored, stationary);
   DetectionCounts counts;
   tracker_internal::HypothesesResult hypotheses =
@@ -251,9 +327,14 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   report.tracklets_linked_longer_gaps = links.links_longer_gaps;
   for (const Tracklet& t : result.tracklets) ++report.tracklets_per_class[t.class_name];
   report.hypotheses = options.hypotheses.count;
-  report.hypotheses_from_sequence = from_sequence;
+  report.hypotheses_from_sequence = first.from_sequence;
   report.hypotheses_detection_probability = scored.hypotheses.detection_probability;
   report.hypotheses_clutter_per_image = scored.hypotheses.clutter_per_image;
+  report.acceleration_measured = first.acceleration_measured;
+  report.acceleration_from_sequence = first.acceleration_used;
+  report.acceleration_noise_m_per_s2 = scored.motion.move_acceleration_noise_m_per_s2;
+  report.acceleration_passes = first.acceleration_passes;
+  report.acceleration = first.acceleration;
   report.hypothesis_branches = hypotheses.branches;
   report.hypotheses_merged = hypotheses.merged;
   report.hypothesis_cost = hypotheses.cost;

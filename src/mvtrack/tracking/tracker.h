@@ -33,6 +33,7 @@
 #include "mvtrack/io/detections.h"
 #include "mvtrack/io/scene_config.h"
 #include "mvtrack/io/trajectories.h"
+#include "mvtrack/tracking/acceleration_noise_estimator.h"
 #include "mvtrack/tracking/detection_source.h"
 #include "mvtrack/tracking/pixel_noise_estimator.h"
 #include "mvtrack/tracking/sequence_statistics.h"
@@ -82,6 +83,16 @@ struct TrackerReport {
   bool hypotheses_from_sequence = false;
   double hypotheses_detection_probability = 0.0;
   double hypotheses_clutter_per_image = 0.0;
+  // constant_velocity, where first passes run (hypotheses.from_sequence or
+  // motion.acceleration_from_sequence): the likeliest horizontal acceleration density for the
+  // sequence's own tracks after `acceleration_passes` passes (AccelerationSearch), with its
+  // uncertainty (`acceleration_measured`: at least 3 tracks measured it); whether the tracks
+  // were filtered with it (motion.acceleration_from_sequence) and the density they were filtered with.
+  bool acceleration_measured = false;
+  bool acceleration_from_sequence = false;
+  double acceleration_noise_m_per_s2 = 0.0;
+  int acceleration_passes = 0;
+  AccelerationNoiseEstimate acceleration;
   // Defaults this rig cannot meet, and what they became (AdaptToRig), one line each.
   std::vector<std::string> adapted_to_rig;
   // How each moving camera was posed (the pipeline's lines: mount, frames without a pose).

@@ -7,6 +7,7 @@
 
 #include "mvtrack/camera/camera.h"
 #include "mvtrack/io/scene_config.h"
+#include "mvtrack/tracking/acceleration_noise_estimator.h"
 #include "mvtrack/tracking/associator.h"
 #include "mvtrack/tracking/beam_search.h"
 #include "mvtrack/tracking/deleter.h"
@@ -43,6 +44,10 @@ class Tracker : public TrackUpdater {
   TrackerResult TakeResult();
   // What the sequence showed so far on the established tracks (sequence_statistics.h).
   SequenceEstimates Estimates() const;
+  // After FinishAll: the horizontal acceleration density its finished tracks show, one EM
+  // step from the configured one (acceleration_noise_estimator.h). Only for the
+  // constant_velocity model (checked).
+  AccelerationNoiseEstimate EstimateAccelerationNoise() const;
 
   // TrackUpdater: one detection's update of a track, with its bookkeeping and end rule.
   void Update(const Camera& camera, const PixelInnovation& linearised, const PixelObservation& o, bool whole_box,

@@ -105,6 +105,9 @@ TrackerOptions PeopleOptions(bool box_from_floor) {
   // With hypotheses: scored with the configured detection probability and clutter, as the
   // figures below were measured.
   o.hypotheses.from_sequence = false;
+  // Filtered with the configured accelerations, as the figures below were measured (the
+  // scene's objects follow smooth paths, not white accelerations).
+  o.motion.acceleration_from_sequence = false;
   o.initiation.ray_distance_m = 0.3;
   o.initiation.max_reprojection_px = 60.0;
   o.initiation.min_distance_m = o.initiation.relaxed_distance_m = 0.5;
