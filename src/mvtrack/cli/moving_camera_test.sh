@@ -57,6 +57,11 @@ mota=$(echo "$gain" | awk '{print $2}')
 awk -v m="$mota" 'BEGIN { exit !(m > 0.0) }' || fail "the PoV camera did not raise MOTA ($mota)"
 share=$(grep "and by 'pov'" "$W/gain.log" | num "5 cm:")
 awk -v s="$share" 'BEGIN { exit !(s >= 80.0) }' || fail "only $share% of the poorly covered object-frames the PoV sees are tracked within 5 cm"
+# Of those, the ones the PoV's detector found: a part of them.
+seen_frames=$(grep "and by 'pov'" "$W/gain.log" | sed -n 's/.*: \([0-9]*\) object-frames.*/\1/p')
+found_frames=$(grep "with a box of 'pov' around them" "$W/gain.log" | sed -n 's/.*: \([0-9]*\) object-frames.*/\1/p')
+[ -n "$found_frames" ] && [ "$found_frames" -gt 0 ] && [ "$found_frames" -le "$seen_frames" ] ||
+  fail "object-frames the PoV detected ($found_frames) are not a part of those it sees ($seen_frames)"
 
 # Bad input: one message naming what to change, exit 1, nothing already written lost.
 cp "$P.pov.mount.yaml" "$W/mount.before"

@@ -1,6 +1,7 @@
 #include "mvtrack/pipeline/camera_gain.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <unordered_map>
 
@@ -98,6 +99,29 @@ CameraGainReport EvaluateCameraGain(const RigConfig& config, const TrialFiles& t
       const std::vector<std::string> seen = SeenByCameras(r.seen_by);
       return std::find(seen.begin(), seen.end(), camera) != seen.end();
     };
+    // The camera's boxes by frame, as tracked classes.
+    const CameraDetections& dets = in.detections[static_cast<size_t>(index)];
+    const auto path = std::find_if(in.moving.begin(), in.moving.end(), [&](const CameraPath& p) { return p.camera == index; });
+    Camera posed = in.cameras[static_cast<size_t>(index)];
+    const auto detected = [&](const GroundTruthRow& r) {
+      if (!poorly_seen(r) || r.frame < 0 || r.frame >= static_cast<int>(dets.frames.size())) return false;
+      if (path != in.moving.end()) {
+        if (r.frame >= static_cast<int>(path->world_from_cam.size()) || !path->world_from_cam[r.frame]) return false;
+        posed.SetPose(*path->world_from_cam[r.frame]);
+      }
+      const auto px = posed.ProjectWorld(r.position_in_world);
+      if (!px) return false;
+      const int c = config.scene.TrackedClassIndex(r.class_name);
+      for (const Detection& d : dets.frames[r.frame]) {
+        if (config.scene.TrackedClassIndex(dets.class_names[d.class_id]) != c) continue;
+        if (std::abs(px->x() - d.x_centre_px) <= 0.5 * d.width_px && std::abs(px->y() - d.y_centre_px) <= 0.5 * d.height_px)
+          return true;
+      }
+      return false;
+    };
+    report.poorly_covered_detected_with = TrackedWithin(truth, with_tracks, config.scene, report.within_m, detected);
+    report.poorly_covered_detected_without =
+        TrackedWithin(truth, result.tracklets, config.scene, report.within_m, detected);
     report.poorly_covered_seen_with = TrackedWithin(truth, with_tracks, config.scene, report.within_m, poorly_seen);
     report.poorly_covered_seen_without = TrackedWithin(truth, result.tracklets, config.scene, report.within_m, poorly_seen);
     report.poorly_covered_with = TrackedWithin(truth, with_tracks, config.scene, report.within_m, poorly);
@@ -137,6 +161,8 @@ std::string CameraGainReport::ToText() const {
   };
   share(fmt::format("seen by fewer than two stationary cameras and by '{}'", camera).c_str(), poorly_covered_seen_with,
         poorly_covered_seen_without);
+  share(fmt::format("... of them with a box of '{}' around them (its detector found them)", camera).c_str(),
+        poorly_covered_detected_with, poorly_covered_detected_without);
   share("seen by fewer than two stationary cameras", poorly_covered_with, poorly_covered_without);
   return s;
 }

@@ -4,7 +4,8 @@
 // cameras) and both results are scored against the truth; with a truth that says which
 // cameras see each object (groundtruth.csv's `seen_by`, simulated trials with a moving
 // camera), also the object-frames the trial's stationary cameras cover poorly (fewer than two
-// of them see the object) and the camera sees: the share tracked within `within_m`.
+// of them see the object) and the camera sees: the share tracked within `within_m`, and of
+// those the share the camera's detector found.
 
 #include <filesystem>
 #include <functional>
@@ -35,6 +36,10 @@ struct CameraGainReport {
   bool has_visibility = false;  // the truth has seen_by
   // Fewer than two stationary cameras see the object, `camera` does: tracked with / without it.
   CoverageShare poorly_covered_seen_with, poorly_covered_seen_without;
+  // ... and `camera` detected it: a box of its tracked class (merged classes alike) holds the
+  // projection of its position (at that frame's pose, for a moving camera). What a tracker can
+  // use at most of the shares above: a detector that misses the object leaves nothing to track.
+  CoverageShare poorly_covered_detected_with, poorly_covered_detected_without;
   // Fewer than two stationary cameras see the object, whoever else does.
   CoverageShare poorly_covered_with, poorly_covered_without;
   std::string ToText() const;
