@@ -80,6 +80,19 @@ std::string Cell(const std::optional<T>& v) {
 
 }  // namespace
 
+void ReadSequenceColumns(const StageSummary& track, BatchSummaryRow* row) {
+  for (const auto& [k, v] : track) {
+    if (!k.starts_with("detected:")) continue;
+    const std::optional<double> p = Number<double>(track, k);
+    if (p && (!row->detection_probability_min || *p < *row->detection_probability_min)) {
+      row->detection_probability_min = p;
+      row->camera_detecting_least = k.substr(9);
+    }
+  }
+  row->speed_p95_m_per_s = Number<double>(track, "speed_p95_m_per_s");
+  row->accelerations_m_per_s2 = Number<double>(track, "accelerations_m_per_s2");
+}
+
 std::vector<BatchSummaryRow> SummarizeBatch(const std::vector<BatchTrialResult>& results) {
   std::vector<BatchSummaryRow> rows;
   for (const BatchTrialResult& r : results) {
@@ -97,9 +110,11 @@ std::vector<BatchSummaryRow> SummarizeBatch(const std::vector<BatchTrialResult>&
       row.tracklets = SummaryValue<int>(*summary, "track", "tracklets");
       row.mota = SummaryValue<double>(*summary, "evaluate", "mota");
       row.idf1 = SummaryValue<double>(*summary, "evaluate", "idf1");
-      if (const StageOutcome* t = summary->Find("track"))
+      if (const StageOutcome* t = summary->Find("track")) {
         for (const auto& [k, v] : t->summary)
           if (k.starts_with("class:")) row.tracklets_per_class[k.substr(6)] = std::stoi(v);
+        ReadSequenceColumns(t->summary, &row);
+      }
     }
     rows.push_back(row);
   }
@@ -126,6 +141,7 @@ std::vector<BatchSummaryRow> SummarizeTrialFolders(const std::vector<DatasetTria
     row.tracklets = Number<int>(track, "tracklets");
     for (const auto& [k, v] : track)
       if (k.starts_with("class:")) row.tracklets_per_class[k.substr(6)] = Number<int>(track, k).value_or(0);
+    ReadSequenceColumns(track, &row);
     ReadEvaluationJson(TrialOutputPath(t, "evaluation.json"), &row);
     rows.push_back(row);
   }
@@ -136,13 +152,16 @@ void WriteBatchSummaryCsv(std::ostream& out, const std::vector<BatchSummaryRow>&
   std::set<std::string> classes;
   for (const auto& r : rows)
     for (const auto& [c, n] : r.tracklets_per_class) classes.insert(c);
-  out << "prefix,status,seconds,cameras_used,calibration_rms_px,frames,tracklets,mota,idf1,error,dir";
+  out << "prefix,status,seconds,cameras_used,calibration_rms_px,frames,tracklets,mota,idf1,"
+         "detection_probability_min,camera_detecting_least,speed_p95_m_per_s,accelerations_m_per_s2,error,dir";
   for (const auto& c : classes) out << "," << CsvField("tracklets:" + c);
   out << "\n";
   for (const auto& r : rows) {
     out << r.prefix << "," << r.status << "," << fmt::format("{:.3f}", r.seconds) << "," << Cell(r.cameras_used)
         << "," << Cell(r.calibration_rms_px) << "," << Cell(r.frames) << "," << Cell(r.tracklets) << ","
-        << Cell(r.mota) << "," << Cell(r.idf1) << "," << CsvField(r.error) << "," << CsvField(r.dir.string());
+        << Cell(r.mota) << "," << Cell(r.idf1) << "," << Cell(r.detection_probability_min) << ","
+        << CsvField(r.camera_detecting_least) << "," << Cell(r.speed_p95_m_per_s) << ","
+        << Cell(r.accelerations_m_per_s2) << "," << CsvField(r.error) << "," << CsvField(r.dir.string());
     for (const auto& c : classes) {
       const auto it = r.tracklets_per_class.find(c);
       out << "," << (it == r.tracklets_per_class.end() ? 0 : it->second);

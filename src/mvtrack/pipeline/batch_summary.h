@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mvtrack/pipeline/batch.h"
+#include "mvtrack/pipeline/stage_stamp.h"
 
 namespace mvtrack {
 
@@ -26,7 +27,17 @@ struct BatchSummaryRow {
   std::map<std::string, int> tracklets_per_class;
   std::optional<double> mota;
   std::optional<double> idf1;
+  // What the sequence showed (the track stage's record): the camera that detected the tracks
+  // it had in view least often and that share, the 95th percentile of moving tracks' speed,
+  // the accelerations of the people model's tracks.
+  std::optional<double> detection_probability_min;
+  std::string camera_detecting_least;
+  std::optional<double> speed_p95_m_per_s;
+  std::optional<double> accelerations_m_per_s2;
 };
+
+// The track stage's record of what the sequence showed, into `row`'s fields for it.
+void ReadSequenceColumns(const StageSummary& track, BatchSummaryRow* row);
 
 // Joins the batch results with each trial's `.mvtrack/run_summary.yaml`.
 std::vector<BatchSummaryRow> SummarizeBatch(const std::vector<BatchTrialResult>& results);
@@ -39,6 +50,7 @@ std::vector<BatchSummaryRow> SummarizeBatch(const std::vector<BatchTrialResult>&
 std::vector<BatchSummaryRow> SummarizeTrialFolders(const std::vector<DatasetTrial>& trials);
 
 // Columns: prefix,status,seconds,cameras_used,calibration_rms_px,frames,tracklets,mota,idf1,
+// detection_probability_min,camera_detecting_least,speed_p95_m_per_s,accelerations_m_per_s2,
 // error,dir, then one `tracklets:<class>` column per class seen in any trial.
 void WriteBatchSummaryCsv(std::ostream& out, const std::vector<BatchSummaryRow>& rows);
 void WriteBatchSummaryCsv(const std::filesystem::path& path, const std::vector<BatchSummaryRow>& rows);

@@ -103,6 +103,18 @@ TEST(RunTrial, SkipsUpToDateStagesAndRerunsFromAChangedOption) {
   }
   EXPECT_EQ(fs::last_write_time(trial.TrajectoriesPath()), trajectories_time);
   EXPECT_GT(std::stoi(second.Find("track")->summary.at("tracklets")), 0);
+  // ... and what the sequence showed: each camera's share of detected track-frames; no
+  // accelerations for the tableware model (this 3-second trial's objects do not move).
+  const StageSummary& track = second.Find("track")->summary;
+  int cameras_detecting = 0;
+  for (const auto& [key, value] : track) {
+    if (!key.starts_with("detected:")) continue;
+    ++cameras_detecting;
+    EXPECT_GT(std::stod(value), 0.2) << key;
+    EXPECT_LE(std::stod(value), 1.0) << key;
+  }
+  EXPECT_GE(cameras_detecting, 2);
+  EXPECT_EQ(track.count("accelerations_m_per_s2"), 0u);
 
   // A plotting option changes: the plots and the stages after them rerun, the earlier ones
   // stay up to date.

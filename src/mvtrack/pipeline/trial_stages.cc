@@ -260,6 +260,25 @@ TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial,
                           {"cameras", std::to_string(result.report.num_cameras)},
                           {"seconds", fmt::format("{:.3f}", in.seconds_reading + timer.ElapsedSeconds())}};
   for (const auto& [cls, n] : result.report.tracklets_per_class) summary["class:" + cls] = std::to_string(n);
+  // What the sequence showed (sequence_statistics.h, acceleration_noise_estimator.h), for a
+  // batch's summary: a camera far below the others, a sequence unlike the rest.
+  const TrackerReport& r = result.report;
+  for (const CameraEstimates& c : r.estimates.cameras) {
+    if (c.track_frames_in_view == 0) continue;
+    summary["detected:" + c.camera] = fmt::format("{:.4f}", c.detection_probability);
+    summary["unexplained_per_frame:" + c.camera] = fmt::format("{:.3f}", c.unexplained_per_frame);
+  }
+  if (r.estimates.box_heights > 0)
+    summary["box_height_log_sigma"] = fmt::format("{:.4f}", r.estimates.box_height_log_sigma);
+  if (r.estimates.moving_track_frames > 0) {
+    summary["speed_median_m_per_s"] = fmt::format("{:.3f}", r.estimates.speed_median_m_per_s);
+    summary["speed_p95_m_per_s"] = fmt::format("{:.3f}", r.estimates.speed_p95_m_per_s);
+  }
+  if (r.acceleration_measured) {
+    summary["accelerations_m_per_s2"] = fmt::format("{:.4f}", r.acceleration.sigma_m_per_s2);
+    summary["accelerations_low_m_per_s2"] = fmt::format("{:.4f}", r.acceleration.sigma_low_m_per_s2);
+    summary["accelerations_high_m_per_s2"] = fmt::format("{:.4f}", r.acceleration.sigma_high_m_per_s2);
+  }
   WriteStageSummary(trial.dir, "track", summary);
   return result;
 }
