@@ -2,7 +2,7 @@
 // How hard the objects of a sequence accelerate, measured on its own tracks
 // (`tracking.motion.acceleration_from_sequence`): the maximum-likelihood white-acceleration
 // density of the constant-velocity model, horizontally (the vertical part stays configured: a
-// person's height barely moves, and what little it moves is not what tells people apart).
+// person's height barely changes, and what vertical motion the tracks show is mostly box noise).
 //
 // One estimate is one expectation-maximisation step (Shumway & Stoffer 1982): the RTS smoother
 // of each finished track, run with the model's density q₀, gives the expected squared
@@ -18,11 +18,11 @@
 // point by secant steps instead (4-6 passes where plain steps need tens).
 //
 // The uncertainty treats tracks, not frames, as independent (a walker's accelerations are
-// correlated for seconds): the ratio estimator's standard error over tracks and Student's t with
-// one degree of freedom fewer than tracks, for one step. The
-// likeliest density is the step's fixed point q = M(q), so a fluctuation of the step's
-// statistic moves it by that fluctuation over 1 − M'(q) (AccelerationSearch::em_rate): with
-// noisy positions M' is near 1 and the density far less certain than one step's spread.
+// correlated for seconds): for one step, the ratio estimator's standard error over tracks with
+// Student's t at one degree of freedom fewer than tracks. The likeliest density is the step's
+// fixed point q = M(q), so a fluctuation of the step's statistic moves it by that fluctuation
+// over 1 − M'(q) (AccelerationSearch::em_rate): with noisy positions M' is near 1 and the
+// density far less certain than one step's spread.
 
 #include <cstdint>
 #include <vector>
