@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include "mvtrack/util/error.h"
@@ -22,54 +21,34 @@ double StudentT975(int df) {
 
 }  // namespace
 
-AccelerationNoiseEstimator::AccelerationNoiseEstimator(const MotionModels& models, double dt_s)
-    : model_(models.models[0]) {
-  MVTRACK_CHECK(models.num_models == 1 && !model_.HoldsVelocityAtZero() && dt_s > 0.0);
+AccelerationNoiseEstimator::AccelerationNoiseEstimator(const MotionModels& models, double dt_s) : models_(models) {
+  MVTRACK_CHECK(models.num_models == 1 && !models.models[0].HoldsVelocityAtZero() && dt_s > 0.0);
   Eigen::Matrix2d unit;
   unit << dt_s * dt_s * dt_s / 3.0, dt_s * dt_s / 2.0, dt_s * dt_s / 2.0, dt_s;
   unit_noise_inverse_ = unit.inverse();
 }
 
-void AccelerationNoiseEstimator::AddSteps() {
-  if (steps_.size() < 2) return;
-  const Matrix6d& f = model_.transition;
-  Gaussian6 next = steps_.back().filtered.Unpack();  // smoothed state of step k + 1
-  double sum = 0.0;
-  int64_t count = 0;
-  for (size_t k = steps_.size() - 1; k-- > 0;) {
-    const Gaussian6 start = steps_[k + 1].start.Unpack();
-    Gaussian6 predicted;
-    model_.Predict(start, &predicted);
-    const Eigen::LDLT<Matrix6d> ldlt(predicted.cov);
-    if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) {
-      next = steps_[k].filtered.Unpack();  // as the smoother does (RtsStepBack)
-      continue;
-    }
-    // G = P₀ Fᵀ P_p⁻¹.
-    const Matrix6d gain = ldlt.solve(model_.Transition(start.cov)).transpose();
-    if (!gain.allFinite()) {
-      next = steps_[k].filtered.Unpack();
-      continue;
-    }
-    Gaussian6 smoothed;
-    smoothed.mean = start.mean + gain * (next.mean - predicted.mean);
-    smoothed.cov = start.cov + gain * (next.cov - predicted.cov) * gain.transpose();
-    smoothed.cov = 0.5 * (smoothed.cov + smoothed.cov.transpose());
-    const Matrix6d cross = next.cov * gain.transpose();  // Cov(x_{k+1}, x_k | all)
-    const Vector6d deviation = next.mean - f * smoothed.mean;
-    const Matrix6d expected = deviation * deviation.transpose() + next.cov - cross * f.transpose() -
-                              f * cross.transpose() + f * smoothed.cov * f.transpose();
-    for (int axis = 0; axis < 2; ++axis) {
-      Eigen::Matrix2d block;
-      block << expected(axis, axis), expected(axis, axis + 3), expected(axis + 3, axis), expected(axis + 3, axis + 3);
-      sum += 0.5 * (unit_noise_inverse_ * block).trace();
-      ++count;
-    }
-    next = smoothed;
+void AccelerationNoiseEstimator::AddInterval(const Gaussian6& smoothed, const Gaussian6& next, const Matrix6d& gain) {
+  const Matrix6d& f = models_.models[0].transition;
+  const Matrix6d cross = next.cov * gain.transpose();  // Cov(x_{k+1}, x_k | all)
+  const Vector6d deviation = next.mean - f * smoothed.mean;
+  const Matrix6d expected = deviation * deviation.transpose() + next.cov - cross * f.transpose() -
+                            f * cross.transpose() + f * smoothed.cov * f.transpose();
+  for (int axis = 0; axis < 2; ++axis) {
+    Eigen::Matrix2d block;
+    block << expected(axis, axis), expected(axis, axis + 3), expected(axis + 3, axis), expected(axis + 3, axis + 3);
+    track_sum_ += 0.5 * (unit_noise_inverse_ * block).trace();
+    ++track_count_;
   }
-  if (count == 0) return;
-  sums_.push_back(sum);
-  counts_.push_back(count);
+}
+
+void AccelerationNoiseEstimator::EndTrack() {
+  if (track_count_ > 0) {
+    sums_.push_back(track_sum_);
+    counts_.push_back(track_count_);
+  }
+  track_sum_ = 0.0;
+  track_count_ = 0;
 }
 
 AccelerationNoiseEstimate AccelerationNoiseEstimator::Estimate() const {

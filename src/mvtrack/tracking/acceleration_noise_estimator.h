@@ -43,26 +43,37 @@ struct AccelerationNoiseEstimate {
 
 class AccelerationNoiseEstimator {
  public:
-  // `models`: a single constant-velocity model (checked), the one the tracks were filtered with.
+  // `models`: a single constant-velocity model (checked), the one the tracks were filtered
+  // with; it must outlive the estimator.
   AccelerationNoiseEstimator(const MotionModels& models, double dt_s);
 
-  // One finished track's filter steps, one per frame (rts_smoother.h). Tracks shorter than
-  // two steps add nothing.
+  // One finished track's filter steps, one per frame (rts_smoother.h), smoothed backwards with
+  // the smoother's own step. Tracks shorter than two steps add nothing.
   template <typename Steps>
   void AddTrack(const Steps& steps) {
-    steps_.clear();
-    for (size_t k = 0; k < steps.size(); ++k) steps_.push_back(steps[k]);
-    AddSteps();
+    if (steps.size() < 2) return;
+    Gaussian6 next = steps[steps.size() - 1].filtered.Unpack();  // smoothed state of step k + 1
+    for (size_t k = steps.size() - 1; k-- > 0;) {
+      Gaussian6 smoothed = next;
+      Matrix6d gain;
+      if (RtsStepBack(models_, steps[k], steps[k + 1], &smoothed, &gain)) AddInterval(smoothed, next, gain);
+      next = smoothed;
+    }
+    EndTrack();
   }
 
   AccelerationNoiseEstimate Estimate() const;
 
  private:
-  void AddSteps();
+  // The interval k -> k + 1 of the track being added: smoothed states of both ends and the
+  // smoother gain G_k between them.
+  void AddInterval(const Gaussian6& smoothed, const Gaussian6& next, const Matrix6d& gain);
+  void EndTrack();
 
-  const MotionModel& model_;
+  const MotionModels& models_;
   Eigen::Matrix2d unit_noise_inverse_;  // Q₁⁻¹
-  std::vector<FilterStep> steps_;       // the track being added
+  double track_sum_ = 0.0;              // the track being added
+  int64_t track_count_ = 0;
   std::vector<double> sums_;            // per track: Σ ½ tr(Q₁⁻¹ E[e eᵀ]) over intervals and axes
   std::vector<int64_t> counts_;         // per track: intervals × 2
 };

@@ -52,7 +52,7 @@ bool SolveSpd(const Eigen::Matrix<double, N, N>& a, const Eigen::Matrix<double, 
 // spend most of a trial in.
 template <int N>
 bool StepBack(const Eigen::Matrix<double, N, 6>& cross_top, const Gaussian6& start, const Gaussian6& predicted,
-              Gaussian6* smoothed) {
+              Gaussian6* smoothed, Matrix6d* gain_out) {
   const Eigen::Matrix<double, N, N> predicted_cov = predicted.cov.template topLeftCorner<N, N>();
   Eigen::Matrix<double, N, 6> gain_t;
   if (!SolveSpd<N, 6>(predicted_cov, cross_top, &gain_t) || !gain_t.allFinite()) return false;
@@ -61,6 +61,10 @@ bool StepBack(const Eigen::Matrix<double, N, 6>& cross_top, const Gaussian6& sta
   const Eigen::Matrix<double, N, N> delta = smoothed->cov.template topLeftCorner<N, N>() - predicted_cov;
   const Matrix6d cov = start.cov + gain * delta * gain_t;
   smoothed->cov = 0.5 * (cov + cov.transpose());
+  if (gain_out) {
+    gain_out->setZero();
+    gain_out->template leftCols<N>() = gain;
+  }
   return true;
 }
 
@@ -70,7 +74,8 @@ bool StepBack(const Eigen::Matrix<double, N, 6>& cross_top, const Gaussian6& sta
 // model, the mixed state of the chosen model for the IMM), x_p, P_p the prediction for k+1
 // and C = Cov(x_{k+1}, x_k) = F P_0, the smoother gain is G = Cᵀ P_p⁻¹ = P_0 Fᵀ P_p⁻¹; then
 //   x_s(k) = x_0 + G (x_s(k+1) − x_p),  P_s(k) = P_0 + G (P_s(k+1) − P_p) Gᵀ.
-void RtsStepBack(const MotionModels& models, const FilterStep& step, const FilterStep& next, Gaussian6* smoothed) {
+bool RtsStepBack(const MotionModels& models, const FilterStep& step, const FilterStep& next, Gaussian6* smoothed,
+                 Matrix6d* gain) {
   MVTRACK_CHECK(next.model >= 0 && next.model < models.num_models);
   const MotionModel& model = models.models[next.model];
   const Gaussian6 start = next.start.Unpack();
@@ -78,9 +83,10 @@ void RtsStepBack(const MotionModels& models, const FilterStep& step, const Filte
   model.Predict(start, &predicted);
   const Matrix6d cross = model.Transition(start.cov);
   const bool ok = model.HoldsVelocityAtZero()
-                      ? StepBack<3>(cross.topRows<3>(), start, predicted, smoothed)
-                      : StepBack<6>(cross, start, predicted, smoothed);
+                      ? StepBack<3>(cross.topRows<3>(), start, predicted, smoothed, gain)
+                      : StepBack<6>(cross, start, predicted, smoothed, gain);
   if (!ok) *smoothed = step.filtered.Unpack();
+  return ok;
 }
 
 Eigen::Matrix3d PositiveSemidefinite(const Eigen::Matrix3d& cov) {

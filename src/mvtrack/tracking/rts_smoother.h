@@ -22,8 +22,11 @@ struct FilterStep {
 
 // One step of the backward pass: on entry `smoothed` is step k+1's smoothed state
 // (`next`), on return step k's (`step`). When the prediction into k+1 cannot be inverted
-// (not positive definite) step k keeps its filtered estimate.
-void RtsStepBack(const MotionModels& models, const FilterStep& step, const FilterStep& next, Gaussian6* smoothed);
+// (not positive definite) step k keeps its filtered estimate and the step returns false.
+// `gain`, when given, receives the smoother gain G_k (its columns beyond the model's moving
+// part zero for the resting model): Cov(x_{k+1}, x_k | all) = P_s(k+1) G_kᵀ.
+bool RtsStepBack(const MotionModels& models, const FilterStep& step, const FilterStep& next, Gaussian6* smoothed,
+                 Matrix6d* gain = nullptr);
 
 // A position covariance as it is written: symmetric, no eigenvalue below zero. The backward
 // pass adds a difference of covariances, which can leave an eigenvalue a rounding error below

@@ -45,7 +45,7 @@ class Tracker : public TrackUpdater {
   // What the sequence showed so far on the established tracks (sequence_statistics.h).
   SequenceEstimates Estimates() const;
   // After FinishAll: the horizontal acceleration density its finished tracks show, one EM
-  // step from the configured one (acceleration_noise_estimator.h). Only for the
+  // step from the density they were filtered with (acceleration_noise_estimator.h). Only for the
   // constant_velocity model (checked).
   AccelerationNoiseEstimate EstimateAccelerationNoise() const;
 
