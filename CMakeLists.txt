@@ -101,6 +101,8 @@ if(MVTRACK_BUILD_TESTS)
            $<TARGET_FILE:mvtrack>)
   # The likeliest-acceleration fit that docs/results.md compares the tracker's own estimate with.
   add_test(NAME scripts.acceleration_fit COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/acceleration_fit_test.py)
+  # The rescaling of a trial's pixels behind the independent_sim.*_images_x* tests.
+  add_test(NAME scripts.rescale_trial COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/rescale_trial_test.py)
   # The generalisation protocol (scripts/generalisation.py, docs/results.md) on a small subset: two real
   # datasets, as they are, at half their frame rate and with 5 % of the boxes dropped once; --set with
   # the people preset's own end margin exercises the option change without changing a figure.

@@ -35,3 +35,19 @@ mvtrack_independent_sim_test(s952t01 s952t01 0.85 0.90)
 mvtrack_independent_sim_test(s951t01_two_cameras s951t01 0.78 0.60 "table-side;front"
                              "adapted to this rig: tracking.initiation.multi_class_min_cameras 3 -> 2")
 mvtrack_independent_sim_test(s952t01_two_cameras s952t01 0.53 0.47 "table-side;front")
+
+# The same trial through cameras of a third and of half the resolution (every box and the
+# built-in intrinsics rescaled: a 4K and a 640 x 360 camera on the same mounts): the pixel noise
+# is estimated and the gates are in sigmas, so the figures stay within a hundredth of the
+# trial's own (docs/results.md, "Other image sizes").
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+foreach(scale 3 0.5)
+  add_test(NAME independent_sim.s951t01_images_x${scale} COMMAND ${CMAKE_COMMAND}
+    -DMVTRACK=$<TARGET_FILE:mvtrack> -DDATA_DIR=${MVTRACK_EXTERNAL_DATA_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR} -DTRIAL=s951t01 -DNAME=s951t01_images_x${scale} -DMIN_MOTA=0.91
+    -DMIN_IDF1=0.90 -DSCALE=${scale} -DPYTHON=$<TARGET_FILE:Python3::Interpreter>
+    -DRESCALE=${CMAKE_SOURCE_DIR}/scripts/rescale_trial.py
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/independent_sim_test.cmake)
+  set_tests_properties(independent_sim.s951t01_images_x${scale} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: "
+                       TIMEOUT 600)
+endforeach()

@@ -1,6 +1,7 @@
 # Unpacks ${DATA_DIR}/independent-sim/${TRIAL}.tar.xz into ${WORK_DIR} (with KEEP_CAMERAS, a
-# list, only those cameras' detections are kept: a smaller rig), tracks it with the built-in
-# config (its output must match EXPECT_OUTPUT when given), evaluates it against its gt.csv and asserts MOTA >= MIN_MOTA, IDF1 >=
+# list, only those cameras' detections are kept: a smaller rig; with SCALE, every box and the
+# built-in config's intrinsics are multiplied by it, scripts/rescale_trial.py: cameras of another
+# resolution), tracks it with the built-in config (its output must match EXPECT_OUTPUT when given), evaluates it against its gt.csv and asserts MOTA >= MIN_MOTA, IDF1 >=
 # MIN_IDF1, and that every tracklet point lies in the tracking volume (none was ended there
 # without its good part: the tracker writes only points inside; checked here on z).
 cmake_policy(SET CMP0057 NEW)  # if(IN_LIST) in script mode
@@ -23,11 +24,27 @@ if(KEEP_CAMERAS)  # a smaller rig: the other cameras' detections are removed
       file(REMOVE ${f})
     endif()
   endforeach()
+elseif(SCALE)  # cameras of another resolution: boxes and intrinsics rescaled
+  set(dir ${WORK_DIR}/${NAME})
+  file(REMOVE_RECURSE ${dir} ${dir}.unpack)
+  file(ARCHIVE_EXTRACT INPUT ${pack} DESTINATION ${dir}.unpack)
+  execute_process(COMMAND ${MVTRACK} config show OUTPUT_FILE ${dir}.unpack/builtin.yaml RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "config show failed (${rc})")
+  endif()
+  execute_process(COMMAND ${PYTHON} ${RESCALE} ${dir}.unpack/${TRIAL} ${dir} ${SCALE}
+                          --config ${dir}.unpack/builtin.yaml RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "rescale_trial failed (${rc}): ${out} ${err}")
+  endif()
+  message("${out}")
+  file(REMOVE_RECURSE ${dir}.unpack)
+  set(track_config --config ${dir}/rig.yaml)
 else()
   file(REMOVE_RECURSE ${dir})
   file(ARCHIVE_EXTRACT INPUT ${pack} DESTINATION ${WORK_DIR})
 endif()
-execute_process(COMMAND ${MVTRACK} track ${dir} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+execute_process(COMMAND ${MVTRACK} track ${dir} ${track_config} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "track failed (${rc}): ${out} ${err}")
 endif()

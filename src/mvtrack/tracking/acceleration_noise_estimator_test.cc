@@ -168,14 +168,14 @@ TEST(AccelerationNoiseEstimator, NothingToMeasure) {
 TrackerReport TrackCircles(double acceleration_m_per_s2, bool from_sequence) {
   const auto cameras = test::RingCameras(4);
   constexpr int kFrames = 200;
-  constexpr double kFps = 10.0, kRadius = 0.5;
+  constexpr double kCirclesFps = 10.0, kRadius = 0.5;
   const double omega = std::sqrt(acceleration_m_per_s2 / kRadius);
   std::vector<test::SyntheticObject> objects;
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3d centre(0.8 + 1.3 * (i - 1), -0.8 + 0.4 * (i - 1), 0.75);
     test::SyntheticObject o{"ball", {}};
     for (int f = 0; f < kFrames; ++f) {
-      const double a = omega * f / kFps + 2.0 * i;
+      const double a = omega * f / kCirclesFps + 2.0 * i;
       o.positions.push_back(centre + kRadius * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0));
     }
     objects.push_back(o);
@@ -185,7 +185,7 @@ TrackerReport TrackCircles(double acceleration_m_per_s2, bool from_sequence) {
   options.motion.model = MotionKind::kConstantVelocity;
   options.motion.move_acceleration_noise_m_per_s2 = 1.0;
   options.motion.acceleration_from_sequence = from_sequence;
-  return TrackObjects(cameras, dets, test::MakeScene({{"ball", false}}, kFps), options).report;
+  return TrackObjects(cameras, dets, test::MakeScene({{"ball", false}}, kCirclesFps), options).report;
 }
 
 // The tracker measures the accelerations on its own tracks and tracks with them: livelier
