@@ -94,8 +94,9 @@ tracking:
     # known to about that.
     position_sigma_m: 0.2
     ray_distance_m: 0.3
-    # Three sigmas of a person's box centre (about 20 px at 1080p).
-    max_reprojection_px: 60.0
+    # A new person's boxes agree within three sigmas of each box's own noise (RMS; the box term
+    # above: 12-50 px for people 150-600 px tall), whatever the cameras' resolution.
+    max_reprojection_sigmas: 3.0
     # A box within a body's width of a tracked person is that person seen again (merged, cut,
     # or a neighbour's), not a new one; people do not stack, so no closer births ever (the
     # TSD's relaxed distance lets a plate start on a plate).

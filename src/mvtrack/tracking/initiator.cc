@@ -1,6 +1,7 @@
 #include "mvtrack/tracking/initiator.h"
 
 #include <algorithm>
+#include <cmath>
 #include <tuple>
 
 #include "mvtrack/tracking/triangulation.h"
@@ -37,6 +38,8 @@ void InitiationOptions::Check() const {
                        unique_class_min_cameras, multi_class_min_cameras);
   MVTRACK_CHECK_OPTION(max_reprojection_px > 0.0, "tracking.initiation.max_reprojection_px must be > 0, got {}",
                        max_reprojection_px);
+  MVTRACK_CHECK_OPTION(max_reprojection_sigmas >= 0.0 && std::isfinite(max_reprojection_sigmas),
+                       "tracking.initiation.max_reprojection_sigmas must be >= 0, got {}", max_reprojection_sigmas);
   MVTRACK_CHECK_OPTION(refine_iterations >= 0, "tracking.initiation.refine_iterations must be >= 0, got {}",
                        refine_iterations);
   MVTRACK_CHECK_OPTION(position_sigma_m > 0.0, "tracking.initiation.position_sigma_m must be > 0, got {}",
@@ -104,8 +107,10 @@ std::vector<NewObject> FindNewObjects(const std::vector<Camera>& cameras, const 
     if (!IntersectRays(member_rays, &point)) continue;
     std::vector<PixelObservation> obs;
     for (int m : members) obs.push_back(rays[m].observation);
-    const double rms = RefineByReprojection(cameras, obs, options.refine_iterations, &point);
-    if (!(rms <= options.max_reprojection_px)) continue;
+    const double rms_px = RefineByReprojection(cameras, obs, options.refine_iterations, &point);
+    if (options.max_reprojection_sigmas > 0.0 ? !(ReprojectionRmsSigmas(cameras, obs, point) <= options.max_reprojection_sigmas)
+                                              : !(rms_px <= options.max_reprojection_px))
+      continue;
     bool near_existing = false;
     for (const Eigen::Vector3d& e : exclusion)
       near_existing = near_existing || (e - point).norm() < min_distance_to_existing_m;
@@ -116,7 +121,7 @@ std::vector<NewObject> FindNewObjects(const std::vector<Camera>& cameras, const 
     obj.position_in_world = point;
     obj.rays = members;
     obj.num_effective_cameras = effective;
-    obj.rms_reprojection_px = rms;
+    obj.rms_reprojection_px = rms_px;
     exclusion.push_back(point);
     found.push_back(std::move(obj));
   }

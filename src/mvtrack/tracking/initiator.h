@@ -33,6 +33,10 @@ struct InitiationOptions {
   // one class meet by chance in a cluttered table.
   int multi_class_min_cameras = 3;
   double max_reprojection_px = 15.0;
+  // > 0: instead, the largest RMS of each detection's residual in units of its own noise
+  // (measurement.sigma_px and box_sigma_fraction, as the association gates it): a limit that
+  // follows the image's resolution and the box's size, where a pixel limit fits one camera.
+  double max_reprojection_sigmas = 0.0;
   int refine_iterations = 5;
   // The triangulated position's uncertainty: a few centimetres from two rays at a few metres.
   double position_sigma_m = 0.03;
@@ -49,6 +53,7 @@ struct InitiationOptions {
     v("unique_class_min_cameras", unique_class_min_cameras, "cameras needed to start a track of a unique class");
     v("multi_class_min_cameras", multi_class_min_cameras, "cameras needed to start a track of a class with several instances");
     v("max_reprojection_px", max_reprojection_px, "new objects: largest RMS reprojection error after refinement [px]");
+    v("max_reprojection_sigmas", max_reprojection_sigmas, "> 0: instead, the largest RMS of the residuals in units of each detection's own noise (sigma_px and box_sigma_fraction): follows the image's resolution [sigmas]");
     v("refine_iterations", refine_iterations, "Gauss-Newton iterations refining a new object's position");
     v("position_sigma_m", position_sigma_m, "position uncertainty of a new track [m]");
     v("min_distance_m", min_distance_m, "no new track this close to a track of its class [m]");

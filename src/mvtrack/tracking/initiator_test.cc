@@ -4,6 +4,7 @@
 
 #include "mvtrack/tracking/synthetic_scene_test_util.h"
 #include "mvtrack/tracking/triangulation.h"
+#include "mvtrack/util/error.h"
 
 namespace mvtrack {
 namespace {
@@ -117,6 +118,40 @@ TEST(Initiation, RaysThatMissEachOtherStartNothing) {
   for (const auto& r : RaysOf(cams, {1}, Eigen::Vector3d(1.1, -1.1, 0.8))) rays.push_back(r);
   for (const auto& r : RaysOf(cams, {2}, Eigen::Vector3d(0.2, -1.4, 0.8))) rays.push_back(r);
   EXPECT_TRUE(FindNewObjects(cams, rays, 2, {}, 0.25, InitiationOptions()).empty());
+}
+
+// With max_reprojection_sigmas a new object's boxes must agree within their own noise, whatever
+// it is in pixels: the same offsets (a few pixels) pass for boxes whose noise is 10 px and fail for
+// boxes of 1 px, where the pixel limit takes both.
+TEST(Initiation, TheReprojectionLimitInSigmasFollowsEachBoxsNoise) {
+  const auto cams = test::RingCameras(3);
+  const Eigen::Vector3d object(0.7, -0.9, 0.9);
+  const Eigen::Vector2d offsets[3] = {{6.0, -4.0}, {-5.0, 3.0}, {2.0, 7.0}};
+  std::vector<InitiationRay> rays;
+  for (int c = 0; c < 3; ++c) {
+    const Eigen::Vector2d px = *cams[c].ProjectWorld(object) + offsets[c];
+    rays.push_back({{c, 0, px, 1.0}, *cams[c].RayFromPixel(px)});
+  }
+  InitiationOptions options;
+  options.ray_distance_m = 0.2;
+  const auto by_px = FindNewObjects(cams, rays, 2, {}, 0.25, options);
+  ASSERT_EQ(by_px.size(), 1u);
+  const double rms_px = by_px[0].rms_reprojection_px;
+  EXPECT_GT(rms_px, 3.0);
+  EXPECT_LT(rms_px, options.max_reprojection_px);
+  options.max_reprojection_sigmas = 3.0;
+  EXPECT_TRUE(FindNewObjects(cams, rays, 2, {}, 0.25, options).empty());  // 1 px boxes: several sigmas off
+  for (InitiationRay& r : rays) r.observation.sigma_px = 10.0;
+  const auto by_sigmas = FindNewObjects(cams, rays, 2, {}, 0.25, options);
+  ASSERT_EQ(by_sigmas.size(), 1u);
+  ASSERT_EQ(by_sigmas[0].rays.size(), 3u);
+  const std::vector<PixelObservation> obs = {rays[0].observation, rays[1].observation, rays[2].observation};
+  EXPECT_NEAR(ReprojectionRmsSigmas(cams, obs, by_sigmas[0].position_in_world), rms_px / 10.0, 1e-6);
+  // The gate's noise, where the observation has one (a low confidence does not widen it).
+  for (InitiationRay& r : rays) r.observation.gate_sigma_px = 1.0;
+  EXPECT_TRUE(FindNewObjects(cams, rays, 2, {}, 0.25, options).empty());
+  options.max_reprojection_sigmas = -1.0;
+  EXPECT_THROW(options.Check(), OptionError);
 }
 
 }  // namespace

@@ -58,6 +58,18 @@ bool IntersectRays(const std::vector<Ray>& rays, Eigen::Vector3d* point_in_world
   return true;
 }
 
+double ReprojectionRmsSigmas(const std::vector<Camera>& cameras, const std::vector<PixelObservation>& observations,
+                             const Eigen::Vector3d& point_in_world) {
+  double sum = 0.0;
+  for (const PixelObservation& obs : observations) {
+    const auto pixel = cameras[obs.camera].ProjectWorld(point_in_world);
+    if (!pixel || cameras[obs.camera].Depth(point_in_world) <= 0.0) return std::numeric_limits<double>::infinity();
+    const double sigma_px = obs.GateSigmaPx();
+    sum += (*pixel - obs.pixel).squaredNorm() / (sigma_px * sigma_px);
+  }
+  return std::sqrt(sum / std::max<size_t>(1, observations.size()));
+}
+
 double RefineByReprojection(const std::vector<Camera>& cameras, const std::vector<PixelObservation>& observations,
                             int iterations,
                             Eigen::Vector3d* point_in_world) {

@@ -31,6 +31,12 @@ double PointRayDistance(const Eigen::Vector3d& point_in_world, const Ray& ray);
 // Returns false when the rays are (numerically) all parallel.
 bool IntersectRays(const std::vector<Ray>& rays, Eigen::Vector3d* point_in_world);
 
+// The RMS over `observations` of each one's reprojection error at `point_in_world` in units of
+// its own gated noise (PixelObservation::GateSigmaPx); +infinity when a camera cannot project
+// the point.
+double ReprojectionRmsSigmas(const std::vector<Camera>& cameras, const std::vector<PixelObservation>& observations,
+                             const Eigen::Vector3d& point_in_world);
+
 // Gauss-Newton on the weighted pixel reprojection error, starting at *point_in_world;
 // observation.camera indexes `cameras`.
 // Returns the RMS reprojection error (px) at the result, or +infinity when a camera cannot
