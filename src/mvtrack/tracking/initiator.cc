@@ -108,9 +108,10 @@ std::vector<NewObject> FindNewObjects(const std::vector<Camera>& cameras, const 
     std::vector<PixelObservation> obs;
     for (int m : members) obs.push_back(rays[m].observation);
     const double rms_px = RefineByReprojection(cameras, obs, options.refine_iterations, &point);
-    if (options.max_reprojection_sigmas > 0.0 ? !(ReprojectionRmsSigmas(cameras, obs, point) <= options.max_reprojection_sigmas)
-                                              : !(rms_px <= options.max_reprojection_px))
-      continue;
+    const bool agree = options.max_reprojection_sigmas > 0.0
+                           ? ReprojectionRmsSigmas(cameras, obs, point) <= options.max_reprojection_sigmas
+                           : rms_px <= options.max_reprojection_px;
+    if (!agree) continue;
     bool near_existing = false;
     for (const Eigen::Vector3d& e : exclusion)
       near_existing = near_existing || (e - point).norm() < min_distance_to_existing_m;
