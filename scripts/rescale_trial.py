@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The same trial seen through cameras of another resolution: every detection box of a TSD-layout
-trial (`*.yolodetections.yaml`, as the TSD publishes them or as `mvtrack convert` writes them) and every camera's
+trial (`*.yolodetections.yaml`, any YAML layout of [class, [x, y, w, h], confidence]) and every camera's
 intrinsics (fx, fy, cx, cy, width_px, height_px of a rig config) multiplied by one factor. The
 geometry, the detector's misses and false boxes stay; only the pixels change size, as they do
 between a 640 x 360 webcam and a 4K one on the same mount. A tracker whose pixel defaults follow
@@ -14,54 +14,49 @@ rescaled (the distortion coefficients act on normalised coordinates and stay).
 
 import argparse
 import pathlib
-import re
 import shutil
 import sys
 
-# A published TSD detections file holds each box as four numbers, one a line: the first after
-# the class's "- - " (or on a line of its own), the rest indented by four. mvtrack's compact
-# layout (`mvtrack convert`) holds a detection a line: "- [class, [x, y, w, h], confidence]".
-BOX_NUMBER = re.compile(r"^(    - |  - - )(-?[0-9.]+(?:[eE][-+]?[0-9]+)?)$")
-FLOW_BOX = re.compile(r"^(- \[.*?, \[)([-0-9.eE+, ]+)(\], .*)$")
-INTRINSIC = re.compile(r"\b(fx|fy|cx|cy|width_px|height_px): (-?[0-9.]+(?:[eE][-+]?[0-9]+)?)")
+import yaml
+
+import perturbed_runs  # its YAML loader and dumper, and the outputs not copied
+
+INTRINSICS_PX = ("fx", "fy", "cx", "cy", "width_px", "height_px")
 
 
 def rescale_detections(path, factor):
-    """Returns how many numbers were rescaled in the file at `path` (rewritten in place)."""
-    lines, count = [], 0
+    """Multiplies every box of the detections file at `path` (rewritten in place, through a
+    temporary file) by `factor`; returns the number of boxes."""
     with open(path) as f:
-        for line in f:
-            m = BOX_NUMBER.match(line.rstrip("\n"))
-            flow = None if m else FLOW_BOX.match(line.rstrip("\n"))
-            if m:
-                lines.append(f"{m.group(1)}{float(m.group(2)) * factor:.3f}\n")
-                count += 1
-            elif flow:
-                numbers = [float(v) * factor for v in flow.group(2).split(",")]
-                lines.append(f"{flow.group(1)}{', '.join(f'{v:.3f}' for v in numbers)}{flow.group(3)}\n")
-                count += len(numbers)
-            else:
-                lines.append(line)
-    if count % 4:
-        sys.exit(f"rescale_trial: {path}: {count} box numbers, not whole boxes of four (not the TSD layout?)")
+        frames = yaml.load(f, Loader=perturbed_runs.LOADER) or {}
+    boxes = 0
+    for detections in frames.values():
+        for d in detections or []:
+            if not (isinstance(d, list) and len(d) >= 2 and isinstance(d[1], list) and len(d[1]) == 4):
+                sys.exit(f"rescale_trial: {path}: a detection that is not [class, [x, y, w, h], confidence]: {d!r}")
+            d[1] = [round(float(v) * factor, 3) for v in d[1]]
+            boxes += 1
     tmp = path.with_suffix(".tmp")
-    tmp.write_text("".join(lines))
+    with open(tmp, "w") as f:
+        yaml.dump(frames, f, Dumper=perturbed_runs.DUMPER, default_flow_style=None)
     tmp.replace(path)
-    return count
+    return boxes
 
 
-def rescale_config(text, factor):
-    """The config `text` with every `intrinsics:` line's pixel quantities multiplied by `factor`."""
-    def scale(m):
-        value = float(m.group(2)) * factor
-        return f"{m.group(1)}: {round(value) if m.group(1).endswith('_px') else value}"
-    out, cameras = [], 0
-    for line in text.splitlines(keepends=True):
-        if "intrinsics:" in line:
-            line = INTRINSIC.sub(scale, line)
-            cameras += 1
-        out.append(line)
-    return "".join(out), cameras
+def rescale_config(config, factor):
+    """Multiplies the pixel intrinsics of every camera of the loaded rig `config` by `factor`
+    (in place); returns the number of cameras."""
+    cameras = 0
+    for camera in config.get("cameras") or []:
+        intrinsics = camera.get("intrinsics")
+        if not intrinsics:
+            continue
+        for key in INTRINSICS_PX:
+            if key in intrinsics:
+                value = float(intrinsics[key]) * factor
+                intrinsics[key] = round(value) if key.endswith("_px") else value
+        cameras += 1
+    return cameras
 
 
 def main():
@@ -76,13 +71,16 @@ def main():
     detections = sorted(a.trial.glob("*.yolodetections.yaml"))
     if not detections:
         sys.exit(f"rescale_trial: {a.trial}: no *.yolodetections.yaml")
-    config, cameras = rescale_config(a.config.read_text(), a.factor)
+    with open(a.config) as f:
+        config = yaml.load(f, Loader=perturbed_runs.LOADER) or {}
+    cameras = rescale_config(config, a.factor)
     if cameras == 0:
-        sys.exit(f"rescale_trial: {a.config}: no camera intrinsics (flow-style 'intrinsics: {{...}}' lines)")
+        sys.exit(f"rescale_trial: {a.config}: no camera with intrinsics")
     shutil.rmtree(a.out, ignore_errors=True)
-    shutil.copytree(a.trial, a.out, ignore=shutil.ignore_patterns("*3dtrajetories*", "eval.json", ".mvtrack"))
-    boxes = sum(rescale_detections(a.out / d.name, a.factor) for d in detections) // 4
-    (a.out / "rig.yaml").write_text(config)
+    shutil.copytree(a.trial, a.out, ignore=shutil.ignore_patterns(*perturbed_runs.OUTPUTS, ".mvtrack"))
+    boxes = sum(rescale_detections(a.out / d.name, a.factor) for d in detections)
+    with open(a.out / "rig.yaml", "w") as f:
+        yaml.dump(config, f, Dumper=perturbed_runs.DUMPER, default_flow_style=None, sort_keys=False)
     print(f"rescale_trial: {boxes} boxes of {len(detections)} cameras and {cameras} cameras' intrinsics x {a.factor:g}")
 
 

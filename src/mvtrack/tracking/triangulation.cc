@@ -58,30 +58,32 @@ bool IntersectRays(const std::vector<Ray>& rays, Eigen::Vector3d* point_in_world
   return true;
 }
 
-double ReprojectionRmsSigmas(const std::vector<Camera>& cameras, const std::vector<PixelObservation>& observations,
-                             const Eigen::Vector3d& point_in_world) {
+namespace {
+
+// The RMS reprojection error at `x`, in pixels or (in_sigmas) in each observation's gated noise.
+double ReprojectionRms(const std::vector<Camera>& cameras, const std::vector<PixelObservation>& observations,
+                       const Eigen::Vector3d& x, bool in_sigmas) {
   double sum = 0.0;
   for (const PixelObservation& obs : observations) {
-    const auto pixel = cameras[obs.camera].ProjectWorld(point_in_world);
-    if (!pixel || cameras[obs.camera].Depth(point_in_world) <= 0.0) return std::numeric_limits<double>::infinity();
-    const double sigma_px = obs.GateSigmaPx();
+    const auto pixel = cameras[obs.camera].ProjectWorld(x);
+    if (!pixel || cameras[obs.camera].Depth(x) <= 0.0) return std::numeric_limits<double>::infinity();
+    const double sigma_px = in_sigmas ? obs.GateSigmaPx() : 1.0;
     sum += (*pixel - obs.pixel).squaredNorm() / (sigma_px * sigma_px);
   }
   return std::sqrt(sum / std::max<size_t>(1, observations.size()));
 }
 
+}  // namespace
+
+double ReprojectionRmsSigmas(const std::vector<Camera>& cameras, const std::vector<PixelObservation>& observations,
+                             const Eigen::Vector3d& point_in_world) {
+  return ReprojectionRms(cameras, observations, point_in_world, true);
+}
+
 double RefineByReprojection(const std::vector<Camera>& cameras, const std::vector<PixelObservation>& observations,
                             int iterations,
                             Eigen::Vector3d* point_in_world) {
-  const auto rms = [&](const Eigen::Vector3d& x) {
-    double sum = 0.0;
-    for (const PixelObservation& obs : observations) {
-      const auto pixel = cameras[obs.camera].ProjectWorld(x);
-      if (!pixel || cameras[obs.camera].Depth(x) <= 0.0) return std::numeric_limits<double>::infinity();
-      sum += (*pixel - obs.pixel).squaredNorm();
-    }
-    return std::sqrt(sum / std::max<size_t>(1, observations.size()));
-  };
+  const auto rms = [&](const Eigen::Vector3d& x) { return ReprojectionRms(cameras, observations, x, false); };
   double current = rms(*point_in_world);
   for (int it = 0; it < iterations && std::isfinite(current); ++it) {
     Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
