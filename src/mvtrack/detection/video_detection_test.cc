@@ -2,6 +2,7 @@
 // stride and frame ranges, resumption after an interruption (output equal to an
 // uninterrupted run), a cut checkpoint line, a truncated video and corrupt frames.
 
+#include <unistd.h>
 #include <algorithm>
 #include <fstream>
 
@@ -48,7 +49,7 @@ class VideoDetectionTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
-           ("mvtrack_video_det_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+           ("mvtrack_video_det_" + std::to_string(::getpid()) +
             "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);

@@ -2,6 +2,7 @@
 // projects them, the person covers what is behind it, and the written .mp4 reads back with
 // the right size and frame count.
 
+#include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
 
@@ -130,7 +131,7 @@ TEST(VideoRendererTest, WrittenVideoReadsBackWithItsFramesInOrder) {
   const RigConfig config = BuiltinTsdConfig();
   TrialFiles layout;
   layout.dir = std::filesystem::temp_directory_path() /
-               ("mvtrack_video_renderer_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+               ("mvtrack_video_renderer_" + std::to_string(::getpid()));
   layout.prefix = TrialPrefix(900, 1);
   std::filesystem::remove_all(layout.dir);
   VideoRenderOptions options;

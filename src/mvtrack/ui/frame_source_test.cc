@@ -2,6 +2,7 @@
 // seeking), and a video with corrupt frames: a placeholder for those, the others still served
 // at the right index.
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -48,7 +49,7 @@ double MeanAbsDifference(const ImageBgr8& a, const ImageBgr8& b) {
 
 std::filesystem::path TempDir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() /
-                   ("mvtrack_frames_" + name + "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+                   ("mvtrack_frames_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

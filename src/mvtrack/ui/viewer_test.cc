@@ -2,6 +2,7 @@
 // ellipses, per-frame JSON and range requests, the HTTP API with its guards, and detections
 // beyond a camera's video (frame_source_test.cc tests the frames themselves).
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -163,7 +164,7 @@ TEST(ViewerDataTest, AMovingCameraProjectsWithItsPoseOfEachFrame) {
 
 std::filesystem::path TempDir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() /
-                   ("mvtrack_viewer_" + name + "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+                   ("mvtrack_viewer_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
