@@ -37,7 +37,7 @@ MetricSet ComputeMetricSet(const EvalSequence& sequence, const EvaluationOptions
   set.identity = identity.metrics;
   set.hota = ComputeHota(sequence, options.match_threshold_m);
   set.positions = ComputePositionErrors(sequence, clear, identity, options.moving_speed_threshold_mps,
-                                        options.final_position_radius_m);
+                                        options.final_position_radius_m, options.ground_plane);
   return set;
 }
 

@@ -1,7 +1,9 @@
 #include "mvtrack/evaluation/evaluate.h"
 
 #include <cmath>
+#include <random>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "mvtrack/evaluation/test_scene.h"
@@ -106,6 +108,52 @@ TEST(Evaluate, FinalPositionUsesTheIdentityTrackAtTheLastTruthFrame) {
   const MetricSet m = Evaluate(truth, tracks).overall;
   EXPECT_EQ(m.positions.num_objects, 3);
   EXPECT_EQ(m.positions.num_final_within, 0);
+}
+
+// Track points whose errors are drawn from their own covariances (an anisotropic one, a
+// different one per frame) put 95 % of the truth inside their 95 % ellipsoids and have a
+// squared Mahalanobis error of 1 per dimension; the same errors with covariances of half
+// the sigmas: P(chi2_3 <= 7.81 / 4) = 0.418 and 4 per dimension. On the ground plane the
+// ellipse over x, y (chi2_2), whatever z holds. A point without a covariance (zero) is left out.
+TEST(Evaluate, TheTruthFallsInsideTheTracksUncertaintyAsOftenAsItSays) {
+  constexpr int kFrames = 20000;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> unit;
+  std::vector<GroundTruthRow> truth;
+  AddTruth(truth, 1, "cup", 0, kFrames - 1, Fixed(At(1.0, 2.0, 0.8)));
+  Tracklet track{1, "cup", {}};
+  Tracklet overconfident{1, "cup", {}};
+  for (int f = 0; f < kFrames; ++f) {
+    Eigen::Matrix3d l;
+    l << 0.02 * (1 + f % 3), 0, 0, 0.01, 0.01, 0, -0.005, 0.004, 0.015;
+    const Eigen::Matrix3d covariance = l * l.transpose();
+    const Eigen::Vector3d error = l * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    track.points.push_back({f, At(1.0, 2.0, 0.8) + error, covariance, 2});
+    overconfident.points.push_back({f, At(1.0, 2.0, 0.8) + error, covariance / 4.0, 2});
+  }
+  track.points[5].covariance_m2.setZero();
+  // Every error matched (the largest sigma is 6 cm): the share is of all points here.
+  EvaluationOptions options;
+  options.match_threshold_m = 1.0;
+  const auto evaluate = [&](const Tracklet& t, const EvaluationOptions& o) {
+    return EvaluateTrajectories(truth, {t}, test::SameClass, 30.0, o);
+  };
+  const PositionErrorMetrics right = evaluate(track, options).overall.positions;
+  EXPECT_EQ(right.num_covariance_matches, kFrames - 1);
+  EXPECT_NEAR(right.within_95_share, 0.95, 0.005);
+  EXPECT_NEAR(right.mahalanobis_sq_per_dim, 1.0, 0.03);
+  const EvaluationReport small = evaluate(overconfident, options);
+  EXPECT_NEAR(small.overall.positions.within_95_share, 0.418, 0.01);
+  EXPECT_NEAR(small.overall.positions.mahalanobis_sq_per_dim, 4.0, 0.12);
+  EvaluationOptions ground = options;
+  ground.ground_plane = true;
+  const PositionErrorMetrics plane = evaluate(track, ground).overall.positions;
+  EXPECT_NEAR(plane.within_95_share, 0.95, 0.005);
+  EXPECT_NEAR(plane.mahalanobis_sq_per_dim, 1.0, 0.03);
+  const std::string text = small.ToText();
+  EXPECT_NE(text.find("in95%"), std::string::npos) << text;
+  EXPECT_NE(text.find(fmt::format("{:.1f}", 100.0 * small.overall.positions.within_95_share)), std::string::npos) << text;
+  EXPECT_NE(small.ToJson().find("\"within_95_share\": 0.4"), std::string::npos) << small.ToJson();
 }
 
 TEST(Evaluate, OnlyFramesInTheTruthRangeCount) {

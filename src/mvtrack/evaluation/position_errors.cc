@@ -4,6 +4,8 @@
 #include <limits>
 #include <map>
 
+#include <Eigen/Cholesky>
+
 namespace mvtrack {
 namespace {
 
@@ -15,11 +17,26 @@ double RmsCm(double sum_squared_m2, int count) {
 
 PositionErrorMetrics ComputePositionErrors(const EvalSequence& sequence, const ClearMotResult& clear,
                                            const IdentityResult& identity, double moving_speed_threshold_mps,
-                                           double final_position_radius_m) {
+                                           double final_position_radius_m, bool ground_plane) {
   PositionErrorMetrics out;
   double resting_sq = 0.0, moving_sq = 0.0;
+  // The 0.95 quantile of a chi-square with 2 and 3 degrees of freedom.
+  const int dims = ground_plane ? 2 : 3;
+  const double chi2_95 = ground_plane ? 5.991464547107979 : 7.814727903251178;
+  int within = 0;
+  double mahalanobis_sq_sum = 0.0;
   for (const ClearMotMatch& match : clear.matches) {
-    const EvalItem& truth = sequence.frames[match.frame_index].truth[match.truth_index];
+    const EvalFrame& frame = sequence.frames[match.frame_index];
+    const EvalItem& truth = frame.truth[match.truth_index];
+    const EvalItem& track = frame.tracks[match.track_index];
+    const Eigen::Vector3d error = track.position_in_world - truth.position_in_world;
+    const Eigen::LLT<Eigen::MatrixXd> llt(track.covariance_m2.topLeftCorner(dims, dims));
+    if (llt.info() == Eigen::Success && track.covariance_m2.topLeftCorner(dims, dims).allFinite()) {
+      const double d2 = llt.matrixL().solve(error.head(dims)).squaredNorm();
+      ++out.num_covariance_matches;
+      mahalanobis_sq_sum += d2;
+      if (d2 <= chi2_95) ++within;
+    }
     const double sq = match.distance_m * match.distance_m;
     if (truth.speed_mps > moving_speed_threshold_mps) {
       moving_sq += sq;
@@ -31,6 +48,10 @@ PositionErrorMetrics ComputePositionErrors(const EvalSequence& sequence, const C
   }
   out.rms_resting_cm = RmsCm(resting_sq, out.num_resting_matches);
   out.rms_moving_cm = RmsCm(moving_sq, out.num_moving_matches);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  out.within_95_share = out.num_covariance_matches > 0 ? static_cast<double>(within) / out.num_covariance_matches : nan;
+  out.mahalanobis_sq_per_dim =
+      out.num_covariance_matches > 0 ? mahalanobis_sq_sum / (dims * out.num_covariance_matches) : nan;
 
   // Last appearance of every truth object (frames are in increasing order).
   std::map<int, std::pair<size_t, const EvalItem*>> last_seen;

@@ -22,10 +22,19 @@ struct PositionErrorMetrics {
   int num_final_within = 0;
   int num_objects = 0;
   double final_within_share = 0.0;  // NaN without objects
+  // Whether the tracks' covariances tell their errors: of the CLEAR-MOT matches whose track
+  // point has a positive-definite covariance (over x, y with `ground_plane`, else x, y, z),
+  // the share whose truth lies inside the point's 95 % ellipse (ellipsoid), 0.95 where the
+  // covariances are right, lower where they are too small; and the mean of the squared
+  // Mahalanobis error per dimension, 1 where they are right. Only matches count, so errors
+  // beyond the match threshold are left out: an upper bound of the share. NaN without such matches.
+  int num_covariance_matches = 0;
+  double within_95_share = 0.0;
+  double mahalanobis_sq_per_dim = 0.0;
 };
 
 PositionErrorMetrics ComputePositionErrors(const EvalSequence& sequence, const ClearMotResult& clear,
                                            const IdentityResult& identity, double moving_speed_threshold_mps,
-                                           double final_position_radius_m);
+                                           double final_position_radius_m, bool ground_plane = false);
 
 }  // namespace mvtrack

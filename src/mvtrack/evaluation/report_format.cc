@@ -74,7 +74,10 @@ std::string MetricSetJson(const MetricSet& m, const std::string& indent) {
       .Num("rms_resting_cm", m.positions.rms_resting_cm).Int("num_resting_matches", m.positions.num_resting_matches)
       .Num("rms_moving_cm", m.positions.rms_moving_cm).Int("num_moving_matches", m.positions.num_moving_matches)
       .Int("num_final_within", m.positions.num_final_within)
-      .Num("final_within_share", m.positions.final_within_share);
+      .Num("final_within_share", m.positions.final_within_share)
+      .Int("num_covariance_matches", m.positions.num_covariance_matches)
+      .Num("within_95_share", m.positions.within_95_share)
+      .Num("mahalanobis_sq_per_dim", m.positions.mahalanobis_sq_per_dim);
   return o.Str();
 }
 
@@ -108,6 +111,7 @@ const std::vector<Column>& Columns() {
       {"final-ok", [](const MetricSet& m) {
          return fmt::format("{}/{}", m.positions.num_final_within, m.positions.num_objects);
        }},
+      {"in95%", [](const MetricSet& m) { return Fixed(100.0 * m.positions.within_95_share, 1); }},
   };
   return columns;
 }
@@ -148,11 +152,13 @@ std::string EvaluationReport::ToText() const {
       "Evaluation against ground truth, frames {}..{} ({} frames at {} fps)\n"
       "Match threshold {} m on {} (CLEAR-MOT, IDF1; HOTA similarity max(0, 1 - d / {} m) averaged over "
       "alpha 0.05..0.95){}\nMoving: true speed > {} m/s. final-ok: objects ending within {} cm of their "
-      "track.\n\n",
+      "track.\n"
+      "in95%: matched truth points inside their track point's 95 % {} (95 where the covariances are right).\n\n",
       first_frame, last_frame, last_frame - first_frame + 1, fps, options.match_threshold_m,
       options.ground_plane ? "the ground plane (x, y)" : "3D distance", options.match_threshold_m,
       options.classes.empty() ? "" : fmt::format("\nClasses: {}", fmt::join(options.classes, ", ")),
-      options.moving_speed_threshold_mps, 100.0 * options.final_position_radius_m);
+      options.moving_speed_threshold_mps, 100.0 * options.final_position_radius_m,
+      options.ground_plane ? "ellipse (x, y)" : "ellipsoid");
   out += fmt::format("{:<{}}", "class", name_width);
   for (size_t c = 0; c < Columns().size(); ++c) out += fmt::format("  {:>{}}", Columns()[c].header, widths[c]);
   out += "\n";

@@ -79,7 +79,7 @@ EvalSequence BuildEvalSequence(const std::vector<GroundTruthRow>& truth,
         throw DataError(fmt::format("trajectories: tracklet {} has frame {} after frame {}", t.id, p.frame,
                                     t.points[k - 1].frame));
       if (p.frame < first || p.frame > last) continue;
-      sequence.frames[static_cast<size_t>(p.frame - first)].tracks.push_back({t.id, cls, p.position_in_world, 0.0});
+      sequence.frames[static_cast<size_t>(p.frame - first)].tracks.push_back({t.id, cls, p.position_in_world, 0.0, p.covariance_m2});
     }
   }
   for (EvalFrame& f : sequence.frames) {

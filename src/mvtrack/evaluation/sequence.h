@@ -24,6 +24,8 @@ struct EvalItem {
   int class_index = 0;  // index into EvalSequence::class_names
   Eigen::Vector3d position_in_world = Eigen::Vector3d::Zero();
   double speed_mps = 0.0;  // truth only: true speed from neighbouring truth frames
+  // Tracks only: the point's position covariance as the trajectories give it [m²].
+  Eigen::Matrix3d covariance_m2 = Eigen::Matrix3d::Zero();
 };
 
 struct EvalFrame {
