@@ -3,11 +3,23 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include <Eigen/Cholesky>
 
 namespace mvtrack {
 namespace {
+
+// errorᵀ covariance⁻¹ error over the first N axes; nullopt where that block is not positive
+// definite (a point written without a covariance).
+template <int N>
+std::optional<double> MahalanobisSq(const Eigen::Matrix3d& covariance, const Eigen::Vector3d& error) {
+  const Eigen::Matrix<double, N, N> block = covariance.topLeftCorner<N, N>();
+  if (!block.allFinite()) return std::nullopt;
+  const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(block);
+  if (llt.info() != Eigen::Success) return std::nullopt;
+  return llt.matrixL().solve(error.head<N>()).squaredNorm();
+}
 
 double RmsCm(double sum_squared_m2, int count) {
   return count > 0 ? 100.0 * std::sqrt(sum_squared_m2 / count) : std::numeric_limits<double>::quiet_NaN();
@@ -30,12 +42,12 @@ PositionErrorMetrics ComputePositionErrors(const EvalSequence& sequence, const C
     const EvalItem& truth = frame.truth[match.truth_index];
     const EvalItem& track = frame.tracks[match.track_index];
     const Eigen::Vector3d error = track.position_in_world - truth.position_in_world;
-    const Eigen::LLT<Eigen::MatrixXd> llt(track.covariance_m2.topLeftCorner(dims, dims));
-    if (llt.info() == Eigen::Success && track.covariance_m2.topLeftCorner(dims, dims).allFinite()) {
-      const double d2 = llt.matrixL().solve(error.head(dims)).squaredNorm();
+    const std::optional<double> d2 = ground_plane ? MahalanobisSq<2>(track.covariance_m2, error)
+                                                  : MahalanobisSq<3>(track.covariance_m2, error);
+    if (d2) {
       ++out.num_covariance_matches;
-      mahalanobis_sq_sum += d2;
-      if (d2 <= chi2_95) ++within;
+      mahalanobis_sq_sum += *d2;
+      if (*d2 <= chi2_95) ++within;
     }
     const double sq = match.distance_m * match.distance_m;
     if (truth.speed_mps > moving_speed_threshold_mps) {
