@@ -9,6 +9,8 @@
 //                           rate doubles both the detections and the per-frame work (predict,
 //                           association, smoothing), so the cost per detection is the one of
 //                           a real trial, unlike piling more objects onto the table.
+//   BM_TrackTsdTrial/60/2   the same without tracking.uncertainty.persistent_error: what the
+//                           cameras' persistent error (its samples and each point's floor) costs.
 //   BM_TrackTsdTrialHypotheses/8  the 30 fps trial with tracking.hypotheses.count 8 (the people
 //                           preset keeps 32): what deferring the decisions costs per
 //                           hypothesis on a long trial.
@@ -76,13 +78,14 @@ void BM_TrackTsdTrial(benchmark::State& state) {
   TrackerOptions options;
   in.config.ReadSection("tracking", &options);
   if (state.range(1) == 1) options = WithPreset(options, "paper");
+  if (state.range(1) == 2) options.uncertainty.persistent_error = false;
   TrackerResult result;
   for (auto _ : state) {
     result = TrackObjects(in.trial.cameras, in.detections, in.config.scene, options);
     benchmark::DoNotOptimize(result.tracklets.data());
   }
   SetCounters(in, result, &state);
-  state.SetLabel(state.range(1) == 1 ? "paper mode" : "default");
+  state.SetLabel(state.range(1) == 1 ? "paper mode" : state.range(1) == 2 ? "no persistent error" : "default");
 }
 
 void BM_TrackTsdTrialHypotheses(benchmark::State& state) {
@@ -102,6 +105,7 @@ BENCHMARK(BM_TrackTsdTrial)
     ->Args({30, 0})
     ->Args({30, 1})
     ->Args({60, 0})
+    ->Args({60, 2})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 BENCHMARK(BM_TrackTsdTrialHypotheses)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(1);

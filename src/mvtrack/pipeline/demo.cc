@@ -41,9 +41,10 @@ void CompareWithTruePoses(const SceneConfig& scene, const CameraPoses& solved, c
 
 std::string MetricsRow(const std::string& label, const EvaluationReport& r) {
   const MetricSet& m = r.overall;
-  return fmt::format("  {:<18} {:>6.3f} {:>6.3f} {:>6.3f} {:>9.2f} {:>9.2f} {:>8.0f}%\n", label, m.clear.mota,
-                     m.identity.idf1, m.hota.hota, m.positions.rms_resting_cm, m.positions.rms_moving_cm,
-                     100.0 * m.positions.final_within_share);
+  return fmt::format("  {:<18} {:>6.3f} {:>6.3f} {:>6.3f} {:>9.2f} {:>9.2f} {:>8.0f}% {:>6.1f}%\n", label,
+                     m.clear.mota, m.identity.idf1, m.hota.hota, m.positions.rms_resting_cm,
+                     m.positions.rms_moving_cm, 100.0 * m.positions.final_within_share,
+                     100.0 * m.positions.within_95_share);
 }
 
 }  // namespace
@@ -127,8 +128,8 @@ std::string DemoReport::ToText() const {
   out += fmt::format("tracking: {} tracklets in {:.2f} s ({:.0f} frames/s)\n", tracklets, tracking.seconds_total,
                      tracking.num_frames / std::max(1e-9, tracking.seconds_total));
   out += fmt::format("accuracy against the truth (match threshold {:.2f} m):\n", evaluation.options.match_threshold_m);
-  out += fmt::format("  {:<18} {:>6} {:>6} {:>6} {:>9} {:>9} {:>9}\n", "", "MOTA", "IDF1", "HOTA", "rest[cm]",
-                     "move[cm]", "final<5cm");
+  out += fmt::format("  {:<18} {:>6} {:>6} {:>6} {:>9} {:>9} {:>9} {:>7}\n", "", "MOTA", "IDF1", "HOTA", "rest[cm]",
+                     "move[cm]", "final<5cm", "in95%");
   out += MetricsRow("mvtrack", evaluation);
   if (paper_mode_evaluation) out += MetricsRow("paper's method", *paper_mode_evaluation);
   out += "timings:";

@@ -15,6 +15,7 @@ mvtrack_add_library(NAME mvtrack_tracking
     measurement_model.cc
     motion_model.cc
     multi_view_association.cc
+    persistent_error.cc
     pixel_noise_estimator.cc
     rts_smoother.cc
     sequence_statistics.cc
@@ -29,7 +30,7 @@ mvtrack_add_test(NAME tracking_test
   SRCS acceleration_noise_estimator_test.cc assignment_test.cc ekf_update_test.cc imm_filter_test.cc motion_model_test.cc initiator_test.cc multi_view_association_test.cc
        rts_smoother_test.cc tracker_test.cc tracklet_linking_test.cc detection_source_test.cc
        tracker_rules_test.cc tracking_volume_test.cc
-       pixel_noise_estimator_test.cc beam_search_test.cc tracker_people_test.cc
+       pixel_noise_estimator_test.cc persistent_error_test.cc beam_search_test.cc tracker_people_test.cc
        hypothesiser_test.cc measurement_model_test.cc measurement_boxes_test.cc measurement_depth_test.cc associator_test.cc deleter_test.cc
        duplicate_merger_test.cc tracker_options_test.cc sequence_statistics_test.cc
   LINK mvtrack_tracking)

@@ -6,6 +6,7 @@
 // from the combined estimate of the last step. The model's prediction and cross-covariance
 // are recomputed from the start state, so a step stays small (two packed Gaussians).
 
+#include <cstdint>
 #include <vector>
 
 #include "mvtrack/tracking/imm_filter.h"
@@ -15,6 +16,7 @@ namespace mvtrack {
 struct FilterStep {
   int frame = 0;
   int num_cameras = 0;  // cameras whose detections updated this step
+  uint64_t cameras = 0;  // their bits (CameraBit; cameras beyond 64 have none)
   int model = -1;       // model of the prediction into this step; -1: none (the first step)
   PackedGaussian6 filtered;  // the filter's combined estimate after this frame's updates
   PackedGaussian6 start;     // `model`'s mixed state at the previous step

@@ -12,6 +12,7 @@
 
 #include "mvtrack/camera/camera.h"
 #include "mvtrack/tracking/imm_filter.h"
+#include "mvtrack/tracking/persistent_error.h"
 #include "mvtrack/tracking/rts_smoother.h"
 #include "mvtrack/util/chunked_vector.h"
 
@@ -40,6 +41,7 @@ struct Track {
   int first_update_camera = -1;
   uint64_t cameras_this_frame = 0;  // bit c: camera c updated the track in this frame
   ImmState state;
+  RestStretch rest;  // its pixels while it rests (tracking.uncertainty)
   // One per frame since birth. With hypotheses, small chunks: the hypotheses' copies of a
   // track share all but the chunk they write to (chunked_vector.h).
   ChunkedVector<FilterStep> steps;

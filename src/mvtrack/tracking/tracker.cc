@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -12,15 +13,21 @@
 
 namespace mvtrack {
 namespace tracker_internal {
+namespace {
+// A written point's floor is the one computed within this distance with the same cameras: the
+// projection's Jacobians change by a part in a thousand over a millimetre at a metre's range.
+constexpr double kFloorReuseM = 1e-3;
+}  // namespace
 
 Tracker::Tracker(const std::vector<Camera>& cameras, const SceneConfig& scene, const TrackerOptions& options,
-                 const std::vector<Camera>& volume_cameras)
+                 const std::vector<Camera>& volume_cameras, uint64_t moving_cameras)
     : cameras_(cameras), options_(options), classes_(scene.TrackedClasses()),
       motion_(MakeMotionModels(options.motion, 1.0 / scene.fps)), measurement_(options.measurement, classes_),
       volume_(TrackingVolume::FromOptions(options.volume, scene, volume_cameras)), associator_(options.association),
       initiator_(options.initiation, classes_, scene.fps), duplicates_(options.duplicates, classes_, scene.fps),
       deleter_(options.ending, scene.fps), scorer_(options.hypotheses),
-      statistics_(static_cast<int>(cameras.size()), options.motion.model != MotionKind::kRandomWalk, scene.fps) {
+      statistics_(static_cast<int>(cameras.size()), options.motion.model != MotionKind::kRandomWalk, scene.fps),
+      persistent_(options.uncertainty, static_cast<int>(cameras.size()), moving_cameras, scene.fps) {
   associator_.CheckRig(static_cast<int>(cameras.size()));
   choices_.wanted = scorer_.active();
   choices_.clutter_per_image = options.hypotheses.clutter_per_image;
@@ -69,6 +76,9 @@ void Tracker::Update(const Camera& cam, const PixelInnovation& linearised, const
   if (established && whole_box && o.box_height_px > 0.0 && options_.measurement.box_height_log_sigma > 0.0)
     statistics_.AddBoxHeight(o.box_height_px,
                              measurement_.PredictedHeightPx(cam, t->class_index, t->state.CombinedPosition().mean));
+  // At rest by the prediction (the resting model more probable): a persistent residual's sample.
+  if (established && whole_box && t->state.num_models > 1 && t->state.probability(kRestModel) > 0.5)
+    persistent_.Add(t->steps.back().frame, o.camera, o.pixel, o.sigma_px, &t->rest);
   if (measurement_.Update(cam, linearised, o, whole_box, established, &t->state)) ++box_heights_used_;
   ++t->steps.back().num_cameras;
   t->cameras_this_frame |= CameraBit(o.camera);
@@ -76,11 +86,18 @@ void Tracker::Update(const Camera& cam, const PixelInnovation& linearised, const
 }
 
 // The frame's filtered state, the model the smoother runs through, and the measurement counts.
-void Tracker::RecordStep(int frame, Track* t) const {
+void Tracker::RecordStep(int frame, Track* t) {
   FilterStep& step = t->steps.back();
   step.filtered = PackedGaussian6::Pack(t->state.Combined());
   step.model = MostProbableModel(t->state);
   step.start = PackedGaussian6::Pack(t->state.last_start[step.model]);
+  step.cameras = t->cameras_this_frame;
+  if (!t->rest.cameras.empty()) {
+    if (step.model == kRestModel && t->state.num_models > 1)
+      t->rest.position_in_world = t->state.CombinedPosition().mean;
+    else
+      persistent_.EndStretch(cameras_, &t->rest);
+  }
   if (step.num_cameras > 0) {
     t->last_measurement_frame = frame;
     ++t->num_measurements;
@@ -89,6 +106,15 @@ void Tracker::RecordStep(int frame, Track* t) const {
     t->last_multi_camera_frame = frame;
     ++t->num_multi_camera_frames;
   }
+}
+
+// The cameras that fix each step's position: its own, or where none measured it (its birth,
+// a frame it coasted) those of the nearest earlier step that has any, else the first later one.
+void Tracker::MeasuringCameras(const ChunkedVector<FilterStep>& steps, std::vector<uint64_t>* measured_by) {
+  measured_by->assign(steps.size(), 0);
+  uint64_t last = 0;
+  for (size_t k = 0; k < steps.size(); ++k) (*measured_by)[k] = last = steps[k].cameras ? steps[k].cameras : last;
+  for (size_t k = steps.size(); k-- > 0;) last = (*measured_by)[k] = (*measured_by)[k] ? (*measured_by)[k] : last;
 }
 
 void Tracker::StartTracks(int frame, const std::vector<NewTrackSeed>& seeds) {
@@ -129,6 +155,7 @@ void Tracker::FinishEnded() {
 
 void Tracker::Finish(Track&& track) {
   if (!deleter_.LongEnough(track)) return;
+  persistent_.EndStretch(cameras_, &track.rest);
   // Frames after the last measurement are extrapolation only, frames after an ended track's
   // good part are not trusted: neither is written. A rule that ends a track in a frame a
   // camera measured it ends its good part before that frame (outside_volume, uncertain,
@@ -163,16 +190,33 @@ TrackerResult Tracker::TakeResult() {
   TrackerResult result;
   TrackerReport& report = result.report;
   Timer smoothing;
+  report.persistent_error = persistent_.Estimate();
+  const bool floor = persistent_.enabled() && report.persistent_error.estimated;
+  std::vector<uint64_t> measured_by;
   for (Track& t : finished_) {
     Tracklet out;
     out.id = static_cast<int>(result.tracklets.size());
     out.class_name = classes_[t.class_index].name;
     out.points.resize(t.steps.size());
+    if (floor) MeasuringCameras(t.steps, &measured_by);
+    // The floor changes with the cameras and the position: a resting track's steps share one.
+    uint64_t floor_cameras = 0;
+    Eigen::Vector3d floor_at = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Matrix3d floor_m2 = Eigen::Matrix3d::Zero();
     const auto emit = [&](size_t k, const Gaussian6& g) {
       TrajectoryPoint& p = out.points[k];
       p.frame = t.steps[k].frame;
       p.position_in_world = g.mean.head<3>();
-      p.covariance_m2 = PositiveSemidefinite(g.cov.topLeftCorner<3, 3>());
+      Eigen::Matrix3d cov = g.cov.topLeftCorner<3, 3>();
+      if (floor) {
+        if (measured_by[k] != floor_cameras || (p.position_in_world - floor_at).squaredNorm() > kFloorReuseM * kFloorReuseM) {
+          floor_cameras = measured_by[k];
+          floor_at = p.position_in_world;
+          floor_m2 = persistent_.FloorCovariance(cameras_, report.persistent_error.bias_px, floor_at, floor_cameras);
+        }
+        cov += floor_m2;
+      }
+      p.covariance_m2 = PositiveSemidefinite(cov);
       p.num_cameras = t.steps[k].num_cameras;
     };
     EmitTrackStates(options_.smoothing, motion_, t.steps, emit);
@@ -305,16 +349,20 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   // The trackers share this list; the source moves the moving cameras in it frame by frame.
   std::vector<Camera> model_cameras = ModelledCameras(options.measurement, cameras);
   std::vector<Camera> stationary;
-  for (size_t c = 0; c < model_cameras.size(); ++c)
+  uint64_t moving_bits = 0;
+  for (size_t c = 0; c < model_cameras.size(); ++c) {
     if (std::none_of(moving.begin(), moving.end(), [&](const CameraPath& p) { return p.camera == static_cast<int>(c); }))
       stationary.push_back(model_cameras[c]);
+    else
+      moving_bits |= CameraBit(static_cast<int>(c));
+  }
   // The source makes the observations with the model every tracker starts from (its noise
   // estimates are each tracker's own).
   const MeasurementModel measurement(options.measurement, scene.TrackedClasses());
   const DetectionSource source(&model_cameras, moving, detections, scene, options.input, measurement);
   const FirstPasses first = RunFirstPasses(model_cameras, stationary, scene, options, source);
   const TrackerOptions& scored = first.scored;
-  const tracker_internal::Tracker initial(model_cameras, scene, scored, stationary);
+  const tracker_internal::Tracker initial(model_cameras, scene, scored, stationary, moving_bits);
   DetectionCounts counts;
   tracker_internal::HypothesesResult hypotheses =
       tracker_internal::TrackWithHypotheses(initial, source, scored.hypotheses, &counts, progress);

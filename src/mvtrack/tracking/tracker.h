@@ -35,6 +35,7 @@
 #include "mvtrack/io/trajectories.h"
 #include "mvtrack/tracking/acceleration_noise_estimator.h"
 #include "mvtrack/tracking/detection_source.h"
+#include "mvtrack/tracking/persistent_error.h"
 #include "mvtrack/tracking/pixel_noise_estimator.h"
 #include "mvtrack/tracking/sequence_statistics.h"
 #include "mvtrack/tracking/tracker_options.h"
@@ -78,6 +79,8 @@ struct TrackerReport {
   bool noise_estimated = false;  // tracking.measurement.estimate_noise was on
   // What the sequence says about its cameras, detector and objects (sequence_statistics.h).
   SequenceEstimates estimates;
+  // tracking.uncertainty: each camera's persistent pixel error, as resting tracks showed it.
+  PersistentErrorEstimate persistent_error;
   // hypotheses.from_sequence: the detection probability and clutter the histories were scored
   // with, measured by a first pass that decided at once (false: the configured values).
   bool hypotheses_from_sequence = false;

@@ -15,6 +15,7 @@
 #include "mvtrack/tracking/initiator.h"
 #include "mvtrack/tracking/measurement_model.h"
 #include "mvtrack/tracking/motion_model.h"
+#include "mvtrack/tracking/persistent_error.h"
 #include "mvtrack/tracking/sequence_statistics.h"
 #include "mvtrack/tracking/track.h"
 #include "mvtrack/tracking/tracker.h"
@@ -25,9 +26,10 @@ namespace mvtrack::tracker_internal {
 
 class Tracker : public TrackUpdater {
  public:
-  // `volume_cameras`: those the default tracking volume is derived from (the stationary ones).
+  // `volume_cameras`: those the default tracking volume is derived from (the stationary ones);
+  // `moving_cameras`: the bits (CameraBit) of the cameras that move.
   Tracker(const std::vector<Camera>& cameras, const SceneConfig& scene, const TrackerOptions& options,
-          const std::vector<Camera>& volume_cameras);
+          const std::vector<Camera>& volume_cameras, uint64_t moving_cameras = 0);
 
   // One frame: `observations` are the frame's (DetectionSource::Frame); their sigma_px is
   // scaled in place by the estimated noise. With hypotheses the frame's association number
@@ -54,10 +56,11 @@ class Tracker : public TrackUpdater {
               Track* track) override;
 
  private:
-  void RecordStep(int frame, Track* t) const;
+  void RecordStep(int frame, Track* t);
   void StartTracks(int frame, const std::vector<NewTrackSeed>& seeds);
   void FinishEnded();
   void Finish(Track&& track);
+  static void MeasuringCameras(const ChunkedVector<FilterStep>& steps, std::vector<uint64_t>* measured_by);
 
   const std::vector<Camera>& cameras_;
   TrackerOptions options_;
@@ -71,6 +74,7 @@ class Tracker : public TrackUpdater {
   Deleter deleter_;
   HistoryScorer scorer_;
   SequenceStatistics statistics_;
+  PersistentErrorEstimator persistent_;
   std::vector<Track> alive_;  // in order of birth
   std::vector<Track> finished_;
   int next_id_ = 0;

@@ -90,6 +90,7 @@ void TrackerOptions::Check() const {
   ending.Check();
   volume.Check();
   linking.Check();
+  uncertainty.Check();
 }
 
 TrackerOptions WithPreset(const TrackerOptions& base, const std::string& preset) {

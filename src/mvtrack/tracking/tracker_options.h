@@ -14,6 +14,7 @@
 //     volume:       where objects can be (tracking_volume.h)
 //     linking:      one object, one tracklet (tracklet_linking.h)
 //     smoothing:    the offline smoother (rts_smoother.h)
+//     uncertainty:  what the written covariances hold (persistent_error.h)
 //
 // The paper's own configuration is a preset (configs/paper.yaml; `--paper-mode`). Durations
 // are in seconds, so one config serves a 4 fps and a 60 fps rig alike. The flat keys of
@@ -33,6 +34,7 @@
 #include "mvtrack/tracking/initiator.h"
 #include "mvtrack/tracking/measurement_model.h"
 #include "mvtrack/tracking/motion_model.h"
+#include "mvtrack/tracking/persistent_error.h"
 #include "mvtrack/tracking/rts_smoother.h"
 #include "mvtrack/tracking/tracklet_linking.h"
 #include "mvtrack/tracking/tracking_volume.h"
@@ -53,6 +55,7 @@ struct TrackerOptions {
   TrackingVolumeOptions volume;
   TrackletLinkOptions linking;
   SmoothingOptions smoothing;
+  UncertaintyOptions uncertainty;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -67,6 +70,7 @@ struct TrackerOptions {
     v("volume", volume, "the part of the world where objects can be");
     v("linking", linking, "joining the tracklets of an object the tracker lost for a while");
     v("smoothing", smoothing, "the offline smoother");
+    v("uncertainty", uncertainty, "what the written covariances hold beyond the filter's");
   }
   // The flat keys of earlier releases and where each went.
   static std::span<const RenamedKey> RenamedKeys();
