@@ -72,15 +72,15 @@ void RunTrackCommand(const TrackCommandOptions& options) {
   const PersistentErrorEstimate& pe = r.persistent_error;
   if (o.uncertainty.persistent_error && pe.estimated) {
     std::cout << fmt::format("persistent pixel error of the cameras (what does not average away over frames: pose, "
-                             "detector bias) {:.2f} px (95 %: {:.2f}-{:.2f}) from {} stretches at rest, added to the "
+                             "detector bias) {:.2f} px (95 %: {:.2f}-{:.2f}) from {} stretches of tracks, added to the "
                              "written covariances (tracking.uncertainty)\n",
                              pe.bias_px, pe.bias_px_low, pe.bias_px_high, pe.num_stretches);
   } else if (o.uncertainty.persistent_error) {
-    std::cout << (o.motion.model == MotionKind::kRestMove
-                      ? "persistent pixel error not estimated: no track rested for tracking.uncertainty.min_rest_s in "
-                        "view of two cameras"
-                      : "persistent pixel error not estimated: the motion model has no resting model (it needs "
-                        "tracking.motion.model rest_move)")
+    std::cout << (o.motion.model != MotionKind::kRandomWalk
+                      ? "persistent pixel error not estimated: no established track rested or was followed for "
+                        "tracking.uncertainty.stretch_s in view of two cameras"
+                      : "persistent pixel error not estimated with the random_walk model (it needs tracking.motion.model "
+                        "rest_move or constant_velocity)")
               << " (the written covariances hold the detections' noise only)\n";
   }
   for (const std::string& line : FormatEstimates(r.estimates, o.hypotheses.detection_probability,

@@ -15,6 +15,9 @@ namespace {
 // Eigenvalues below this share of the largest are a direction no camera sees (along one
 // camera's ray): the pseudo-inverse leaves it to the filter's covariance.
 constexpr double kRankTolerance = 1e-9;
+// A walker's innovations that do not scatter at all (a test's exact boxes) still have a
+// mean known to no better than this [px²].
+constexpr double kMinVariancePx2 = 1e-6;
 
 Eigen::Matrix3d PseudoInverse(const Eigen::Matrix3d& h) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(h);
@@ -29,13 +32,13 @@ Eigen::Matrix3d PseudoInverse(const Eigen::Matrix3d& h) {
 }  // namespace
 
 void UncertaintyOptions::Check() const {
-  MVTRACK_CHECK_OPTION(min_rest_s > 0.0, "tracking.uncertainty.min_rest_s must be > 0, got {}", min_rest_s);
+  MVTRACK_CHECK_OPTION(stretch_s > 0.0, "tracking.uncertainty.stretch_s must be > 0, got {}", stretch_s);
 }
 
 PersistentErrorEstimator::PersistentErrorEstimator(const UncertaintyOptions& options, int num_cameras,
                                                    uint64_t moving_cameras, double fps)
     : options_(options), num_cameras_(num_cameras), moving_cameras_(moving_cameras),
-      min_rest_frames_(FramesIn(options.min_rest_s, fps)) {}
+      min_rest_frames_(FramesIn(options.stretch_s, fps)) {}
 
 void PersistentErrorEstimator::Add(int frame, int camera, const Eigen::Vector2d& pixel, double sigma_px,
                                    RestStretch* stretch) const {
@@ -52,17 +55,34 @@ void PersistentErrorEstimator::Add(int frame, int camera, const Eigen::Vector2d&
   ++c.count;
 }
 
+void PersistentErrorEstimator::AddInnovation(int frame, int camera, const Eigen::Vector2d& innovation_px,
+                                             RestStretch* stretch) const {
+  if (!options_.persistent_error || (moving_cameras_ & CameraBit(camera)) || !innovation_px.allFinite()) return;
+  if (stretch->cameras.empty()) {
+    stretch->cameras.resize(static_cast<size_t>(num_cameras_));
+    stretch->first_frame = frame;
+    stretch->innovations = true;
+  }
+  stretch->last_frame = frame;
+  RestStretch::PerCamera& c = stretch->cameras[static_cast<size_t>(camera)];
+  c.weighted_px += innovation_px;
+  c.precision += innovation_px.squaredNorm();
+  ++c.count;
+}
+
 void PersistentErrorEstimator::EndStretch(std::span<const Camera> cameras, RestStretch* stretch) {
   if (stretch->cameras.empty()) return;
   const RestStretch s = std::move(*stretch);
   *stretch = RestStretch{};
   if (s.last_frame - s.first_frame + 1 < min_rest_frames_) return;
-  const Eigen::Vector3d& position_in_world = s.position_in_world;
+  const Eigen::Vector3d position_in_world =
+      s.innovations && s.positions > 0 ? Eigen::Vector3d(s.position_sum / s.positions) : s.position_in_world;
   // A camera that measured the track in a quarter of the stretch's frames has a mean.
   const int min_count = std::max(3, min_rest_frames_ / 4);
   std::vector<int> used;
   std::vector<Eigen::Matrix<double, 2, 3>> jacobian;
   std::vector<Eigen::Vector2d> residual;
+  std::vector<double> weight, noise;  // a camera's mean: its precision and its noise's variance, per coordinate
   for (int c = 0; c < num_cameras_ && c < static_cast<int>(cameras.size()); ++c) {
     const RestStretch::PerCamera& m = s.cameras[static_cast<size_t>(c)];
     if (m.count < min_count) continue;
@@ -71,24 +91,34 @@ void PersistentErrorEstimator::EndStretch(std::span<const Camera> cameras, RestS
     if (!px) continue;
     used.push_back(c);
     jacobian.push_back(j);
-    residual.push_back(m.weighted_px / m.precision - *px);
+    if (s.innovations) {
+      const Eigen::Vector2d mean = m.weighted_px / m.count;
+      const double var = std::max(kMinVariancePx2, (m.precision - m.count * mean.squaredNorm()) / (2.0 * (m.count - 1)));
+      residual.push_back(mean);
+      noise.push_back(var / m.count);
+    } else {
+      residual.push_back(m.weighted_px / m.precision - *px);
+      noise.push_back(1.0 / m.precision);
+    }
+    weight.push_back(1.0 / noise.back());
   }
   if (used.size() < 2) return;
   Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-  for (size_t i = 0; i < used.size(); ++i) h += s.cameras[used[i]].precision * jacobian[i].transpose() * jacobian[i];
+  for (size_t i = 0; i < used.size(); ++i) h += weight[i] * jacobian[i].transpose() * jacobian[i];
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(h);
   if (!(eig.eigenvalues()(0) > kRankTolerance * eig.eigenvalues()(2))) return;  // rays (nearly) parallel
   const Eigen::Matrix3d h_inverse = h.inverse();
   Sample sample;
   for (size_t i = 0; i < used.size(); ++i) {
     sample.target += residual[i].squaredNorm();
+    // An innovation is not fitted to its own pixel: its mean's noise is its own, both coordinates.
+    if (s.innovations) sample.target -= 2.0 * noise[i];
     for (size_t k = 0; k < used.size(); ++k) {
-      const double w = s.cameras[used[k]].precision;
-      Eigen::Matrix2d m = -w * jacobian[i] * h_inverse * jacobian[k].transpose();
+      Eigen::Matrix2d m = -weight[k] * jacobian[i] * h_inverse * jacobian[k].transpose();
       if (k == i) m += Eigen::Matrix2d::Identity();
       const double a = m.squaredNorm();
       sample.a += a;
-      sample.target -= a / w;  // the noise left in camera k's mean
+      if (!s.innovations) sample.target -= a * noise[k];  // the noise left in camera k's mean
     }
   }
   samples_.push_back(sample);

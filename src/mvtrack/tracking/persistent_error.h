@@ -24,14 +24,17 @@
 //   H⁺ (Σ_c b² J_cᵀ J_c) H⁺ = b² H⁺,  H = Σ_c J_cᵀ J_c
 // (H⁺ the pseudo-inverse: one camera's error moves a point across its ray only).
 //
+// Walkers (motion.model constant_velocity: people) never rest: a stretch is stretch_s of an
+// established track's innovations, whose mean per camera holds the persistent error the way a
+// resting track's residual does (the prediction carries every camera's error, as the point
+// does); its noise, 2 s² / n with s² the innovations' own scatter, is what is subtracted.
+//
 // What this cannot see: an error all cameras share (a box centre above the object's centroid in
 // every view moves the point without a residual), and a moving camera, whose pose error is in
 // its measurement noise (its pixels are not used, and it adds nothing to a point's floor).
-// Needs the resting model (motion.model rest_move): a track that never rests shows no stretch.
 
 #include <cstdint>
 #include <span>
-#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -43,30 +46,37 @@ namespace mvtrack {
 // `tracking: uncertainty:`.
 struct UncertaintyOptions {
   bool persistent_error = true;
-  // A stretch at rest this long gives a sample: a shorter one's mean still holds the noise, and
-  // an object put down settles for a fraction of a second (its box moves with the hand leaving).
-  double min_rest_s = 2.0;
+  // A stretch this long gives a sample: a shorter one's mean still holds the noise, and an
+  // object put down settles for a fraction of a second (its box moves with the hand leaving).
+  double stretch_s = 2.0;
 
   template <typename V>
   void VisitFields(V& v) {
-    v("persistent_error", persistent_error, "add to each written covariance what the cameras' persistent pixel error gives the point (what does not average away over frames: a calibrated pose's error, a detector's bias by view), estimated from resting tracks' residuals (needs motion.model rest_move); false: the filter's covariance alone, the detections' noise");
-    v("min_rest_s", min_rest_s, "persistent_error: a track resting this long in view of two cameras is one sample (a shorter stretch's mean still holds the frame-to-frame noise, and an object put down settles for a fraction of a second) [s]");
+    v("persistent_error", persistent_error, "add to each written covariance what the cameras' persistent pixel error gives the point (what does not average away over frames: a calibrated pose's error, a detector's bias by view), estimated from the residuals of resting tracks (rest_move) or of walkers' stretches (constant_velocity; not random_walk, the paper's); false: the filter's covariance alone, the detections' noise");
+    v("stretch_s", stretch_s, "persistent_error: a track resting (rest_move) or followed (constant_velocity) this long in view of two cameras is one sample (a shorter stretch's mean still holds the frame-to-frame noise, and an object put down settles for a fraction of a second) [s]");
   }
   void Check() const;
 };
 
-// One track's current stretch at rest: per camera, the precision-weighted sum of its measured
-// pixels (empty while the track moves).
+// One track's current stretch: at rest (rest_move), per camera the precision-weighted sum of its
+// measured pixels; for a walker (constant_velocity), of its innovations over stretch_s (empty
+// between stretches).
 struct RestStretch {
   struct PerCamera {
-    Eigen::Vector2d weighted_px = Eigen::Vector2d::Zero();  // Σ pixel / sigma²
-    double precision = 0.0;                                 // Σ 1 / sigma²  [1/px²]
+    // At rest: Σ pixel / sigma² and Σ 1 / sigma² [1/px²]. A walker's: Σ innovation and Σ |innovation|².
+    Eigen::Vector2d weighted_px = Eigen::Vector2d::Zero();
+    double precision = 0.0;
     int count = 0;
   };
   std::vector<PerCamera> cameras;
+  bool innovations = false;
   int first_frame = -1;
   int last_frame = -1;
-  Eigen::Vector3d position_in_world = Eigen::Vector3d::Zero();  // the track's, the last frame it rested
+  // Where the projections are taken: the track's position the last frame it rested, or its
+  // mean over a walker's stretch (position_sum / positions).
+  Eigen::Vector3d position_in_world = Eigen::Vector3d::Zero();
+  Eigen::Vector3d position_sum = Eigen::Vector3d::Zero();
+  int positions = 0;
 };
 
 // What the estimator found, for the report and the floor.
@@ -86,8 +96,17 @@ class PersistentErrorEstimator {
 
   // A measured pixel of an established track at rest in `frame`.
   void Add(int frame, int camera, const Eigen::Vector2d& pixel, double sigma_px, RestStretch* stretch) const;
+  // An innovation (measured less predicted pixel) of an established walker in `frame`. Over a
+  // stretch, their mean is the camera's persistent residual plus noise whose variance their own
+  // scatter tells (what the configured noise says of a people detector's boxes is a guess, and
+  // a guess too large would be subtracted from the residuals).
+  void AddInnovation(int frame, int camera, const Eigen::Vector2d& innovation_px, RestStretch* stretch) const;
+  // Whether a walker's stretch has lasted stretch_s (it is then ended and the next one begun).
+  bool Full(const RestStretch& stretch) const {
+    return !stretch.cameras.empty() && stretch.last_frame - stretch.first_frame + 1 >= min_rest_frames_;
+  }
   // The stretch is over (the track moves, or ended): a sample, taken at the stretch's
-  // position_in_world, when it lasted min_rest_s and two or more cameras measured it; cleared either way.
+  // position_in_world, when it lasted stretch_s and two or more cameras measured it; cleared either way.
   void EndStretch(std::span<const Camera> cameras, RestStretch* stretch);
 
   // The least-squares b from the samples so far.

@@ -79,12 +79,56 @@ TEST(PersistentErrorEstimator, FindsThePersistentErrorAndItsCovarianceFitsThePoi
   EXPECT_NEAR(d2 / truth.size() / 3.0, 1.0, 0.2);
 }
 
+// A walker's stretches: each camera's innovations carry the part of its persistent error the
+// prediction (all cameras' errors) does not, under white noise far larger than the error: their
+// scatter tells the noise, and the error is found as a resting track's is.
+TEST(PersistentErrorEstimator, FindsThePersistentErrorInAWalkersInnovations) {
+  const std::vector<Camera> cameras = test::RingCameras(4);
+  const double true_bias_px = 6.0, noise_px = 30.0;
+  PersistentErrorEstimator estimator(UncertaintyOptions{}, 4, 0, kFps);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> place(-0.4, 0.4);
+  const int frames = static_cast<int>(2.0 * kFps);
+  for (int s = 0; s < 400; ++s) {
+    const Eigen::Vector3d x(0.8 + place(rng), -0.8 + place(rng), 0.75);
+    std::vector<Eigen::Matrix<double, 2, 3>> j(4);
+    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+    for (int c = 0; c < 4; ++c) {
+      cameras[c].ProjectWorld(x, &j[c]);
+      h += j[c].transpose() * j[c];
+    }
+    std::vector<Eigen::Vector2d> bias(4);
+    Eigen::Vector3d shift = Eigen::Vector3d::Zero();  // where the cameras' errors put the point
+    for (int c = 0; c < 4; ++c) {
+      bias[c] = true_bias_px * Eigen::Vector2d(normal(rng), normal(rng));
+      shift += h.inverse() * j[c].transpose() * bias[c];
+    }
+    RestStretch stretch;
+    for (int f = 0; f < frames; ++f) {
+      for (int c = 0; c < 4; ++c) {
+        const Eigen::Vector2d innovation = bias[c] - j[c] * shift + noise_px * Eigen::Vector2d(normal(rng), normal(rng));
+        estimator.AddInnovation(f, c, innovation, &stretch);
+      }
+      stretch.position_sum += x;
+      ++stretch.positions;
+    }
+    EXPECT_TRUE(estimator.Full(stretch));
+    estimator.EndStretch(cameras, &stretch);
+  }
+  const PersistentErrorEstimate e = estimator.Estimate();
+  ASSERT_TRUE(e.estimated);
+  EXPECT_NEAR(e.bias_px, true_bias_px, 0.1 * true_bias_px);
+  EXPECT_LT(e.bias_px_low, true_bias_px);
+  EXPECT_GT(e.bias_px_high, true_bias_px);
+}
+
 TEST(PersistentErrorEstimator, NeedsALongEnoughStretchSeenByTwoCameras) {
   const std::vector<Camera> cameras = test::RingCameras(3);
   PersistentErrorEstimator estimator(UncertaintyOptions{}, 3, 0, kFps);
   const Eigen::Vector3d x(0.8, -0.8, 0.75);
   RestStretch short_stretch, one_camera;
-  for (int f = 0; f < 30; ++f)  // 1 s: shorter than min_rest_s
+  for (int f = 0; f < 30; ++f)  // 1 s: shorter than stretch_s
     for (int c = 0; c < 3; ++c) estimator.Add(f, c, *cameras[c].ProjectWorld(x), 1.0, &short_stretch);
   for (int f = 0; f < 300; ++f) estimator.Add(f, 0, *cameras[0].ProjectWorld(x), 1.0, &one_camera);
   short_stretch.position_in_world = one_camera.position_in_world = x;

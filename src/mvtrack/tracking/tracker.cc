@@ -79,6 +79,8 @@ void Tracker::Update(const Camera& cam, const PixelInnovation& linearised, const
   // At rest by the prediction (the resting model more probable): a persistent residual's sample.
   if (established && whole_box && t->state.num_models > 1 && t->state.probability(kRestModel) > 0.5)
     persistent_.Add(t->steps.back().frame, o.camera, o.pixel, o.sigma_px, &t->rest);
+  else if (established && whole_box && options_.motion.model == MotionKind::kConstantVelocity)
+    persistent_.AddInnovation(t->steps.back().frame, o.camera, o.pixel - linearised.predicted_px, &t->rest);
   if (measurement_.Update(cam, linearised, o, whole_box, established, &t->state)) ++box_heights_used_;
   ++t->steps.back().num_cameras;
   t->cameras_this_frame |= CameraBit(o.camera);
@@ -93,10 +95,15 @@ void Tracker::RecordStep(int frame, Track* t) {
   step.start = PackedGaussian6::Pack(t->state.last_start[step.model]);
   step.cameras = t->cameras_this_frame;
   if (!t->rest.cameras.empty()) {
-    if (step.model == kRestModel && t->state.num_models > 1)
+    if (t->rest.innovations) {
+      t->rest.position_sum += t->state.CombinedPosition().mean;
+      ++t->rest.positions;
+      if (persistent_.Full(t->rest)) persistent_.EndStretch(cameras_, &t->rest);
+    } else if (step.model == kRestModel && t->state.num_models > 1) {
       t->rest.position_in_world = t->state.CombinedPosition().mean;
-    else
+    } else {
       persistent_.EndStretch(cameras_, &t->rest);
+    }
   }
   if (step.num_cameras > 0) {
     t->last_measurement_frame = frame;
