@@ -69,6 +69,7 @@ void ReadEvaluationJson(const std::filesystem::path& path, BatchSummaryRow* row)
   };
   row->mota = value("mota");
   row->idf1 = value("idf1");
+  row->within_95_share = value("within_95_share");
 }
 
 template <typename T>
@@ -91,6 +92,7 @@ void ReadSequenceColumns(const StageSummary& track, BatchSummaryRow* row) {
   }
   row->speed_p95_m_per_s = Number<double>(track, "speed_p95_m_per_s");
   row->accelerations_m_per_s2 = Number<double>(track, "accelerations_m_per_s2");
+  row->persistent_error_px = Number<double>(track, "persistent_error_px");
 }
 
 std::vector<BatchSummaryRow> SummarizeBatch(const std::vector<BatchTrialResult>& results) {
@@ -110,6 +112,7 @@ std::vector<BatchSummaryRow> SummarizeBatch(const std::vector<BatchTrialResult>&
       row.tracklets = SummaryValue<int>(*summary, "track", "tracklets");
       row.mota = SummaryValue<double>(*summary, "evaluate", "mota");
       row.idf1 = SummaryValue<double>(*summary, "evaluate", "idf1");
+      row.within_95_share = SummaryValue<double>(*summary, "evaluate", "within_95_share");
       if (const StageOutcome* t = summary->Find("track")) {
         for (const auto& [k, v] : t->summary)
           if (k.starts_with("class:")) row.tracklets_per_class[k.substr(6)] = std::stoi(v);
@@ -153,7 +156,8 @@ void WriteBatchSummaryCsv(std::ostream& out, const std::vector<BatchSummaryRow>&
   for (const auto& r : rows)
     for (const auto& [c, n] : r.tracklets_per_class) classes.insert(c);
   out << "prefix,status,seconds,cameras_used,calibration_rms_px,frames,tracklets,mota,idf1,"
-         "detection_probability_min,camera_detecting_least,speed_p95_m_per_s,accelerations_m_per_s2,error,dir";
+         "detection_probability_min,camera_detecting_least,speed_p95_m_per_s,accelerations_m_per_s2,"
+         "persistent_error_px,within_95_share,error,dir";
   for (const auto& c : classes) out << "," << CsvField("tracklets:" + c);
   out << "\n";
   for (const auto& r : rows) {
@@ -161,7 +165,8 @@ void WriteBatchSummaryCsv(std::ostream& out, const std::vector<BatchSummaryRow>&
         << "," << Cell(r.calibration_rms_px) << "," << Cell(r.frames) << "," << Cell(r.tracklets) << ","
         << Cell(r.mota) << "," << Cell(r.idf1) << "," << Cell(r.detection_probability_min) << ","
         << CsvField(r.camera_detecting_least) << "," << Cell(r.speed_p95_m_per_s) << ","
-        << Cell(r.accelerations_m_per_s2) << "," << CsvField(r.error) << "," << CsvField(r.dir.string());
+        << Cell(r.accelerations_m_per_s2) << "," << Cell(r.persistent_error_px) << "," << Cell(r.within_95_share)
+        << "," << CsvField(r.error) << "," << CsvField(r.dir.string());
     for (const auto& c : classes) {
       const auto it = r.tracklets_per_class.find(c);
       out << "," << (it == r.tracklets_per_class.end() ? 0 : it->second);

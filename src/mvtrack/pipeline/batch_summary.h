@@ -34,6 +34,10 @@ struct BatchSummaryRow {
   std::string camera_detecting_least;
   std::optional<double> speed_p95_m_per_s;
   std::optional<double> accelerations_m_per_s2;
+  // The cameras' persistent pixel error (tracking.uncertainty), and with a truth the share of
+  // it inside the trajectories' 95 % ellipsoids.
+  std::optional<double> persistent_error_px;
+  std::optional<double> within_95_share;
 };
 
 // The track stage's record of what the sequence showed, into `row`'s fields for it.

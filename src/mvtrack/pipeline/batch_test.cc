@@ -91,12 +91,13 @@ TEST(SummarizeTrialFolders, ReadsRecordedStagesAndNamesTheMissingOutput) {
                              "mocap.objecttracking.3dtrajetories.yaml", "evaluation.json"})
     std::ofstream(done / (std::string("s001t01.") + suffix)) << "x";
   std::ofstream(done / "groundtruth.csv") << "x";
-  std::ofstream(done / "s001t01.evaluation.json") << R"({"overall": {"mota": 0.875, "idf1": null}})";
+  std::ofstream(done / "s001t01.evaluation.json") << R"({"overall": {"mota": 0.875, "idf1": null, "within_95_share": 0.93}})";
   WriteStageSummary(done, "calibrate", {{"cameras", "6"}, {"rms_px", "1.250"}, {"seconds", "0.5"}});
   WriteStageSummary(done, "track", {{"cameras", "5"}, {"frames", "300"}, {"tracklets", "3"}, {"class:cup", "2"},
                                     {"class:plate", "1"}, {"seconds", "1.25"}, {"detected:cam1", "0.9000"},
                                     {"detected:cam2", "0.6000"}, {"detected:cam3", "0.8000"},
-                                    {"speed_p95_m_per_s", "1.500"}, {"accelerations_m_per_s2", "0.4300"}});
+                                    {"speed_p95_m_per_s", "1.500"}, {"accelerations_m_per_s2", "0.4300"},
+                                    {"persistent_error_px", "2.500"}});
   const auto rows = SummarizeTrialFolders(FindDatasetTrials(root, IndexRanges("1"), IndexRanges()));
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].status, "ok") << rows[0].error;
@@ -113,13 +114,15 @@ TEST(SummarizeTrialFolders, ReadsRecordedStagesAndNamesTheMissingOutput) {
   EXPECT_EQ(rows[0].camera_detecting_least, "cam2");
   EXPECT_DOUBLE_EQ(rows[0].speed_p95_m_per_s.value(), 1.5);
   EXPECT_DOUBLE_EQ(rows[0].accelerations_m_per_s2.value(), 0.43);
+  EXPECT_DOUBLE_EQ(rows[0].persistent_error_px.value(), 2.5);
+  EXPECT_DOUBLE_EQ(rows[0].within_95_share.value(), 0.93);
   std::ostringstream csv;
   WriteBatchSummaryCsv(csv, rows);
   EXPECT_NE(csv.str().find("mota,idf1,detection_probability_min,camera_detecting_least,speed_p95_m_per_s,"
-                           "accelerations_m_per_s2,error"),
+                           "accelerations_m_per_s2,persistent_error_px,within_95_share,error"),
             std::string::npos)
       << csv.str();
-  EXPECT_NE(csv.str().find(",0.8750,,0.6000,cam2,1.5000,0.4300,"), std::string::npos) << csv.str();
+  EXPECT_NE(csv.str().find(",0.8750,,0.6000,cam2,1.5000,0.4300,2.5000,0.9300,"), std::string::npos) << csv.str();
   // s001t02 has annotations only: its poses are the first missing output.
   EXPECT_EQ(rows[1].status, "incomplete");
   EXPECT_EQ(rows[1].error, "missing s001t02.mocap.objecttracking.cameraposes.yaml");

@@ -279,6 +279,9 @@ TrackerResult TrackTrialFolder(const RigConfig& config, const TrialFiles& trial,
     summary["accelerations_low_m_per_s2"] = fmt::format("{:.4f}", r.acceleration.sigma_low_m_per_s2);
     summary["accelerations_high_m_per_s2"] = fmt::format("{:.4f}", r.acceleration.sigma_high_m_per_s2);
   }
+  // The cameras' persistent pixel error: a trial far above the others had a camera moved or
+  // badly calibrated.
+  if (r.persistent_error.estimated) summary["persistent_error_px"] = fmt::format("{:.3f}", r.persistent_error.bias_px);
   WriteStageSummary(trial.dir, "track", summary);
   return result;
 }
@@ -342,6 +345,7 @@ EvaluationReport EvaluateTrialFolder(const RigConfig& config, const TrialFiles& 
                     {{"mota", fmt::format("{:.4f}", report.overall.clear.mota)},
                      {"idf1", fmt::format("{:.4f}", report.overall.identity.idf1)},
                      {"hota", fmt::format("{:.4f}", report.overall.hota.hota)},
+                     {"within_95_share", fmt::format("{:.4f}", report.overall.positions.within_95_share)},
                      {"seconds", fmt::format("{:.3f}", timer.ElapsedSeconds())}});
   return report;
 }
