@@ -140,7 +140,7 @@ std::vector<MountStageReport> CalibrateMountTrialFolder(const RigConfig& config,
     // The landmarks' covariances without the cameras' persistent error: what a resting
     // object's frames share is the solve's cluster-robust covariance already (each object one
     // cluster); in the frames' weights and the max_sigma_m rule it would count twice (seed 1
-    // of docs/results.md's PoV trials: 0.14 -> 0.24 cm with it).
+    // of docs/results.md's PoV trials: 0.17 -> 0.24 cm with it).
     options.uncertainty.persistent_error = false;
     const TrackerResult stationary_tracks = TrackObjects(stationary, stationary_detections, config.scene, options);
     landmarks = RestingLandmarks(stationary_tracks.tracklets, config.scene, {}, &unsettled);
