@@ -50,9 +50,10 @@ summary="$W/workflow/mvtrack_workflow_summary.csv"
 ok=$(grep -c ',ok,' "$summary" || true)
 ((ok == 3)) || { cat "$summary"; fail "workflow summary: $ok of 3 trials ok"; }
 # The summary's figures come from the same stage records as batch's (all columns but seconds,
-# error and dir: prefix,status,seconds,cameras_used,...,accelerations_m_per_s2,error,dir,tracklets:*).
-cut -d, -f1,2,4-13,16- "$W/batch/mvtrack_batch_summary.csv" >"$W/batch_figures.csv"
-cut -d, -f1,2,4-13,16- "$summary" >"$W/workflow_figures.csv"
+# error and dir: prefix,status,seconds,cameras_used,...,accelerations_m_per_s2,persistent_error_px,
+# within_95_share,error,dir,tracklets:*).
+cut -d, -f1,2,4-15,18- "$W/batch/mvtrack_batch_summary.csv" >"$W/batch_figures.csv"
+cut -d, -f1,2,4-15,18- "$summary" >"$W/workflow_figures.csv"
 cmp "$W/batch_figures.csv" "$W/workflow_figures.csv" || fail "summary figures differ (batch_figures.csv vs workflow_figures.csv)"
 
 # A second snakemake run finds everything up to date.
