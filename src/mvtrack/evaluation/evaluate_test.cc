@@ -142,6 +142,8 @@ TEST(Evaluate, TheTruthFallsInsideTheTracksUncertaintyAsOftenAsItSays) {
   EXPECT_EQ(right.num_covariance_matches, kFrames - 1);
   EXPECT_NEAR(right.within_95_share, 0.95, 0.005);
   EXPECT_NEAR(right.mahalanobis_sq_per_dim, 1.0, 0.03);
+  EXPECT_EQ(right.within_95_share_resting, right.within_95_share);  // the object rests
+  EXPECT_TRUE(std::isnan(right.within_95_share_moving));
   const EvaluationReport small = evaluate(overconfident, options);
   EXPECT_NEAR(small.overall.positions.within_95_share, 0.418, 0.01);
   EXPECT_NEAR(small.overall.positions.mahalanobis_sq_per_dim, 4.0, 0.12);
@@ -150,6 +152,19 @@ TEST(Evaluate, TheTruthFallsInsideTheTracksUncertaintyAsOftenAsItSays) {
   const PositionErrorMetrics plane = evaluate(track, ground).overall.positions;
   EXPECT_NEAR(plane.within_95_share, 0.95, 0.005);
   EXPECT_NEAR(plane.mahalanobis_sq_per_dim, 1.0, 0.03);
+  // A second object carried across the room (0.3 m/s) with the overconfident points: the split
+  // tells the two apart.
+  std::vector<GroundTruthRow> two = truth;
+  const auto carried = [](int f) { return At(1.0, 4.0 + 0.01 * f, 0.8); };
+  AddTruth(two, 2, "cup", 0, kFrames - 1, carried);
+  Tracklet carried_track{2, "cup", {}};
+  for (int f = 0; f < kFrames; ++f)
+    carried_track.points.push_back({f, carried(f) + (overconfident.points[f].position_in_world - At(1.0, 2.0, 0.8)),
+                                    overconfident.points[f].covariance_m2, 2});
+  const PositionErrorMetrics split =
+      EvaluateTrajectories(two, {track, carried_track}, test::SameClass, 30.0, options).overall.positions;
+  EXPECT_NEAR(split.within_95_share_resting, 0.95, 0.005);
+  EXPECT_NEAR(split.within_95_share_moving, 0.418, 0.01);
   const std::string text = small.ToText();
   EXPECT_NE(text.find("in95%"), std::string::npos) << text;
   EXPECT_NE(text.find(fmt::format("{:.1f}", 100.0 * small.overall.positions.within_95_share)), std::string::npos) << text;

@@ -35,7 +35,7 @@ PositionErrorMetrics ComputePositionErrors(const EvalSequence& sequence, const C
   // The 0.95 quantile of a chi-square with 2 and 3 degrees of freedom.
   const int dims = ground_plane ? 2 : 3;
   const double chi2_95 = ground_plane ? 5.991464547107979 : 7.814727903251178;
-  int within = 0;
+  int within = 0, within_resting = 0, within_moving = 0, covariance_resting = 0, covariance_moving = 0;
   double mahalanobis_sq_sum = 0.0;
   for (const ClearMotMatch& match : clear.matches) {
     const EvalFrame& frame = sequence.frames[match.frame_index];
@@ -44,13 +44,17 @@ PositionErrorMetrics ComputePositionErrors(const EvalSequence& sequence, const C
     const Eigen::Vector3d error = track.position_in_world - truth.position_in_world;
     const std::optional<double> d2 = ground_plane ? MahalanobisSq<2>(track.covariance_m2, error)
                                                   : MahalanobisSq<3>(track.covariance_m2, error);
+    const bool moving = truth.speed_mps > moving_speed_threshold_mps;
     if (d2) {
       ++out.num_covariance_matches;
       mahalanobis_sq_sum += *d2;
-      if (*d2 <= chi2_95) ++within;
+      const bool inside = *d2 <= chi2_95;
+      within += inside;
+      (moving ? within_moving : within_resting) += inside;
+      ++(moving ? covariance_moving : covariance_resting);
     }
     const double sq = match.distance_m * match.distance_m;
-    if (truth.speed_mps > moving_speed_threshold_mps) {
+    if (moving) {
       moving_sq += sq;
       ++out.num_moving_matches;
     } else {
@@ -64,6 +68,8 @@ PositionErrorMetrics ComputePositionErrors(const EvalSequence& sequence, const C
   out.within_95_share = out.num_covariance_matches > 0 ? static_cast<double>(within) / out.num_covariance_matches : nan;
   out.mahalanobis_sq_per_dim =
       out.num_covariance_matches > 0 ? mahalanobis_sq_sum / (dims * out.num_covariance_matches) : nan;
+  out.within_95_share_resting = covariance_resting > 0 ? static_cast<double>(within_resting) / covariance_resting : nan;
+  out.within_95_share_moving = covariance_moving > 0 ? static_cast<double>(within_moving) / covariance_moving : nan;
 
   // Last appearance of every truth object (frames are in increasing order).
   std::map<int, std::pair<size_t, const EvalItem*>> last_seen;

@@ -31,6 +31,11 @@ struct PositionErrorMetrics {
   int num_covariance_matches = 0;
   double within_95_share = 0.0;
   double mahalanobis_sq_per_dim = 0.0;
+  // The same share over the matches whose truth rests and moves (moving_speed_threshold_mps):
+  // a covariance can be right while an object is carried and wrong at rest, where frames average
+  // the noise down and what does not average away remains.
+  double within_95_share_resting = 0.0;
+  double within_95_share_moving = 0.0;
 };
 
 PositionErrorMetrics ComputePositionErrors(const EvalSequence& sequence, const ClearMotResult& clear,

@@ -77,6 +77,8 @@ std::string MetricSetJson(const MetricSet& m, const std::string& indent) {
       .Num("final_within_share", m.positions.final_within_share)
       .Int("num_covariance_matches", m.positions.num_covariance_matches)
       .Num("within_95_share", m.positions.within_95_share)
+      .Num("within_95_share_resting", m.positions.within_95_share_resting)
+      .Num("within_95_share_moving", m.positions.within_95_share_moving)
       .Num("mahalanobis_sq_per_dim", m.positions.mahalanobis_sq_per_dim);
   return o.Str();
 }
