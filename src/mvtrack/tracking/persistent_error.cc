@@ -40,34 +40,30 @@ PersistentErrorEstimator::PersistentErrorEstimator(const UncertaintyOptions& opt
     : options_(options), num_cameras_(num_cameras), moving_cameras_(moving_cameras),
       min_rest_frames_(FramesIn(options.stretch_s, fps)) {}
 
-void PersistentErrorEstimator::Add(int frame, int camera, const Eigen::Vector2d& pixel, double sigma_px,
-                                   RestStretch* stretch) const {
-  if (!options_.persistent_error || (moving_cameras_ & CameraBit(camera)) || !(sigma_px > 0.0)) return;
+void PersistentErrorEstimator::Accumulate(int frame, int camera, const Eigen::Vector2d& x, double w,
+                                          bool innovations, RestStretch* stretch) const {
+  if (!options_.persistent_error || (moving_cameras_ & CameraBit(camera)) || !x.allFinite() || !(w > 0.0)) return;
   if (stretch->cameras.empty()) {
     stretch->cameras.resize(static_cast<size_t>(num_cameras_));
     stretch->first_frame = frame;
+    stretch->innovations = innovations;
   }
   stretch->last_frame = frame;
   RestStretch::PerCamera& c = stretch->cameras[static_cast<size_t>(camera)];
-  const double w = 1.0 / (sigma_px * sigma_px);
-  c.weighted_px += w * pixel;
-  c.precision += w;
+  c.weighted_sum_px += w * x;
+  c.weight += w;
+  c.sum_sq_px2 += x.squaredNorm();
   ++c.count;
+}
+
+void PersistentErrorEstimator::Add(int frame, int camera, const Eigen::Vector2d& pixel, double sigma_px,
+                                   RestStretch* stretch) const {
+  if (sigma_px > 0.0) Accumulate(frame, camera, pixel, 1.0 / (sigma_px * sigma_px), false, stretch);
 }
 
 void PersistentErrorEstimator::AddInnovation(int frame, int camera, const Eigen::Vector2d& innovation_px,
                                              RestStretch* stretch) const {
-  if (!options_.persistent_error || (moving_cameras_ & CameraBit(camera)) || !innovation_px.allFinite()) return;
-  if (stretch->cameras.empty()) {
-    stretch->cameras.resize(static_cast<size_t>(num_cameras_));
-    stretch->first_frame = frame;
-    stretch->innovations = true;
-  }
-  stretch->last_frame = frame;
-  RestStretch::PerCamera& c = stretch->cameras[static_cast<size_t>(camera)];
-  c.weighted_px += innovation_px;
-  c.precision += innovation_px.squaredNorm();
-  ++c.count;
+  Accumulate(frame, camera, innovation_px, 1.0, true, stretch);
 }
 
 void PersistentErrorEstimator::EndStretch(std::span<const Camera> cameras, RestStretch* stretch) {
@@ -91,14 +87,14 @@ void PersistentErrorEstimator::EndStretch(std::span<const Camera> cameras, RestS
     if (!px) continue;
     used.push_back(c);
     jacobian.push_back(j);
+    const Eigen::Vector2d mean = m.weighted_sum_px / m.weight;
     if (s.innovations) {
-      const Eigen::Vector2d mean = m.weighted_px / m.count;
-      const double var = std::max(kMinVariancePx2, (m.precision - m.count * mean.squaredNorm()) / (2.0 * (m.count - 1)));
+      const double var = std::max(kMinVariancePx2, (m.sum_sq_px2 - m.count * mean.squaredNorm()) / (2.0 * (m.count - 1)));
       residual.push_back(mean);
       noise.push_back(var / m.count);
     } else {
-      residual.push_back(m.weighted_px / m.precision - *px);
-      noise.push_back(1.0 / m.precision);
+      residual.push_back(mean - *px);
+      noise.push_back(1.0 / m.weight);
     }
     weight.push_back(1.0 / noise.back());
   }

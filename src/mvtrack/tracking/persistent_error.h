@@ -63,9 +63,11 @@ struct UncertaintyOptions {
 // between stretches).
 struct RestStretch {
   struct PerCamera {
-    // At rest: Σ pixel / sigma² and Σ 1 / sigma² [1/px²]. A walker's: Σ innovation and Σ |innovation|².
-    Eigen::Vector2d weighted_px = Eigen::Vector2d::Zero();
-    double precision = 0.0;
+    // Σ w x and Σ w over its samples x (at rest a pixel, w = 1 / sigma² [1/px²]; a walker's an
+    // innovation, w = 1), so their mean is weighted_sum_px / weight; a walker's also Σ |x|².
+    Eigen::Vector2d weighted_sum_px = Eigen::Vector2d::Zero();
+    double weight = 0.0;
+    double sum_sq_px2 = 0.0;
     int count = 0;
   };
   std::vector<PerCamera> cameras;
@@ -125,6 +127,10 @@ class PersistentErrorEstimator {
     double target = 0.0;
     double a = 0.0;
   };
+
+  // One sample x of weight w of `camera` into the stretch (begun if empty, as `innovations`).
+  void Accumulate(int frame, int camera, const Eigen::Vector2d& x, double w, bool innovations,
+                  RestStretch* stretch) const;
 
   UncertaintyOptions options_;
   int num_cameras_;
