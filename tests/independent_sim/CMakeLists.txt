@@ -30,11 +30,14 @@ mvtrack_independent_sim_test(s952t01 s952t01 0.85 0.90)
 # The same trials seen by two cameras only (table-side and front), built-in config: the
 # third view a class with several instances waits for by default cannot come, and the track
 # command says what it adapted; a resting object one camera sees and the other misses keeps its
-# track (tracking.ending.max_cameras_missing_at_rest). Floors a little below today's figures
-# (docs/results.md, "Two cameras"); issue 28's bar for held-out trials is 0.75 / 0.70.
-mvtrack_independent_sim_test(s951t01_two_cameras s951t01 0.78 0.60 "table-side;front"
+# track (tracking.ending.max_cameras_missing_at_rest), and one that stayed at its place through
+# a gap is written through it (tracking.linking.fill_gaps_at_rest). Floors a little below
+# today's figures, 0.855 / 0.808 and 0.635 / 0.621 (docs/results.md, "Two cameras"; 0.808 /
+# 0.784 and 0.558 / 0.587 without the filled gaps); issue 28's bar for held-out trials is 0.75 / 0.70.
+mvtrack_independent_sim_test(s951t01_two_cameras s951t01 0.84 0.79 "table-side;front"
                              "adapted to this rig: tracking.initiation.multi_class_min_cameras 3 -> 2")
-mvtrack_independent_sim_test(s952t01_two_cameras s952t01 0.53 0.47 "table-side;front")
+mvtrack_independent_sim_test(s952t01_two_cameras s952t01 0.62 0.60 "table-side;front"
+                             "written through a gap at one place")
 
 # The same trial through cameras of a third and of half the resolution (every box and the
 # built-in intrinsics rescaled: a 4K and a 640 x 360 camera on the same mounts): the pixel noise

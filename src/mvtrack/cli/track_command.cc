@@ -42,7 +42,11 @@ void RunTrackCommand(const TrackCommandOptions& options) {
   if (r.box_heights_used > 0)
     std::cout << fmt::format("{} boxes' heights updated their track's depth and height\n", r.box_heights_used);
   const std::string longer =
-      r.tracklets_linked_longer_gaps > 0 ? fmt::format(", {} of them over longer gaps", r.tracklets_linked_longer_gaps) : "";
+      (r.tracklets_linked_longer_gaps > 0 ? fmt::format(", {} of them over longer gaps", r.tracklets_linked_longer_gaps)
+                                          : "") +
+      (r.tracklet_gaps_filled > 0
+           ? fmt::format(", {} written through a gap at one place (num_cameras 0)", r.tracklet_gaps_filled)
+           : "");
   std::cout << fmt::format("{} tracklets ({} started, {} duplicates deleted, {} too short, {} linked onto an earlier "
                            "one{}) in {:.2f} s ({:.0f} frames/s)\n",
                            report.result.tracklets.size(), r.tracks_started, r.tracks_deleted_as_duplicates,

@@ -17,7 +17,9 @@ struct TrajectoryPoint {
   int frame = 0;
   Eigen::Vector3d position_in_world = Eigen::Vector3d::Zero();  // metres
   Eigen::Matrix3d covariance_m2 = Eigen::Matrix3d::Identity();
-  int num_cameras = 0;  // cameras whose detections updated this frame (0: predicted only)
+  // Cameras whose detections updated this frame (0: predicted only, or written through a gap
+  // where the object stayed at one place: tracking.linking.fill_gaps_at_rest).
+  int num_cameras = 0;
 };
 
 struct Tracklet {

@@ -142,6 +142,9 @@ std::vector<MountStageReport> CalibrateMountTrialFolder(const RigConfig& config,
     // cluster); in the frames' weights and the max_sigma_m rule it would count twice (seed 1
     // of docs/results.md's PoV trials: 0.17 -> 0.24 cm with it).
     options.uncertainty.persistent_error = false;
+    // Landmarks settle on what the cameras measured: a gap written through at one place
+    // (linking.fill_gaps_at_rest) would make a window with a hole look settled.
+    options.linking.fill_gaps_at_rest = false;
     const TrackerResult stationary_tracks = TrackObjects(stationary, stationary_detections, config.scene, options);
     landmarks = RestingLandmarks(stationary_tracks.tracklets, config.scene, {}, &unsettled);
     MVTRACK_LOG_INFO("calibrate-mount: {} tracklets of the {} stationary cameras, {} resting landmark-frames ({:.1f} s)",

@@ -8,6 +8,7 @@ mvtrack_add_library(NAME mvtrack_tracking
     deleter.cc
     detection_source.cc
     duplicate_merger.cc
+    gap_evidence.cc
     ekf_update.cc
     hypothesiser.cc
     imm_filter.cc
@@ -32,7 +33,7 @@ mvtrack_add_test(NAME tracking_test
        tracker_rules_test.cc tracking_volume_test.cc
        pixel_noise_estimator_test.cc persistent_error_test.cc beam_search_test.cc tracker_people_test.cc
        hypothesiser_test.cc measurement_model_test.cc measurement_boxes_test.cc measurement_depth_test.cc associator_test.cc deleter_test.cc
-       duplicate_merger_test.cc tracker_options_test.cc sequence_statistics_test.cc
+       duplicate_merger_test.cc gap_evidence_test.cc tracker_options_test.cc sequence_statistics_test.cc
   LINK mvtrack_tracking)
 
 # The accuracy bars on a simulated 3-minute paper-preset trial (simulation + evaluation are

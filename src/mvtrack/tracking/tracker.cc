@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 
+#include "mvtrack/tracking/gap_evidence.h"
 #include "mvtrack/tracking/tracker_internal.h"
 #include "mvtrack/util/error.h"
 #include "mvtrack/util/logging.h"
@@ -377,9 +378,17 @@ TrackerResult TrackObjects(const std::vector<Camera>& cameras, const std::vector
   hypotheses.tracker->FinishAll();
   TrackerResult result = hypotheses.tracker->TakeResult();
   TrackerReport& report = result.report;
-  const TrackletLinkReport links = LinkTracklets(options.linking, scene.fps, &result.tracklets);
+  GapSightingRule sighting;
+  sighting.gate_chi2 = scored.association.gate_chi2;
+  sighting.persistent_px = report.persistent_error.estimated ? report.persistent_error.bias_px : 0.0;
+  sighting.max_missing = scored.ending.max_cameras_missing_at_rest;
+  const GapEvidence evidence =
+      DetectionGapEvidence(source, &model_cameras, hypotheses.tracker->measurement(), scene, sighting);
+  const TrackletLinkReport links =
+      LinkTracklets(options.linking, scene.fps, &result.tracklets, evidence, scored.ending.max_missed_s);
   report.tracklets_linked = links.links;
   report.tracklets_linked_longer_gaps = links.links_longer_gaps;
+  report.tracklet_gaps_filled = links.gaps_filled;
   for (const Tracklet& t : result.tracklets) ++report.tracklets_per_class[t.class_name];
   report.hypotheses = options.hypotheses.count;
   report.hypotheses_from_sequence = first.from_sequence;

@@ -65,6 +65,7 @@ struct TrackerReport {
   int tracks_too_short = 0;             // measured by two cameras for less than min_measured_s
   int tracklets_linked = 0;             // joined onto an earlier tracklet of their object (link_*)
   int tracklets_linked_longer_gaps = 0; // ... of them over a gap longer than linking.max_gap_s
+  int tracklet_gaps_filled = 0;         // ... of them at one place, written through the gap (linking.fill_gaps_at_rest)
   // tracking.hypotheses.count > 1: the histories branched (a frame's association took a second best),
   // the cost of the one chosen (twice its negative log-likelihood ratio against clutter) and
   // that of the history of each camera's best assignment, which hypotheses = 1 gives.

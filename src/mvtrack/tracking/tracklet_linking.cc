@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "mvtrack/util/assignment.h"
@@ -25,6 +26,108 @@ const TrajectoryPoint& LastFixed(const Tracklet& t) {
   for (auto it = t.points.rbegin(); it != t.points.rend(); ++it)
     if (it->num_cameras >= 2) return *it;
   return t.points.back();
+}
+
+// A displacement this unlikely under the two points' covariances (chi-square, 3 dof, 99 %) is a
+// move; below it, the two are one place.
+constexpr double kSamePlaceChi2 = 11.345;
+
+// Whether `a` and `b` are one place within their uncertainty.
+bool SamePlace(const TrajectoryPoint& a, const TrajectoryPoint& b) {
+  const Eigen::Vector3d d = b.position_in_world - a.position_in_world;
+  const Eigen::LDLT<Eigen::Matrix3d> s(a.covariance_m2 + b.covariance_m2);
+  if (s.info() != Eigen::Success || !(s.vectorD().minCoeff() > 0.0)) return false;
+  return d.dot(s.solve(d)) <= kSamePlaceChi2;
+}
+
+// A gap at one place in tracklet `tracklet` of the output, between `from` and `to`.
+struct Fill {
+  int tracklet;
+  TrajectoryPoint from, to;
+  int begin() const { return from.frame + 1; }
+  int end() const { return to.frame; }
+};
+
+// Writes each fill's frames that lie between two sightings at most `reach_frames` apart (the
+// frames `evidence` saw the object in, and the gap's ends), as a live track coasts between two
+// measurements (every frame without evidence): positions and covariances interpolated
+// linearly, num_cameras 0 (no camera measured them). Returns the gaps written into.
+int FillGaps(const std::vector<Fill>& fills, const GapEvidence& evidence, int reach_frames,
+             std::vector<Tracklet>* tracklets) {
+  std::vector<RestingGap> gaps;
+  for (const Fill& fill : fills)
+    gaps.push_back({(*tracklets)[fill.tracklet].class_name,
+                    0.5 * (fill.from.position_in_world + fill.to.position_in_world), fill.begin(), fill.end(),
+                    std::vector<char>(static_cast<size_t>(fill.end() - fill.begin()), 1)});
+  if (evidence && !gaps.empty()) evidence(&gaps);
+  int filled = 0;
+  for (size_t g = 0; g < fills.size(); ++g) {
+    const Fill& fill = fills[g];
+    const RestingGap& gap = gaps[g];
+    const int n = gap.end - gap.begin;
+    // Frames since the last evidence (the earlier end counts) and until the next (the later end).
+    std::vector<int> since(static_cast<size_t>(n)), until(static_cast<size_t>(n));
+    for (int k = 0, last = -1; k < n; ++k) {
+      if (gap.seen[k]) last = k;
+      since[k] = k - last;
+    }
+    for (int k = n - 1, next = n; k >= 0; --k) {
+      if (gap.seen[k]) next = k;
+      until[k] = next - k;
+    }
+    std::vector<TrajectoryPoint>& points = (*tracklets)[fill.tracklet].points;
+    const size_t before = points.size();
+    const double span = fill.to.frame - fill.from.frame;
+    for (int k = 0; k < n; ++k) {
+      if (evidence && since[k] + until[k] > reach_frames) continue;
+      const int f = gap.begin + k;
+      const double u = (f - fill.from.frame) / span;
+      TrajectoryPoint p;
+      p.frame = f;
+      p.position_in_world = (1.0 - u) * fill.from.position_in_world + u * fill.to.position_in_world;
+      p.covariance_m2 = (1.0 - u) * fill.from.covariance_m2 + u * fill.to.covariance_m2;
+      p.num_cameras = 0;
+      points.push_back(p);
+    }
+    if (points.size() == before) continue;
+    ++filled;
+    std::sort(points.begin(), points.end(),
+              [](const TrajectoryPoint& a, const TrajectoryPoint& b) { return a.frame < b.frame; });
+  }
+  return filled;
+}
+
+// The tracklet's point at `frame`, if it has one.
+const TrajectoryPoint* PointAt(const Tracklet& t, int frame) {
+  auto it = std::lower_bound(t.points.begin(), t.points.end(), frame,
+                             [](const TrajectoryPoint& p, int f) { return p.frame < f; });
+  return it != t.points.end() && it->frame == frame ? &*it : nullptr;
+}
+
+// A filled point where another tracklet of its class is at that place in that frame is
+// dropped: the object was seen there after all, as another identity, and writing it twice
+// would count it twice.
+void DropFillsAtOthers(const std::vector<Fill>& fills, std::vector<Tracklet>* tracklets) {
+  std::vector<Tracklet>& all = *tracklets;
+  for (const Fill& fill : fills) {
+    Tracklet& t = all[fill.tracklet];
+    std::vector<int> drop;
+    for (const Tracklet& other : all) {
+      if (&other == &t || other.class_name != t.class_name || other.points.empty() ||
+          other.points.back().frame < fill.begin() || other.points.front().frame >= fill.end())
+        continue;
+      for (int f = std::max(fill.begin(), other.points.front().frame); f < fill.end(); ++f) {
+        const TrajectoryPoint* mine = PointAt(t, f);
+        const TrajectoryPoint* theirs = PointAt(other, f);
+        if (mine && theirs && SamePlace(*mine, *theirs)) drop.push_back(f);
+      }
+    }
+    if (drop.empty()) continue;
+    std::sort(drop.begin(), drop.end());
+    std::erase_if(t.points, [&](const TrajectoryPoint& p) {
+      return p.frame >= fill.begin() && p.frame < fill.end() && std::binary_search(drop.begin(), drop.end(), p.frame);
+    });
+  }
 }
 
 }  // namespace
@@ -87,7 +190,8 @@ int LinkRound(const TrackletLinkOptions& options, double fps, double max_gap_fra
 
 }  // namespace
 
-TrackletLinkReport LinkTracklets(const TrackletLinkOptions& options, double fps, std::vector<Tracklet>* tracklets) {
+TrackletLinkReport LinkTracklets(const TrackletLinkOptions& options, double fps, std::vector<Tracklet>* tracklets,
+                                 const GapEvidence& evidence, double reach_s) {
   TrackletLinkReport report;
   std::vector<Tracklet>& all = *tracklets;
   if (!options.enabled || all.size() < 2) return report;
@@ -111,19 +215,26 @@ TrackletLinkReport LinkTracklets(const TrackletLinkOptions& options, double fps,
 
   // Chains from their first tracklet (a chain's links all start later, so none is a cycle).
   std::vector<Tracklet> out;
+  std::vector<Fill> fills;
   for (int i = 0; i < static_cast<int>(all.size()); ++i) {
     if (previous[i] >= 0) continue;
     Tracklet joined = std::move(all[i]);
     for (int j = next[i]; j >= 0; j = next[j]) {
       // What the earlier tracklet estimated after two cameras last fixed it goes too: the
       // link says the object was on its way to the later start by then.
-      const int start = std::min(all[j].points.front().frame, LastFixed(joined).frame + 1);
+      const TrajectoryPoint fixed = LastFixed(joined);
+      const int start = std::min(all[j].points.front().frame, fixed.frame + 1);
       while (!joined.points.empty() && joined.points.back().frame >= start) joined.points.pop_back();
+      if (options.fill_gaps_at_rest && SamePlace(fixed, all[j].points.front()) &&
+          all[j].points.front().frame > fixed.frame + 1)
+        fills.push_back({static_cast<int>(out.size()), fixed, all[j].points.front()});
       joined.points.insert(joined.points.end(), all[j].points.begin(), all[j].points.end());
       ++report.links;
     }
     out.push_back(std::move(joined));
   }
+  report.gaps_filled = FillGaps(fills, evidence, static_cast<int>(std::lround(reach_s * fps)), &out);
+  DropFillsAtOthers(fills, &out);
   std::stable_sort(out.begin(), out.end(), [](const Tracklet& a, const Tracklet& b) {
     return a.points.empty() ? false : b.points.empty() ? true : a.points.front().frame < b.points.front().frame;
   });

@@ -9,9 +9,15 @@
 // boxes (a ghost, a neighbour), while the carried object is already elsewhere, and those
 // points are dropped from the joined tracklet. Only the identity changes: every point written
 // is a point the tracker estimated (an overlap keeps the later tracklet's points), and the
-// gap stays a gap (no interpolated points).
+// gap stays a gap, except where the object is at one place before and after it
+// (fill_gaps_at_rest): tableware that did not move is written there, its points interpolated
+// and marked as measured by no camera.
 
+#include <functional>
+#include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "mvtrack/io/trajectories.h"
 
@@ -33,6 +39,10 @@ struct TrackletLinkOptions {
   // an object lost for a moment is more surely the one found again close by: every link within
   // max_gap_s, then, among the tracklets left, within twice that, four times, ... to the end.
   bool longer_gaps = true;
+  // Tableware does not move by itself: an object joined across a gap that is at one place
+  // before and after it (the end and the start within their covariances, 99 %) stayed there,
+  // hidden or missed by the detector, and is written there through the gap.
+  bool fill_gaps_at_rest = true;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -42,6 +52,7 @@ struct TrackletLinkOptions {
     v("distance_m", distance_m, "largest distance from the earlier tracklet's end to the later one's start at no gap [m]");
     v("speed_m_per_s", speed_m_per_s, "... growing by this per second of gap [m/s]");
     v("longer_gaps", longer_gaps, "then join the tracklets left over gaps of twice max_gap_s, four times, ... to the end, shortest gaps first (objects are not created or destroyed in the scene)");
+    v("fill_gaps_at_rest", fill_gaps_at_rest, "write a joined object through its gap where it is at one place before and after it (the end and the start within their covariances, 99 %): it stayed there, hidden or missed (points interpolated, num_cameras 0)");
   }
   void Check() const;
 };
@@ -49,10 +60,27 @@ struct TrackletLinkOptions {
 struct TrackletLinkReport {
   int links = 0;             // tracklets joined onto an earlier one
   int links_longer_gaps = 0;  // ... of them over a gap longer than max_gap_s (longer_gaps)
+  int gaps_filled = 0;        // ... of them at one place, written through the gap (fill_gaps_at_rest)
 };
 
+// A joined object at one place before and after a gap (fill_gaps_at_rest), and what the
+// detections say of it there.
+struct RestingGap {
+  std::string class_name;
+  Eigen::Vector3d position_in_world = Eigen::Vector3d::Zero();
+  int begin = 0, end = 0;  // the gap's frames [begin, end)
+  std::vector<char> seen;  // per gap frame: some camera detected the class at that place
+};
+// Sets each gap's `seen` (one entry per frame of [begin, end)).
+using GapEvidence = std::function<void(std::vector<RestingGap>* gaps)>;
+
 // Joins tracklets of one class per the options; `tracklets` keeps its order of first frame
-// (ids renumbered 0..n-1). `fps` converts the options' seconds to frames.
-TrackletLinkReport LinkTracklets(const TrackletLinkOptions& options, double fps, std::vector<Tracklet>* tracklets);
+// (ids renumbered 0..n-1). `fps` converts the options' seconds to frames. With `evidence`, a gap
+// at one place is written only between two sightings there at most `reach_s` apart (frames some
+// camera saw the object in, and the gap's ends): the tracker's own rule, under which a track
+// coasts that long between measurements (tracking.ending.max_missed_s); without, through the
+// whole gap.
+TrackletLinkReport LinkTracklets(const TrackletLinkOptions& options, double fps, std::vector<Tracklet>* tracklets,
+                                 const GapEvidence& evidence = {}, double reach_s = 0.0);
 
 }  // namespace mvtrack

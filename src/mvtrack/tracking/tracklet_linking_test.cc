@@ -7,7 +7,8 @@
 namespace mvtrack {
 namespace {
 
-// A tracklet of `cls` at `x` (metres, on a line) over frames [first, last].
+// A tracklet of `cls` at `x` (metres, on a line) over frames [first, last], each point known to
+// 1 cm per axis (a resting object's written sigma).
 Tracklet Line(int id, const std::string& cls, int first, int last, double x0, double x1, int num_cameras = 0) {
   Tracklet t;
   t.id = id;
@@ -16,6 +17,7 @@ Tracklet Line(int id, const std::string& cls, int first, int last, double x0, do
     TrajectoryPoint p;
     p.frame = f;
     p.position_in_world = Eigen::Vector3d(x0 + (x1 - x0) * (f - first) / std::max(1, last - first), 0, 0.75);
+    p.covariance_m2 = 1e-4 * Eigen::Matrix3d::Identity();
     p.num_cameras = num_cameras;
     t.points.push_back(p);
   }
@@ -137,6 +139,105 @@ TEST(LinkTracklets, ShorterGapsAreDecidedFirst) {
   EXPECT_EQ(t[0].points.back().frame, 99);
   EXPECT_DOUBLE_EQ(t[1].points.front().position_in_world.x(), 0.6);
   EXPECT_EQ(t[1].points.back().frame, 700);
+}
+
+// A knife that two cameras rarely detect at once: its track ends, and 8 s later a new one starts
+// 1 cm from where it lay. Joined and at one place (1 cm against sigmas of 1 cm), it is written
+// through the gap, interpolated and marked as measured by no camera. Put down 10 cm away (10
+// sigmas) it was moved: joined, the gap stays a gap. And with fill_gaps_at_rest false, too.
+TEST(LinkTracklets, AnObjectAtOnePlaceBeforeAndAfterAGapIsWrittenThroughIt) {
+  TrackletLinkOptions o;
+  const auto stayed = [](double x_after) {
+    return std::vector<Tracklet>{Line(0, "knife", 0, 99, 0.0, 0.0, 2), Line(1, "knife", 340, 599, x_after, x_after, 2)};
+  };
+  std::vector<Tracklet> t = stayed(0.01);
+  TrackletLinkReport r = LinkTracklets(o, 30.0, &t);
+  EXPECT_EQ(r.links, 1);
+  EXPECT_EQ(r.gaps_filled, 1);
+  ASSERT_EQ(t.size(), 1u);
+  ASSERT_EQ(t[0].points.size(), 600u);
+  for (int f = 0; f < 600; ++f) ASSERT_EQ(t[0].points[f].frame, f);
+  const TrajectoryPoint& middle = t[0].points[220];  // halfway between frames 99 and 340
+  EXPECT_EQ(middle.num_cameras, 0);
+  EXPECT_NEAR(middle.position_in_world.x(), 0.01 * 121.0 / 241.0, 1e-12);
+  EXPECT_NEAR(middle.covariance_m2(0, 0), 1e-4, 1e-12);
+  EXPECT_EQ(t[0].points[99].num_cameras, 2);
+  EXPECT_EQ(t[0].points[340].num_cameras, 2);
+
+  t = stayed(0.10);
+  r = LinkTracklets(o, 30.0, &t);
+  EXPECT_EQ(r.links, 1);
+  EXPECT_EQ(r.gaps_filled, 0);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t[0].points.size(), 100u + 260u);
+
+  o.fill_gaps_at_rest = false;
+  t = stayed(0.01);
+  r = LinkTracklets(o, 30.0, &t);
+  EXPECT_EQ(r.gaps_filled, 0);
+  EXPECT_EQ(t[0].points.size(), 100u + 260u);
+}
+
+// With the detections' evidence, a gap at one place is written between sightings at most
+// reach_s apart, as a live track coasts between measurements. The knife's gap (frames 100-339,
+// 8 s at 30 fps, reach 3.3 s = 100 frames): seen every 60 frames from frame 130 to 310, it is
+// written through; seen at frame 130 only, just within 100 frames of the earlier end (frames
+// 100-129) and nothing after; never seen, nothing (240 frames > 100 between the ends). The
+// evidence is asked about the gap's frames and the place between the two ends.
+TEST(LinkTracklets, AGapIsWrittenOnlyBetweenSightingsWithinTheMissedTime) {
+  const TrackletLinkOptions o;
+  const auto stayed = [] {
+    return std::vector<Tracklet>{Line(0, "knife", 0, 99, 0.0, 0.0, 2), Line(1, "knife", 340, 599, 0.01, 0.01, 2)};
+  };
+  const auto seen_at = [](std::vector<int> frames) {
+    return [frames](std::vector<RestingGap>* gaps) {
+      ASSERT_EQ(gaps->size(), 1u);
+      RestingGap& gap = gaps->front();
+      EXPECT_EQ(gap.class_name, "knife");
+      EXPECT_EQ(gap.begin, 100);
+      EXPECT_EQ(gap.end, 340);
+      EXPECT_NEAR(gap.position_in_world.x(), 0.005, 1e-12);
+      ASSERT_EQ(gap.seen.size(), 240u);
+      std::fill(gap.seen.begin(), gap.seen.end(), 0);
+      for (int f : frames) gap.seen[static_cast<size_t>(f - gap.begin)] = 1;
+    };
+  };
+  std::vector<Tracklet> t = stayed();
+  EXPECT_EQ(LinkTracklets(o, 30.0, &t, seen_at({130, 190, 250, 310}), 100.0 / 30.0).gaps_filled, 1);
+  EXPECT_EQ(t[0].points.size(), 600u);
+  t = stayed();
+  EXPECT_EQ(LinkTracklets(o, 30.0, &t, seen_at({130}), 100.0 / 30.0).gaps_filled, 1);
+  ASSERT_EQ(t[0].points.size(), 100u + 31u + 260u);
+  EXPECT_EQ(t[0].points[130].frame, 130);
+  EXPECT_EQ(t[0].points[131].frame, 340);
+  t = stayed();
+  const TrackletLinkReport r = LinkTracklets(o, 30.0, &t, seen_at({}), 100.0 / 30.0);
+  EXPECT_EQ(r.links, 1);
+  EXPECT_EQ(r.gaps_filled, 0);
+  EXPECT_EQ(t[0].points.size(), 100u + 260u);
+}
+
+// A fork lies at 0 m; its first track ends at frame 99, a second track of the class (an identity
+// the linking leaves apart: it began 49 frames before the first ended, more than the 1 s overlap
+// allowed, and the later start is 3 cm nearer the first end) holds it 3 cm off from frame 50 to
+// 250, and the fork's own track returns at frame 350. Through the gap the fork is written only
+// where the other track was not: frames 251-349.
+TEST(LinkTracklets, AFilledGapLeavesOutTheFramesAnotherTrackletHeldThePlace) {
+  const TrackletLinkOptions o;
+  std::vector<Tracklet> t = {Line(0, "fork", 0, 99, 0.0, 0.0, 2), Line(1, "fork", 50, 250, 0.03, 0.03, 2),
+                             Line(2, "fork", 350, 599, 0.0, 0.0, 2)};
+  const TrackletLinkReport r = LinkTracklets(o, 30.0, &t);
+  EXPECT_EQ(r.links, 1);
+  EXPECT_EQ(r.gaps_filled, 1);
+  ASSERT_EQ(t.size(), 2u);
+  const Tracklet& fork = t[0];
+  ASSERT_EQ(fork.points.size(), 100u + 99u + 250u);
+  EXPECT_EQ(fork.points[99].frame, 99);
+  EXPECT_EQ(fork.points[100].frame, 251);
+  EXPECT_EQ(fork.points[100].num_cameras, 0);
+  EXPECT_EQ(fork.points[198].frame, 349);
+  EXPECT_EQ(fork.points[199].frame, 350);
+  EXPECT_EQ(t[1].points.size(), 201u);
 }
 
 }  // namespace
