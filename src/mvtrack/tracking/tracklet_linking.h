@@ -41,7 +41,8 @@ struct TrackletLinkOptions {
   bool longer_gaps = true;
   // Tableware does not move by itself: an object joined across a gap that is at one place
   // before and after it (the end and the start within their covariances, 99 %) stayed there,
-  // hidden or missed by the detector, and is written there through the gap.
+  // hidden or missed by the detector, and is written there through the gap, in the frames
+  // between sightings of it there (gap_evidence.h) at most ending.max_missed_s apart.
   bool fill_gaps_at_rest = true;
 
   template <typename V>
@@ -52,7 +53,7 @@ struct TrackletLinkOptions {
     v("distance_m", distance_m, "largest distance from the earlier tracklet's end to the later one's start at no gap [m]");
     v("speed_m_per_s", speed_m_per_s, "... growing by this per second of gap [m/s]");
     v("longer_gaps", longer_gaps, "then join the tracklets left over gaps of twice max_gap_s, four times, ... to the end, shortest gaps first (objects are not created or destroyed in the scene)");
-    v("fill_gaps_at_rest", fill_gaps_at_rest, "write a joined object through its gap where it is at one place before and after it (the end and the start within their covariances, 99 %): it stayed there, hidden or missed (points interpolated, num_cameras 0)");
+    v("fill_gaps_at_rest", fill_gaps_at_rest, "write a joined object through its gap where it is at one place before and after it (the end and the start within their covariances, 99 %): it stayed there, hidden or missed; only between sightings there (a box of its class that at most ending.max_cameras_missing_at_rest other cameras looking there miss) at most ending.max_missed_s apart (points interpolated, num_cameras 0)");
   }
   void Check() const;
 };
