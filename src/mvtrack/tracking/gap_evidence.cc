@@ -13,13 +13,10 @@ GapEvidence DetectionGapEvidence(const DetectionSource& source, std::vector<Came
                                  const MeasurementModel& measurement, const SceneConfig& scene,
                                  const GapSightingRule& rule) {
   return [&source, cameras, &measurement, &scene, rule](std::vector<RestingGap>* gaps) {
-    const std::vector<ClassConfig> classes = scene.TrackedClasses();
-    std::vector<int> class_index(gaps->size(), -1);
+    std::vector<int> class_index;
     int first = std::numeric_limits<int>::max(), last = std::numeric_limits<int>::min();
-    for (size_t g = 0; g < gaps->size(); ++g) {
-      const RestingGap& gap = (*gaps)[g];
-      for (size_t c = 0; c < classes.size(); ++c)
-        if (classes[c].name == gap.class_name) class_index[g] = static_cast<int>(c);
+    for (const RestingGap& gap : *gaps) {
+      class_index.push_back(scene.TrackedClassIndex(gap.class_name));
       first = std::min(first, gap.begin);
       last = std::max(last, gap.end);
     }

@@ -50,7 +50,7 @@ struct Fill {
 
 // Writes each fill's frames that lie between two sightings at most `reach_frames` apart (the
 // frames `evidence` saw the object in, and the gap's ends), as a live track coasts between two
-// measurements (every frame without evidence): positions and covariances interpolated
+// measurements (without evidence every frame is a sighting): positions and covariances interpolated
 // linearly, num_cameras 0 (no camera measured them). Returns the gaps written into.
 int FillGaps(const std::vector<Fill>& fills, const GapEvidence& evidence, int reach_frames,
              std::vector<Tracklet>* tracklets) {
@@ -64,23 +64,10 @@ int FillGaps(const std::vector<Fill>& fills, const GapEvidence& evidence, int re
   for (size_t g = 0; g < fills.size(); ++g) {
     const Fill& fill = fills[g];
     const RestingGap& gap = gaps[g];
-    const int n = gap.end - gap.begin;
-    // Frames since the last evidence (the earlier end counts) and until the next (the later end).
-    std::vector<int> since(static_cast<size_t>(n)), until(static_cast<size_t>(n));
-    for (int k = 0, last = -1; k < n; ++k) {
-      if (gap.seen[k]) last = k;
-      since[k] = k - last;
-    }
-    for (int k = n - 1, next = n; k >= 0; --k) {
-      if (gap.seen[k]) next = k;
-      until[k] = next - k;
-    }
     std::vector<TrajectoryPoint>& points = (*tracklets)[fill.tracklet].points;
     const size_t before = points.size();
     const double span = fill.to.frame - fill.from.frame;
-    for (int k = 0; k < n; ++k) {
-      if (evidence && since[k] + until[k] > reach_frames) continue;
-      const int f = gap.begin + k;
+    const auto write = [&](int f) {
       const double u = (f - fill.from.frame) / span;
       TrajectoryPoint p;
       p.frame = f;
@@ -88,11 +75,20 @@ int FillGaps(const std::vector<Fill>& fills, const GapEvidence& evidence, int re
       p.covariance_m2 = (1.0 - u) * fill.from.covariance_m2 + u * fill.to.covariance_m2;
       p.num_cameras = 0;
       points.push_back(p);
+    };
+    // Between consecutive sightings (the ends at frames begin - 1 and end count), if close enough.
+    for (int f = gap.begin, previous = gap.begin - 1; f <= gap.end; ++f) {
+      if (f < gap.end && !gap.seen[static_cast<size_t>(f - gap.begin)]) continue;
+      if (f - previous <= reach_frames)
+        for (int k = previous + 1; k < f; ++k) write(k);
+      if (f < gap.end) write(f);
+      previous = f;
     }
     if (points.size() == before) continue;
     ++filled;
-    std::sort(points.begin(), points.end(),
-              [](const TrajectoryPoint& a, const TrajectoryPoint& b) { return a.frame < b.frame; });
+    // The points before are in order, and so are the written ones, all after the earlier piece.
+    std::inplace_merge(points.begin(), points.begin() + static_cast<std::ptrdiff_t>(before), points.end(),
+                       [](const TrajectoryPoint& a, const TrajectoryPoint& b) { return a.frame < b.frame; });
   }
   return filled;
 }
