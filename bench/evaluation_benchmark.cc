@@ -28,7 +28,7 @@ Trial MakeTrial(int num_frames, int num_objects) {
     for (int f = 0; f < num_frames; ++f) {
       const double s = std::clamp((f - carry_start) / static_cast<double>(carry_frames), 0.0, 1.0);
       const Eigen::Vector3d p = start + s * (end - start);
-      trial.truth.push_back({f, o, cls, p, 3});
+      trial.truth.push_back({f, o, cls, p, 3, ""});
       if (f % 500 == 0 && f > 0) {  // the track breaks: a new identity continues
         trial.tracks.push_back(track);
         track = {next_track_id++, cls, {}};

@@ -2,6 +2,7 @@
 mvtrack_add_library(NAME mvtrack_evaluation
   SRCS
     clear_mot.cc
+    error_anatomy.cc
     evaluate.cc
     hota.cc
     identity.cc
@@ -14,7 +15,7 @@ mvtrack_add_library(NAME mvtrack_evaluation
   PUBLIC_LINK mvtrack_io mvtrack_util)
 
 mvtrack_add_test(NAME evaluation_test
-  SRCS evaluate_test.cc metrics_test.cc reference_compare_test.cc
+  SRCS error_anatomy_test.cc evaluate_test.cc metrics_test.cc reference_compare_test.cc
   LINK mvtrack_evaluation)
 
 # The bar of `mvtrack compare`: a simulated trial with a Motive-layout reference, tracked.

@@ -38,6 +38,7 @@ MetricSet ComputeMetricSet(const EvalSequence& sequence, const EvaluationOptions
   set.hota = ComputeHota(sequence, options.match_threshold_m);
   set.positions = ComputePositionErrors(sequence, clear, identity, options.moving_speed_threshold_mps,
                                         options.final_position_radius_m, options.ground_plane);
+  set.errors = ComputeErrorAnatomy(sequence, clear, options.match_threshold_m, options.moving_speed_threshold_mps);
   return set;
 }
 

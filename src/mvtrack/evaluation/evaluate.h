@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "mvtrack/evaluation/clear_mot.h"
+#include "mvtrack/evaluation/error_anatomy.h"
 #include "mvtrack/evaluation/hota.h"
 #include "mvtrack/evaluation/identity.h"
 #include "mvtrack/evaluation/position_errors.h"
@@ -63,6 +64,7 @@ struct MetricSet {
   IdentityMetrics identity;
   HotaMetrics hota;
   PositionErrorMetrics positions;
+  ErrorAnatomy errors;  // where the FN and FP are
 };
 
 struct EvaluationReport {

@@ -52,6 +52,17 @@ class JsonObject {
   std::vector<std::string> fields_;
 };
 
+std::string ErrorsJson(const ErrorAnatomy& e, const std::string& indent) {
+  JsonObject o(indent);
+  o.Num("near_m", e.near_m).Int("missed_at_rest", e.missed_at_rest)
+      .Int("missed_at_rest_track_near", e.missed_at_rest_track_near).Int("missed_moving", e.missed_moving)
+      .Int("missed_moving_track_near", e.missed_moving_track_near)
+      .Int("false_positives_near_own_class", e.false_positives_near_own_class)
+      .Int("false_positives_on_other_class", e.false_positives_on_other_class)
+      .Int("false_positives_ghost", e.false_positives_ghost);
+  return o.Str();
+}
+
 std::string MetricSetJson(const MetricSet& m, const std::string& indent) {
   std::string alphas = "[";
   for (size_t k = 0; k < m.hota.hota_at_alpha.size(); ++k)
@@ -79,7 +90,8 @@ std::string MetricSetJson(const MetricSet& m, const std::string& indent) {
       .Num("within_95_share", m.positions.within_95_share)
       .Num("within_95_share_resting", m.positions.within_95_share_resting)
       .Num("within_95_share_moving", m.positions.within_95_share_moving)
-      .Num("mahalanobis_sq_per_dim", m.positions.mahalanobis_sq_per_dim);
+      .Num("mahalanobis_sq_per_dim", m.positions.mahalanobis_sq_per_dim)
+      .Raw("errors", ErrorsJson(m.errors, indent + "  "));
   return o.Str();
 }
 
@@ -169,6 +181,18 @@ std::string EvaluationReport::ToText() const {
     for (size_t c = 0; c < cells[r].size(); ++c) out += fmt::format("  {:>{}}", cells[r][c], widths[c]);
     out += "\n";
   }
+  const ErrorAnatomy& e = overall.errors;
+  const double threshold_cm = 100.0 * options.match_threshold_m, near_cm = 100.0 * e.near_m;
+  out += fmt::format(
+      "\nWhere the errors are (all classes; 'near': within {:g} cm, twice the threshold):\n"
+      "  FN {}: at rest {} ({} with a track of its class near, {} with none), moving {} ({} with a track near, "
+      "{} with none)\n"
+      "  FP {}: near an object of its class {} (a track off its object), on an object of another class {} "
+      "(within {:g} cm: the detector's class), far from any object of the truth {} (ghosts, or objects the truth leaves out)\n",
+      near_cm, overall.clear.false_negatives, e.missed_at_rest, e.missed_at_rest_track_near,
+      e.missed_at_rest - e.missed_at_rest_track_near, e.missed_moving, e.missed_moving_track_near,
+      e.missed_moving - e.missed_moving_track_near, overall.clear.false_positives,
+      e.false_positives_near_own_class, e.false_positives_on_other_class, threshold_cm, e.false_positives_ghost);
   return out;
 }
 

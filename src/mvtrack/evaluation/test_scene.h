@@ -16,7 +16,7 @@ inline Eigen::Vector3d At(double x, double y = 0.0, double z = 0.0) { return Eig
 // Adds object `id` of `class_name` to `truth` for frames [first, last].
 inline void AddTruth(std::vector<GroundTruthRow>& truth, int id, const std::string& class_name, int first,
                      int last, const PositionAt& position) {
-  for (int f = first; f <= last; ++f) truth.push_back({f, id, class_name, position(f), 2});
+  for (int f = first; f <= last; ++f) truth.push_back({f, id, class_name, position(f), 2, ""});
 }
 
 // Adds points to tracklet `id` (created on first use) for frames [first, last].
